@@ -1,0 +1,151 @@
+<?xml version="1.0"?>
+<!-- 3-RPS parallel mechanism (Liu, Huang, Chetwynd 2011, sec. IV.A). Dimensions reconstruct the lost Table II (METHOD.md sec. 6): platform joint circle a = 250 mm, base joint circle b = 125 mm; reference pose z0 = 636.4 mm, theta = 0. Units: m, rad. Layout: platform at the end of leg 1 (its S joint as three revolutes); legs 2, 3 close on it. -->
+<robot name="3rps_tree" xmlns:pkm="urn:pkm-dhj:1">
+  <material name="base"><color rgba="0.35 0.35 0.4 1"/></material>
+  <material name="leg"><color rgba="0.75 0.75 0.78 1"/></material>
+  <material name="rod"><color rgba="0.9 0.6 0.2 1"/></material>
+  <material name="joint"><color rgba="0.2 0.2 0.25 1"/></material>
+  <material name="platform"><color rgba="0.25 0.45 0.8 0.9"/></material>
+  <link name="base">
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="0.155" length="0.01"/></geometry><material name="base"/></visual>
+  </link>
+  <joint name="leg1_R" type="revolute">
+    <parent link="base"/>
+    <child link="leg1_cylinder"/>
+    <origin xyz="0.108253175473 -0.0625 0" rpy="0 0 0"/>
+    <axis xyz="0.5 0.866025403784 0"/>
+    <limit lower="-1.57079632679" upper="1.57079632679" effort="1000" velocity="1"/>
+  </joint>
+  <link name="leg1_cylinder">
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.02"/></geometry><material name="joint"/></visual>
+    <visual><origin xyz="0.0297696232551 -0.0171875 0.17501" rpy="0.0978947494269 0.167698060362 0.00823420134883"/><geometry><cylinder radius="0.018" length="0.356707951832"/></geometry><material name="leg"/></visual>
+  </link>
+  <joint name="leg1_P" type="prismatic">
+    <parent link="leg1_cylinder"/>
+    <child link="leg1_rod"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0.166913146187 -0.0963673498824 0.981250903442"/>
+    <limit lower="-0.4" upper="0.4" effort="1000" velocity="1"/>
+  </joint>
+  <link name="leg1_rod">
+    <visual><origin xyz="0.0757772228311 -0.04375 0.44548" rpy="0.0978947494269 0.167698060362 0.00823420134883"/><geometry><cylinder radius="0.011" length="0.389135947453"/></geometry><material name="rod"/></visual>
+  </link>
+  <joint name="leg1_S1" type="revolute">
+    <parent link="leg1_rod"/>
+    <child link="leg1_s1"/>
+    <origin xyz="0.108253175473 -0.0625 0.6364" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-1.57079632679" upper="1.57079632679" effort="1000" velocity="1"/>
+  </joint>
+  <link name="leg1_s1">
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.025"/></geometry><material name="joint"/></visual>
+  </link>
+  <joint name="leg1_S2" type="revolute">
+    <parent link="leg1_s1"/>
+    <child link="leg1_s2"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-1.57079632679" upper="1.57079632679" effort="1000" velocity="1"/>
+  </joint>
+  <link name="leg1_s2"/>
+  <joint name="leg1_S3" type="revolute">
+    <parent link="leg1_s2"/>
+    <child link="leg1_s3"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-3.14159265359" upper="3.14159265359" effort="1000" velocity="1"/>
+  </joint>
+  <link name="leg1_s3"/>
+  <joint name="platform_mount" type="fixed">
+    <parent link="leg1_s3"/>
+    <child link="platform"/>
+    <origin xyz="-0.216506350946 0.125 -0" rpy="0 0 0"/>
+  </joint>
+  <joint name="leg2_R" type="revolute">
+    <parent link="base"/>
+    <child link="leg2_cylinder"/>
+    <origin xyz="-0.108253175473 -0.0625 0" rpy="0 0 0"/>
+    <axis xyz="0.5 -0.866025403784 0"/>
+    <limit lower="-1.57079632679" upper="1.57079632679" effort="1000" velocity="1"/>
+  </joint>
+  <link name="leg2_cylinder">
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.02"/></geometry><material name="joint"/></visual>
+    <visual><origin xyz="-0.0297696232551 -0.0171875 0.17501" rpy="0.0978947494269 -0.167698060362 -0.00823420134883"/><geometry><cylinder radius="0.018" length="0.356707951832"/></geometry><material name="leg"/></visual>
+  </link>
+  <joint name="leg2_P" type="prismatic">
+    <parent link="leg2_cylinder"/>
+    <child link="leg2_rod"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="-0.166913146187 -0.0963673498824 0.981250903442"/>
+    <limit lower="-0.4" upper="0.4" effort="1000" velocity="1"/>
+  </joint>
+  <link name="leg2_rod">
+    <visual><origin xyz="-0.0757772228311 -0.04375 0.44548" rpy="0.0978947494269 -0.167698060362 -0.00823420134883"/><geometry><cylinder radius="0.011" length="0.389135947453"/></geometry><material name="rod"/></visual>
+  </link>
+  <joint name="leg2_tip" type="fixed">
+    <parent link="leg2_rod"/>
+    <child link="leg2_tip"/>
+    <origin xyz="-0.108253175473 -0.0625 0.6364" rpy="0 0 0"/>
+  </joint>
+  <link name="leg2_tip">
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.025"/></geometry><material name="joint"/></visual>
+  </link>
+  <joint name="leg3_R" type="revolute">
+    <parent link="base"/>
+    <child link="leg3_cylinder"/>
+    <origin xyz="7.65404249467e-18 0.125 0" rpy="0 0 0"/>
+    <axis xyz="-1 6.12323399574e-17 0"/>
+    <limit lower="-1.57079632679" upper="1.57079632679" effort="1000" velocity="1"/>
+  </joint>
+  <link name="leg3_cylinder">
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.02"/></geometry><material name="joint"/></visual>
+    <visual><origin xyz="2.10486168603e-18 0.034375 0.17501" rpy="-0.193948340363 1.18015966576e-17 -1.14805105431e-18"/><geometry><cylinder radius="0.018" length="0.356707951832"/></geometry><material name="leg"/></visual>
+  </link>
+  <joint name="leg3_P" type="prismatic">
+    <parent link="leg3_cylinder"/>
+    <child link="leg3_rod"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1.18015966576e-17 0.192734699765 0.981250903442"/>
+    <limit lower="-0.4" upper="0.4" effort="1000" velocity="1"/>
+  </joint>
+  <link name="leg3_rod">
+    <visual><origin xyz="5.35782974627e-18 0.0875 0.44548" rpy="-0.193948340363 1.18015966576e-17 -1.14805105431e-18"/><geometry><cylinder radius="0.011" length="0.389135947453"/></geometry><material name="rod"/></visual>
+  </link>
+  <joint name="leg3_tip" type="fixed">
+    <parent link="leg3_rod"/>
+    <child link="leg3_tip"/>
+    <origin xyz="7.65404249467e-18 0.125 0.6364" rpy="0 0 0"/>
+  </joint>
+  <link name="leg3_tip">
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.025"/></geometry><material name="joint"/></visual>
+  </link>
+  <link name="platform">
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="0.27" length="0.012"/></geometry><material name="platform"/></visual>
+  </link>
+  <joint name="platform_A1" type="fixed">
+    <parent link="platform"/>
+    <child link="platform_A1"/>
+    <origin xyz="0.216506350946 -0.125 0" rpy="0 0 0"/>
+  </joint>
+  <link name="platform_A1"/>
+  <joint name="platform_A2" type="fixed">
+    <parent link="platform"/>
+    <child link="platform_A2"/>
+    <origin xyz="-0.216506350946 -0.125 0" rpy="0 0 0"/>
+  </joint>
+  <link name="platform_A2"/>
+  <joint name="platform_A3" type="fixed">
+    <parent link="platform"/>
+    <child link="platform_A3"/>
+    <origin xyz="1.53080849893e-17 0.25 0" rpy="0 0 0"/>
+  </joint>
+  <link name="platform_A3"/>
+  <pkm:closure name="leg2_S" type="spherical" frame1="leg2_tip" frame2="platform_A2"/>
+  <pkm:closure name="leg3_S" type="spherical" frame1="leg3_tip" frame2="platform_A3"/>
+  <pkm:actuated joint="leg1_P"/>
+  <pkm:actuated joint="leg2_P"/>
+  <pkm:actuated joint="leg3_P"/>
+  <pkm:platform link="platform"/>
+  <pkm:task coordinates="z theta psi" orientation="zxz"/>
+  <pkm:jacobian method="eq12" motion="1T2R"/>
+</robot>

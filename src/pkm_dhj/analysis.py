@@ -1,0 +1,253 @@
+"""From solved poses to J_pa, kappa and a status per pose, batched.
+
+:class:`DhjSpec` fixes, once per analysis, how J_pa is formed: the method
+(eq. 12 or eq. 14), the point rows and the point-set size p.  :func:`evaluate`
+then turns a batch of solved poses into J_pa, its singular values, its
+condition number and a status (``ok``, ``unreachable``, or a singularity kind)
+for each pose.  No number is reported for a pose whose status is not ``ok``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ModelError
+from .homogeneous import (
+    DEFAULT_BETA,
+    MOTION_ROWS,
+    Units,
+    best_rows,
+    candidate_wrenches,
+    canonical_motion,
+    dhj_eq14,
+    inverse_dhj_eq12,
+    row_indices,
+    units_verdict,
+)
+from .jacobian import LIMB_TOL, GeneralizedJacobian, generalized_jacobian
+from .solve import SolveResult, system
+
+SINGULAR_TOL = 1e-10  # relative singular value of the (unit-normalised) J at a singularity
+KAPPA_MAX = 1e10  # condition numbers above this are reported as a singularity
+
+STATUS = ("ok", "unreachable", "singular-limb", "singular-constraint", "singular-actuation", "singular-points")
+
+
+@dataclass(frozen=True)
+class DhjSpec:
+    """How J_pa is formed.
+
+    Attributes:
+        method: ``"eq12"`` (point rows) or ``"eq14"`` (partitioned form).
+        rows: candidate rows used with eq. 12, e.g. ``("$1,20", "$2,20", "$3,20")``.
+        p: size of the point set [m] (circumradius and height of the tetrahedron).
+        beta: position angles of P_1..P_3 [rad].
+        independent: for eq. 14, ``"translation"`` or ``"rotation"``.
+        chosen_by: ``"user"``, ``"motion type 1T2R"``, ``"systematic rule"``...
+        units: the units verdict.
+    """
+
+    method: str
+    rows: tuple[str, ...]
+    p: float
+    beta: tuple[float, ...]
+    independent: str
+    chosen_by: str
+    units: Units
+
+    @property
+    def J_pa0(self) -> np.ndarray:
+        """The chosen rows in R0, (f, 6)."""
+        return candidate_wrenches(self.p, self.beta)[row_indices(self.rows)]
+
+
+def reference_solution(mech) -> SolveResult:
+    """The reference configuration q = 0 as a one-pose solve result."""
+    sys = system(mech, "inverse")
+    state = sys.reference_state(1)
+    return sys.solve(state)
+
+
+def attachment_points(mech) -> np.ndarray:
+    """Platform-side joint centres of the limbs in R0 at q = 0, (l, 3) [m]."""
+    ref = reference_solution(mech)
+    fk, R, p = ref.placements, ref.state.R[0], ref.state.p[0]
+    out = []
+    for limb in mech.limbs:
+        frame = limb.attachment
+        _, pw = frame.world(fk.R[:, frame.joint], fk.p[:, frame.joint])
+        out.append(R.T @ (pw[0] - p))
+    return np.array(out)
+
+
+def default_points(mech) -> tuple[float, tuple[float, ...]]:
+    """Point-set size p (platform joint circle radius) and angles beta from the limbs.
+
+    p is the mean in-plane distance from O' of the limbs' platform joint centres
+    (those off O'); beta are their position angles when there are exactly three
+    of them, else the paper's 11 pi/6 - (i - 1) 2 pi/3.
+    """
+    points = attachment_points(mech)
+    radius = np.hypot(points[:, 0], points[:, 1])
+    off = radius > 1e-6 * mech.length_scale
+    if not off.any():
+        raise ModelError(
+            "every limb meets the platform at O'; give the point-set size with <pkm:jacobian radius=...>",
+            mech.source,
+        )
+    p = float(radius[off].mean())
+    beta = DEFAULT_BETA
+    if off.sum() == 3:
+        beta = tuple(float(math.atan2(y, x)) for x, y in points[off, :2])
+    return p, beta
+
+
+def permitted_twists_at_reference(mech) -> np.ndarray:
+    """Orthonormal basis (6, f) of the twists J_c allows at q = 0, at O' in R0 axes."""
+    ref = reference_solution(mech)
+    gj = generalized_jacobian(mech, ref.placements, ref.state.p)
+    J_c = gj.J_c[0]
+    _, s, Vt = np.linalg.svd(J_c) if J_c.shape[0] else (None, np.zeros(0), np.eye(6))
+    rank = int((s > 1e-9 * max(1.0, s[0] if s.size else 1.0)).sum())
+    N = Vt[rank:].T
+    R = ref.state.R[0]
+    return np.concatenate([R.T @ N[:3], R.T @ N[3:]])
+
+
+def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, independent=None) -> DhjSpec:
+    """Resolve how J_pa is formed: arguments first, then ``<pkm:jacobian>``, then defaults.
+
+    Rows come from an explicit list, else a motion type (:data:`MOTION_ROWS`),
+    else the systematic rule at q = 0 (p = 1 in units of the point set).
+    """
+    settings = mech.jacobian
+    method = method or settings.method
+    independent = independent or settings.independent
+    if method not in ("eq12", "eq14"):
+        raise ValueError(f"method must be 'eq12' or 'eq14', not '{method}'")
+    units = units_verdict(mech.actuator_kinds, method, independent)
+    p_default, beta_default = default_points(mech) if (p is None and settings.radius is None) or (
+        beta is None and settings.angles is None) else (None, None)
+    p = p if p is not None else settings.radius if settings.radius is not None else p_default
+    beta = tuple(beta) if beta is not None else settings.angles if settings.angles is not None else beta_default
+    if len(beta) != 3:
+        raise ValueError(f"beta needs three angles, got {len(beta)}")
+    if method == "eq14":
+        if mech.f != 3:
+            raise ValueError(f"eq. 14 needs a 3-DOF mechanism; {mech.name} has f = {mech.f}")
+        return DhjSpec("eq14", (), float(p), beta, independent, "partitioned form", units)
+    if rows is not None:
+        rows, chosen = tuple(rows), "user"
+    elif motion is None and settings.rows is not None:
+        rows, chosen = settings.rows, "model file"
+    elif motion is not None or settings.motion is not None:
+        name = canonical_motion(motion or settings.motion)
+        rows, chosen = MOTION_ROWS[name], f"motion type {name}"
+    else:
+        B = permitted_twists_at_reference(mech)
+        B = np.concatenate([B[:3] / p, B[3:]])
+        rows, _ = best_rows(B, mech.f, beta)
+        chosen = "systematic rule"
+    row_indices(rows)
+    if len(rows) != mech.f:
+        raise ValueError(f"{len(rows)} rows given ({' '.join(rows)}) for a mechanism with f = {mech.f}")
+    return DhjSpec("eq12", tuple(rows), float(p), beta, independent, chosen, units)
+
+
+@dataclass
+class DhjBatch:
+    """J_pa and its indices at N poses.
+
+    ``J_pa`` (N, f, f); ``singular_values`` (N, f), descending; ``kappa`` (N,);
+    ``status`` (N,) one of :data:`STATUS`; ``message`` (N,) why a pose is not ok.
+    Entries of poses that are not ``ok`` are NaN.
+    """
+
+    J_pa: np.ndarray
+    singular_values: np.ndarray
+    kappa: np.ndarray
+    status: np.ndarray
+    message: np.ndarray
+    jacobian: GeneralizedJacobian | None = None
+
+
+def _unit_rank_ratio(J: np.ndarray, length: float) -> np.ndarray:
+    """Smallest / largest singular value of J after making its entries unit-free."""
+    Jn = J.copy()
+    Jn[:, :, :3] *= length
+    norms = np.linalg.norm(Jn, axis=2, keepdims=True)
+    Jn = Jn / np.where(norms > 0, norms, 1.0)
+    s = np.linalg.svd(Jn, compute_uv=False)
+    return s[:, -1] / s[:, 0], s
+
+
+def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = False) -> DhjBatch:
+    """J_pa (eq. 12 or 14), singular values, kappa and status at solved poses."""
+    n = solved.state.theta.shape[0]
+    f = mech.f
+    status = np.zeros(n, dtype=object)
+    status[:] = "ok"
+    message = np.zeros(n, dtype=object)
+    message[:] = ""
+    bad = ~solved.converged
+    status[bad] = "unreachable"
+    for k in np.flatnonzero(bad):
+        message[k] = f"closure '{solved.worst[k]}' residual {solved.residual[k]:.3g} after solving"
+    origin = solved.state.p
+    gj = generalized_jacobian(mech, solved.placements, origin)
+    for bases in gj.limbs:
+        limb_bad = (bases.conditioning < LIMB_TOL) & (status == "ok")
+        status[limb_bad] = "singular-limb"
+        message[limb_bad] = f"the joint screws of limb '{bases.name}' are dependent"
+    J = gj.J
+    L = mech.length_scale
+    ratio, _ = _unit_rank_ratio(J, L)
+    singular = (ratio < SINGULAR_TOL) & (status == "ok")
+    if singular.any():
+        rc = 6 - f
+        if gj.J_c.shape[1]:
+            _, s_c = _unit_rank_ratio(gj.J_c[singular], L)
+            lost = s_c[:, min(rc, s_c.shape[1]) - 1] / s_c[:, 0] < SINGULAR_TOL if rc > 0 else np.zeros(len(s_c), bool)
+        else:
+            lost = np.zeros(singular.sum(), bool)
+        idx = np.flatnonzero(singular)
+        status[idx[lost]] = "singular-constraint"
+        message[idx[lost]] = "constraint singularity: the constraint wrenches J_c lose rank"
+        status[idx[~lost]] = "singular-actuation"
+        message[idx[~lost]] = "actuation singularity: J loses rank while J_c keeps full rank"
+    ok = status == "ok"
+    J_pa = np.full((n, f, f), np.nan)
+    sv = np.full((n, f), np.nan)
+    kappa = np.full(n, np.nan)
+    if ok.any():
+        if spec.method == "eq12":
+            M = inverse_dhj_eq12(J[ok], gj.J_a[ok], spec.J_pa0, solved.state.R[ok])
+            s_m = np.linalg.svd(M, compute_uv=False)
+            good = s_m[:, -1] > s_m[:, 0] / KAPPA_MAX
+            J_ok = np.full_like(M, np.nan)
+            J_ok[good] = np.linalg.inv(M[good])
+            s_ok = 1.0 / s_m[:, ::-1]
+        else:
+            if J.shape[1] != 6:
+                raise ValueError(f"eq. 14 needs a square J; {mech.name} has {J.shape[1]} rows (use eq12)")
+            cols = slice(3, 6) if spec.independent == "translation" else slice(0, 3)
+            s_w = np.linalg.svd(gj.J_c[ok][:, :, cols], compute_uv=False)
+            invertible = s_w[:, -1] > 1e-12 * s_w[:, 0]
+            J_ok = np.full((int(ok.sum()), f, f), np.nan)
+            J_ok[invertible] = dhj_eq14(gj.J_a[ok][invertible], gj.J_c[ok][invertible], spec.independent)
+            s_ok = np.full((int(ok.sum()), f), np.nan)
+            s_ok[invertible] = np.linalg.svd(J_ok[invertible], compute_uv=False)
+            good = invertible & (s_ok[:, -1] > s_ok[:, 0] / KAPPA_MAX)
+        idx = np.flatnonzero(ok)
+        J_pa[idx[good]] = J_ok[good]
+        sv[idx[good]] = s_ok[good]
+        kappa[idx[good]] = s_ok[good, 0] / s_ok[good, -1]
+        status[idx[~good]] = "singular-points" if spec.method == "eq12" else "singular-actuation"
+        message[idx[~good]] = (
+            "the chosen point rows cannot measure the platform motion here" if spec.method == "eq12"
+            else "J_ww (or J_vv) is singular: the chosen coordinates are not independent here"
+        )
+    return DhjBatch(J_pa, sv, kappa, status, message, gj if keep_jacobian else None)

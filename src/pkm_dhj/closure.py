@@ -1,0 +1,178 @@
+"""Loop closures: implicit joints at the end of a limb.
+
+A closure of type X between ``frame1`` and ``frame2`` is an implicit joint X
+whose location is the common origin of the two frames.  It contributes
+
+* constraint equations, written in frame1 coordinates (residuals in m and rad),
+  which the pose solver drives to zero, and
+* unit joint screws (the implicit joint's permitted twists), which join the
+  limb's twist system Ta (METHOD.md sec. 2).
+
+Axes: ``axis`` is given in frame1 coordinates, ``axis2`` (universal joints) in
+frame2 coordinates.  The relative orientation held by orientation constraints
+is the one at the reference configuration q = 0.
+
+=============  ==============  ================  ===========
+type           position eqs    orientation eqs   permissions
+=============  ==============  ================  ===========
+fixed          3               3                 none
+revolute       3               2 (axis kept)     R(axis)
+universal      3               1 (axes normal)   R(axis), R(axis2)
+spherical      3               0                 R(x), R(y), R(z)
+cylindrical    2 (off axis)    2 (axis kept)     R(axis), P(axis)
+prismatic      2 (off axis)    3                 P(axis)
+planar         1 (normal)      2 (normal kept)   P(u), P(v), R(normal)
+=============  ==============  ================  ===========
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+# position constraint kind, orientation constraint kind, permissions (kind, direction, frame)
+CLOSURE_TYPES: dict[str, tuple[str, str | None, tuple[tuple[str, str, int], ...]]] = {
+    "fixed": ("point", "full", ()),
+    "revolute": ("point", "axis", (("rot", "axis", 1),)),
+    "universal": ("point", "normal", (("rot", "axis", 1), ("rot", "axis2", 2))),
+    "spherical": ("point", None, (("rot", "ex", 1), ("rot", "ey", 1), ("rot", "ez", 1))),
+    "cylindrical": ("line", "axis", (("rot", "axis", 1), ("trans", "axis", 1))),
+    "prismatic": ("line", "full", (("trans", "axis", 1),)),
+    "planar": ("plane", "axis", (("trans", "u", 1), ("trans", "v", 1), ("rot", "axis", 1))),
+}
+_POSITION_COUNT = {"point": 3, "line": 2, "plane": 1}
+_ROTATION_COUNT = {"full": 3, "axis": 2, "normal": 1, None: 0}
+
+
+def perpendiculars(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors completing ``axis`` to a right-handed orthonormal basis."""
+    helper = np.eye(3)[int(np.argmin(np.abs(axis)))]
+    u = np.cross(axis, helper)
+    u /= np.linalg.norm(u)
+    return u, np.cross(axis, u)
+
+
+def vee_antisym(E: np.ndarray) -> np.ndarray:
+    """``vee((E - E^T) / 2)`` of rotation matrices (N, 3, 3): sin(angle) * axis."""
+    return 0.5 * np.stack([E[:, 2, 1] - E[:, 1, 2], E[:, 0, 2] - E[:, 2, 0], E[:, 1, 0] - E[:, 0, 1]], axis=-1)
+
+
+@dataclass(frozen=True)
+class FrameRef:
+    """A frame fixed to a Pinocchio joint body: ``joint`` and its placement in it."""
+
+    name: str
+    joint: int
+    R: np.ndarray  # orientation of the frame in the joint frame
+    p: np.ndarray  # origin of the frame in the joint frame [m]
+
+    def world(self, R_joint: np.ndarray, p_joint: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World placement (N, 3, 3), (N, 3) from the joint's world placement."""
+        return R_joint @ self.R, p_joint + R_joint @ self.p
+
+
+@dataclass(frozen=True)
+class Closure:
+    """A loop closure (an implicit joint of ``type`` between two frames)."""
+
+    name: str
+    type: str
+    frame1: FrameRef
+    frame2: FrameRef
+    axis: np.ndarray  # frame1 coordinates
+    axis2: np.ndarray  # frame2 coordinates (universal only)
+    R12_ref: np.ndarray  # R_frame1_frame2 at the reference configuration
+    element: str = ""
+    _basis: tuple = field(default=(), repr=False)
+
+    @property
+    def position_kind(self) -> str:
+        return CLOSURE_TYPES[self.type][0]
+
+    @property
+    def rotation_kind(self) -> str | None:
+        return CLOSURE_TYPES[self.type][1]
+
+    @property
+    def n_constraints(self) -> int:
+        return _POSITION_COUNT[self.position_kind] + _ROTATION_COUNT[self.rotation_kind]
+
+    @property
+    def n_permissions(self) -> int:
+        return len(CLOSURE_TYPES[self.type][2])
+
+    def _u_v(self) -> tuple[np.ndarray, np.ndarray]:
+        return perpendiculars(self.axis)
+
+    def residual_and_jacobian(self, R1, p1, twist1, R2, p2, twist2):
+        """Constraint residuals (N, m) [m, rad] and their derivatives (N, m, k).
+
+        Args:
+            R1, p1, R2, p2: world placements of the two frames.
+            twist1, twist2: (N, 6, k) world-axes twists ``[v; w]`` of the frame
+                origins per unit rate of each of the k unknowns.
+        """
+        R1t = np.swapaxes(R1, -1, -2)
+        d = p2 - p1
+        p_rel = np.einsum("nji,nj->ni", R1, d)  # frame2 origin in frame1 [m]
+        v_rel = twist2[:, :3] - twist1[:, :3] - np.cross(twist1[:, 3:], d[:, :, None], axis=1)
+        dp_rel = R1t @ v_rel
+        w_rel = R1t @ (twist2[:, 3:] - twist1[:, 3:])  # relative angular velocity, frame1 axes
+        res, jac = [], []
+        kind = self.position_kind
+        if kind == "point":
+            res.append(p_rel)
+            jac.append(dp_rel)
+        else:
+            u, v = self._u_v()
+            dirs = np.stack([u, v]) if kind == "line" else self.axis[None, :]
+            res.append(p_rel @ dirs.T)
+            jac.append(np.einsum("mi,nik->nmk", dirs, dp_rel))
+        rkind = self.rotation_kind
+        if rkind is not None:
+            R12 = R1t @ R2
+            if rkind == "full":
+                E = R12 @ self.R12_ref.T
+                res.append(vee_antisym(E))
+                trace = np.trace(E, axis1=1, axis2=2)
+                M = 0.5 * (trace[:, None, None] * np.eye(3) - E)
+                jac.append(M @ w_rel)
+            elif rkind == "axis":
+                b = R12 @ (self.R12_ref.T @ self.axis)  # the held axis, as carried by frame2
+                u, v = self._u_v()
+                res.append(np.stack([b @ u, b @ v], axis=-1))
+                bu, bv = np.cross(b, u), np.cross(b, v)
+                jac.append(np.stack([np.einsum("ni,nik->nk", bu, w_rel), np.einsum("ni,nik->nk", bv, w_rel)], 1))
+            else:  # "normal": the two universal axes keep their reference angle
+                b = R12 @ self.axis2
+                ref = float(self.axis @ (self.R12_ref @ self.axis2))
+                res.append((b @ self.axis - ref)[:, None])
+                jac.append(np.einsum("ni,nik->nk", np.cross(b, self.axis), w_rel)[:, None, :])
+        return np.concatenate(res, axis=1), np.concatenate(jac, axis=1)
+
+    def flipped(self, R1, R2) -> np.ndarray:
+        """True where a full orientation constraint converged to a half-turn (spurious) solution."""
+        if self.rotation_kind != "full":
+            return np.zeros(R1.shape[0], bool)
+        E = np.swapaxes(R1, -1, -2) @ R2 @ self.R12_ref.T
+        return np.trace(E, axis1=1, axis2=2) < 1.0
+
+    def screws(self, R1, R2, p2, origin) -> np.ndarray:
+        """Unit twists of the implicit joint at O' in world axes, (N, 6, n_permissions)."""
+        from .screws import prismatic_screw, revolute_screw
+
+        u, v = self._u_v()
+        local = {"axis": self.axis, "axis2": self.axis2, "u": u, "v": v}
+        cols = []
+        for kind, name, frame in CLOSURE_TYPES[self.type][2]:
+            direction = local[name] if name in local else np.eye(3)["xyz".index(name[1])]
+            R = R1 if frame == 1 else R2
+            axis_world = R @ direction
+            if kind == "rot":
+                cols.append(revolute_screw(axis_world, p2, origin))
+            else:
+                cols.append(prismatic_screw(axis_world))
+        if not cols:
+            return np.zeros((R1.shape[0], 6, 0))
+        return np.stack(cols, axis=-1)

@@ -1,0 +1,194 @@
+"""A solved pose of a mechanism, and the Jacobians at it.
+
+A :class:`Configuration` is read-only: it holds every joint value, the
+platform pose and the closure residual of one pose, computed once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import pinocchio as pin
+
+from .analysis import DhjSpec, evaluate, make_spec
+from .errors import SingularityError, UnreachablePoseError
+from .solve import PoseState, SolveResult, system, task_array
+
+
+@dataclass(frozen=True)
+class Dexterity:
+    """J_pa at one pose and what it means.
+
+    Attributes:
+        J_pa: (f, f) dimensionally homogeneous Jacobian, ``J_pa v_pa = qdot_a``.
+        singular_values: (f,) descending.
+        kappa: condition number of J_pa.
+        rows: candidate rows used (eq. 12), empty for eq. 14.
+        method: ``"eq12"`` or ``"eq14"``.
+        spec: the full specification (p, beta, how the rows were chosen, units).
+    """
+
+    J_pa: np.ndarray
+    singular_values: np.ndarray
+    kappa: float
+    rows: tuple[str, ...]
+    method: str
+    spec: DhjSpec
+
+    @property
+    def dimensionless(self) -> bool:
+        return self.spec.units.dimensionless
+
+
+class Configuration:
+    """One solved pose: joint values, platform pose, residual.
+
+    Built by :func:`solve_pose` (task coordinates -> joints) or
+    :func:`solve_forward` (actuator values -> pose).
+    """
+
+    def __init__(self, mech, result: SolveResult, index: int = 0):
+        self.mechanism = mech
+        self._result = result
+        self._index = index
+        state = result.state
+        self.theta = state.theta[index].copy()
+        self.theta.flags.writeable = False
+        self.R_world_platform = state.R[index].copy()
+        self.p_world_Oprime = state.p[index].copy()
+        self.residual = float(result.residual[index])
+
+    @property
+    def coordinates(self) -> dict[str, float]:
+        """All six pose coordinates [m, rad], task and parasitic."""
+        coords = np.concatenate([self.p_world_Oprime, self._result.state.angles[self._index]])
+        return dict(zip(self.mechanism.pose_coordinates, map(float, coords)))
+
+    @property
+    def task_coordinates(self) -> dict[str, float]:
+        coords = self.coordinates
+        return {c: coords[c] for c in self.mechanism.task}
+
+    @property
+    def joints(self) -> dict[str, float]:
+        """Every one-DOF joint value by name [rad or m] (displacement from q = 0)."""
+        return dict(zip(self.mechanism.dof_names, map(float, self.theta)))
+
+    @property
+    def actuators(self) -> dict[str, float]:
+        mech = self.mechanism
+        return {mech.dof_names[d]: float(self.theta[d]) for d in mech.actuators}
+
+    @property
+    def T_world_platform(self) -> pin.SE3:
+        return pin.SE3(self.R_world_platform, self.p_world_Oprime)
+
+    def pinocchio_q(self) -> np.ndarray:
+        """Pinocchio configuration vector of this pose (for visualisation)."""
+        mech = self.mechanism
+        kin = mech.kinematics
+        ff = None
+        if mech.floating:
+            plat = mech.platform
+            M_joint = self.T_world_platform * pin.SE3(plat.R, plat.p).inverse()
+            M_q = pin.SE3(kin.R_place[kin.freeflyer], kin.p_place[kin.freeflyer]).inverse() * M_joint
+            ff = pin.SE3ToXYZQUAT(M_q)
+        return kin.pin_configuration(self.theta, ff)
+
+    def _one(self) -> SolveResult:
+        r, k = self._result, self._index
+        st = r.state
+        from .kinematics import Placements
+
+        return SolveResult(
+            PoseState(st.theta[k : k + 1], st.R[k : k + 1], st.p[k : k + 1], st.angles[k : k + 1]),
+            r.residual[k : k + 1], r.worst[k : k + 1], r.converged[k : k + 1], r.iterations,
+            Placements(r.placements.R[k : k + 1], r.placements.p[k : k + 1], r.placements.axis[k : k + 1]),
+        )
+
+    @cached_property
+    def _default_batch(self):
+        return evaluate(self.mechanism, make_spec(self.mechanism), self._one(), keep_jacobian=True)
+
+    def generalized_jacobian(self):
+        """J = [J_a; J_c] (eq. 8) with the limbs' bases, at O' in world axes."""
+        from .jacobian import generalized_jacobian
+
+        one = self._one()
+        return generalized_jacobian(self.mechanism, one.placements, one.state.p)
+
+    def dexterity(self, spec: DhjSpec | None = None, **options) -> Dexterity:
+        """J_pa, its singular values and kappa (eq. 12 or 14).
+
+        Keyword options (``method``, ``rows``, ``motion``, ``p``, ``beta``,
+        ``independent``) override the model's ``<pkm:jacobian>`` settings.
+
+        Raises:
+            SingularityError: the pose is singular; ``kind`` says which.
+        """
+        mech = self.mechanism
+        spec = spec or make_spec(mech, **options)
+        batch = evaluate(mech, spec, self._one())
+        status = batch.status[0]
+        if status != "ok":
+            raise SingularityError(f"{mech.name}: {batch.message[0]} at {self._describe()}", status.split("-")[-1])
+        return Dexterity(batch.J_pa[0], batch.singular_values[0], float(batch.kappa[0]), spec.rows, spec.method, spec)
+
+    def _describe(self) -> str:
+        return ", ".join(f"{k}={v:.6g}" for k, v in self.task_coordinates.items())
+
+    def __repr__(self) -> str:
+        return f"Configuration({self.mechanism.name}: {self._describe()}, residual={self.residual:.2g})"
+
+
+def _raise_unreachable(mech, result: SolveResult, what: str) -> None:
+    if not result.converged[0]:
+        closure, residual = str(result.worst[0]), float(result.residual[0])
+        raise UnreachablePoseError(
+            f"{mech.name}: cannot reach {what}: closure '{closure}' keeps a residual of {residual:.3g} "
+            f"(m or rad) after {result.iterations} iterations; the pose is outside the workspace or the "
+            "starting configuration is too far from it",
+            closure, residual,
+        )
+
+
+def solve_pose(mech, start: Configuration | None = None, **task) -> Configuration:
+    """Inverse problem: the configuration at given task coordinates [m, rad].
+
+    Example: ``solve_pose(mech, z=0.6364, theta=0.349, psi=0.524)``.
+    """
+    sys = system(mech, "inverse")
+    values = task_array(mech, task)
+    state = sys.reference_state(1) if start is None else _state_of(start)
+    sys.set_task(state, values)
+    result = sys.solve(state)
+    _raise_unreachable(mech, result, ", ".join(f"{k}={v:.6g}" for k, v in task.items()))
+    return Configuration(mech, result)
+
+
+def solve_forward(mech, start: Configuration | None = None, **actuators) -> Configuration:
+    """Forward problem: the configuration at given actuator values [m or rad].
+
+    Actuator values are displacements from q = 0, keyed by joint name.
+    """
+    names = mech.actuator_names
+    missing = [n for n in names if n not in actuators]
+    extra = [n for n in actuators if n not in names]
+    if missing or extra:
+        from .errors import CoordinateError
+
+        raise CoordinateError(f"{mech.name}: actuators are {' '.join(names)}; missing {missing}, unknown {extra}")
+    sys = system(mech, "forward")
+    state = sys.reference_state(1) if start is None else _state_of(start)
+    sys.set_actuators(state, np.array([[actuators[n] for n in names]]))
+    result = sys.solve(state)
+    _raise_unreachable(mech, result, "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items()))
+    return Configuration(mech, result)
+
+
+def _state_of(conf: Configuration) -> PoseState:
+    angles = np.array([[conf.coordinates[c] for c in conf.mechanism.pose_coordinates[3:]]])
+    return PoseState(conf.theta[None].copy(), conf.R_world_platform[None].copy(), conf.p_world_Oprime[None].copy(),
+                     angles)

@@ -1,0 +1,88 @@
+"""One exception hierarchy for pkm_dhj.
+
+Every error derives from :class:`PkmError`.  Messages name the file, the XML
+element, the joint, frame or closure concerned, and say what to do.
+"""
+
+from __future__ import annotations
+
+
+class PkmError(Exception):
+    """Base class of every error raised by pkm_dhj."""
+
+
+class ModelError(PkmError):
+    """A mechanism description is invalid.
+
+    Attributes:
+        source: the file (or ``"<string>"``) the description came from.
+        element: the XML element at fault, as text, or ``None``.
+    """
+
+    def __init__(self, message: str, source: str | None = None, element: str | None = None):
+        self.source = source
+        self.element = element
+        where = ""
+        if source is not None:
+            where = f"{source}: "
+        if element is not None:
+            where += f"{element}: "
+        super().__init__(where + message)
+
+
+class NameNotFound(ModelError):
+    """A link, joint or frame name that the model does not have."""
+
+    def __init__(self, kind: str, name: str, available, source=None, element=None):
+        self.kind = kind
+        self.name = name
+        self.available = sorted(set(available))
+        shown = ", ".join(self.available[:40])
+        more = " ..." if len(self.available) > 40 else ""
+        super().__init__(f"no {kind} named '{name}'; the model has: {shown}{more}", source, element)
+
+
+class TopologyError(ModelError):
+    """The kinematic graph is not a parallel mechanism of serial limbs."""
+
+
+class ClosureError(ModelError):
+    """A loop closure is inconsistent (frames apart at q = 0, bad axis, ...)."""
+
+
+class MobilityError(ModelError):
+    """The number of actuators does not match the mobility of the mechanism."""
+
+
+class CoordinateError(PkmError):
+    """Task coordinates given by the user do not match the mechanism."""
+
+
+class UnreachablePoseError(PkmError):
+    """The closure equations could not be satisfied at a requested pose.
+
+    Attributes:
+        closure: name of the closure (or pose equation) with the largest residual.
+        residual: that residual [m or rad].
+    """
+
+    def __init__(self, message: str, closure: str, residual: float):
+        self.closure = closure
+        self.residual = residual
+        super().__init__(message)
+
+
+class SingularityError(PkmError):
+    """The pose is (numerically) singular; no Jacobian inverse is returned.
+
+    Attributes:
+        kind: ``"constraint"``, ``"actuation"``, ``"limb"`` or ``"points"``.
+    """
+
+    def __init__(self, message: str, kind: str):
+        self.kind = kind
+        super().__init__(message)
+
+
+class MixedActuationError(PkmError):
+    """Prismatic and revolute actuators mixed: the method of the paper does not apply."""

@@ -1,0 +1,155 @@
+"""Forward kinematics of a Pinocchio tree, batched over poses.
+
+Pinocchio parses the URDF and holds the model (joint placements, axes, frames);
+this module evaluates the same tree for many configurations at once with
+stacked numpy arrays, which is what makes workspace sweeps fast.  Its results
+are checked against ``pinocchio.forwardKinematics`` when a mechanism is loaded
+and in the tests.
+
+Joint variables: every one-DOF joint (revolute, continuous, prismatic) has one
+value ``theta`` [rad or m], in Pinocchio's velocity order.  A free-flyer joint
+(the platform of the floating layout) is not a variable here: its placement is
+set from the platform pose.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+REVOLUTE, PRISMATIC, FREEFLYER = "revolute", "prismatic", "freeflyer"
+
+_AXES = {"X": np.array([1.0, 0.0, 0.0]), "Y": np.array([0.0, 1.0, 0.0]), "Z": np.array([0.0, 0.0, 1.0])}
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    """Cross-product matrix of a 3-vector."""
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def joint_kind_and_axis(joint) -> tuple[str, np.ndarray | None]:
+    """Classify a Pinocchio joint model; returns (kind, unit axis in the joint frame)."""
+    name = joint.shortname()
+    if name == "JointModelFreeFlyer":
+        return FREEFLYER, None
+    for prefix, kind in (("JointModelR", REVOLUTE), ("JointModelP", PRISMATIC)):
+        if not name.startswith(prefix):
+            continue
+        rest = name[len(prefix) :]
+        if rest in _AXES:
+            return kind, _AXES[rest].copy()
+        if rest.startswith("UB") and rest[2:] in _AXES:  # continuous joint (cos, sin)
+            return kind, _AXES[rest[2:]].copy()
+        if kind == REVOLUTE and rest == "evoluteUnaligned" or kind == PRISMATIC and rest == "rismaticUnaligned":
+            axis = np.asarray(joint.extract().axis, float).copy()
+            return kind, axis / np.linalg.norm(axis)
+        if rest == "evoluteUnboundedUnaligned":
+            axis = np.asarray(joint.extract().axis, float).copy()
+            return kind, axis / np.linalg.norm(axis)
+    raise ValueError(name)
+
+
+@dataclass(frozen=True)
+class Placements:
+    """World placements of every Pinocchio joint for N poses.
+
+    ``R[:, j]`` (N, J, 3, 3) and ``p[:, j]`` (N, J, 3) [m] are the orientation and
+    origin of joint frame ``j`` (index 0: the universe).  ``axis[:, j]`` is the
+    unit joint axis in world axes (zero for joints without one).
+    """
+
+    R: np.ndarray
+    p: np.ndarray
+    axis: np.ndarray
+
+
+class TreeKinematics:
+    """Batched forward kinematics of a ``pinocchio.Model``."""
+
+    def __init__(self, model: pin.Model):
+        self.model = model
+        self.njoints = model.njoints
+        self.kind: list[str | None] = [None]
+        self.local_axis: list[np.ndarray | None] = [None]
+        self.dof_of_joint: list[int] = [-1]
+        self.joint_of_dof: list[int] = []
+        self.freeflyer: int | None = None
+        for j in range(1, model.njoints):
+            kind, axis = joint_kind_and_axis(model.joints[j])
+            self.kind.append(kind)
+            self.local_axis.append(axis)
+            if kind == FREEFLYER:
+                if self.freeflyer is not None:
+                    raise ValueError("more than one floating joint")
+                self.freeflyer = j
+                self.dof_of_joint.append(-1)
+            else:
+                self.dof_of_joint.append(len(self.joint_of_dof))
+                self.joint_of_dof.append(j)
+        self.ndof = len(self.joint_of_dof)
+        self.parent = [int(p) for p in model.parents]
+        self.R_place = [np.asarray(model.jointPlacements[j].rotation).copy() for j in range(model.njoints)]
+        self.p_place = [np.asarray(model.jointPlacements[j].translation).copy() for j in range(model.njoints)]
+        self.K = [None if a is None else skew(a) for a in self.local_axis]
+        self.K2 = [None if k is None else k @ k for k in self.K]
+        self.dof_names = [model.names[j] for j in self.joint_of_dof]
+        self.dof_kind = [self.kind[j] for j in self.joint_of_dof]
+
+    def forward(
+        self,
+        theta: np.ndarray,
+        freeflyer_R: np.ndarray | None = None,
+        freeflyer_p: np.ndarray | None = None,
+    ) -> Placements:
+        """World placements of all joints.
+
+        Args:
+            theta: joint values (N, ndof) [rad or m].
+            freeflyer_R, freeflyer_p: world placement of the free-flyer joint
+                frame (N, 3, 3), (N, 3), when the model has one.
+        """
+        n = theta.shape[0]
+        J = self.njoints
+        R = np.empty((n, J, 3, 3))
+        p = np.empty((n, J, 3))
+        axis = np.zeros((n, J, 3))
+        R[:, 0] = np.eye(3)
+        p[:, 0] = 0.0
+        for j in range(1, J):
+            parent = self.parent[j]
+            kind = self.kind[j]
+            if kind == FREEFLYER:
+                R[:, j] = freeflyer_R
+                p[:, j] = freeflyer_p
+                continue
+            Rp = R[:, parent] @ self.R_place[j]  # orientation of the joint frame at theta = 0
+            origin = p[:, parent] + R[:, parent] @ self.p_place[j]
+            value = theta[:, self.dof_of_joint[j]]
+            axis_world = Rp @ self.local_axis[j]
+            axis[:, j] = axis_world
+            if kind == REVOLUTE:
+                s = np.sin(value)[:, None, None]
+                c = np.cos(value)[:, None, None]
+                R[:, j] = Rp + Rp @ (s * self.K[j] + (1.0 - c) * self.K2[j])
+                p[:, j] = origin
+            else:
+                R[:, j] = Rp
+                p[:, j] = origin + value[:, None] * axis_world
+        return Placements(R, p, axis)
+
+    def pin_configuration(self, theta: np.ndarray, freeflyer_q: np.ndarray | None = None) -> np.ndarray:
+        """Pinocchio configuration vector ``q`` of one pose (theta (ndof,))."""
+        q = pin.neutral(self.model)
+        for d, j in enumerate(self.joint_of_dof):
+            jm = self.model.joints[j]
+            if jm.nq == 1:
+                q[jm.idx_q] = theta[d]
+            else:  # continuous joint stored as (cos, sin)
+                q[jm.idx_q] = np.cos(theta[d])
+                q[jm.idx_q + 1] = np.sin(theta[d])
+        if self.freeflyer is not None and freeflyer_q is not None:
+            jm = self.model.joints[self.freeflyer]
+            q[jm.idx_q : jm.idx_q + 7] = freeflyer_q
+        return q

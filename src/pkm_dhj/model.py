@@ -1,0 +1,500 @@
+"""Mechanism descriptions: a URDF tree plus loop-closure extension elements.
+
+The URDF stays a valid URDF; the parallel structure is declared in elements of
+the namespace ``urn:pkm-dhj:1`` that URDF parsers ignore::
+
+    <robot name="3rps" xmlns:pkm="urn:pkm-dhj:1">
+      ... links and joints: each limb a serial chain from the base ...
+      <pkm:closure name="leg2_S" type="spherical" frame1="leg2_tip" frame2="platform_A2"/>
+      <pkm:actuated joint="leg1_P"/>
+      <pkm:platform link="platform" reference="O_prime"/>
+      <pkm:task coordinates="z theta psi" orientation="zxz"/>
+      <pkm:jacobian method="eq12" motion="1T2R"/>
+    </robot>
+
+Loading validates the description (names, a single parent per link, serial
+limbs, coincident closure frames at q = 0, mobility against actuators) and
+returns a :class:`Mechanism`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+from lxml import etree
+
+from .closure import CLOSURE_TYPES, Closure, FrameRef, perpendiculars
+from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError
+from .kinematics import FREEFLYER, PRISMATIC, REVOLUTE, TreeKinematics
+from .rotations import ORIENTATIONS
+from .units import parse_quantity
+
+NAMESPACE = "urn:pkm-dhj:1"
+POSITION_NAMES = ("x", "y", "z")
+
+
+def _tag(name: str) -> str:
+    return f"{{{NAMESPACE}}}{name}"
+
+
+def describe(element) -> str:
+    """``<pkm:closure name='leg1_S'> (line 12)`` for messages."""
+    tag = etree.QName(element).localname
+    prefix = "pkm:" if etree.QName(element).namespace == NAMESPACE else ""
+    attrs = " ".join(f"{k}='{v}'" for k, v in element.attrib.items() if k in ("name", "joint", "link"))
+    text = f"<{prefix}{tag}{' ' + attrs if attrs else ''}>"
+    return f"{text} (line {element.sourceline})" if element.sourceline else text
+
+
+@dataclass(frozen=True)
+class Limb:
+    """A serial chain from the base to the platform.
+
+    Attributes:
+        name: the closure's name, or the platform link's parent chain name.
+        dofs: indices of the limb's one-DOF tree joints (base to platform order).
+        signs: +1 where a joint is traversed from its parent to its child on the
+            way to the platform, -1 where it is traversed backwards.
+        closure: the implicit joint at the end of the limb (None for the limb
+            that carries the platform in the tree layout).
+        actuated: position of the actuated joint in ``dofs`` or None (passive).
+        attachment: frame whose origin is the limb's joint centre on the platform.
+    """
+
+    name: str
+    dofs: tuple[int, ...]
+    signs: tuple[int, ...]
+    closure: Closure | None
+    actuated: int | None
+    attachment: FrameRef | None
+
+    @property
+    def connectivity(self) -> int:
+        """Number of one-DOF joints n_i, implicit closure joints included."""
+        return len(self.dofs) + (self.closure.n_permissions if self.closure else 0)
+
+
+@dataclass(frozen=True)
+class JacobianSettings:
+    """How J_pa is formed for this mechanism (``<pkm:jacobian>``)."""
+
+    method: str = "eq12"
+    motion: str | None = None
+    rows: tuple[str, ...] | None = None
+    radius: float | None = None
+    angles: tuple[float, ...] | None = None
+    independent: str = "translation"
+
+
+@dataclass
+class Mechanism:
+    """A loaded, validated parallel mechanism."""
+
+    name: str
+    source: str
+    xml: str
+    model: pin.Model
+    kinematics: TreeKinematics
+    platform: FrameRef
+    floating: bool
+    closures: list[Closure]
+    limbs: list[Limb]
+    actuators: tuple[int, ...]
+    task: tuple[str, ...]
+    orientation: str
+    jacobian: JacobianSettings
+    length_scale: float
+    mobility: int = 0
+    _cache: dict = field(default_factory=dict, repr=False)
+
+    # ----- names -----------------------------------------------------------
+    @property
+    def pose_coordinates(self) -> tuple[str, ...]:
+        """The six pose coordinates: x, y, z of O' [m] and three angles [rad]."""
+        return POSITION_NAMES + ORIENTATIONS[self.orientation]
+
+    @property
+    def parasitic(self) -> tuple[str, ...]:
+        """Pose coordinates that are not task coordinates."""
+        return tuple(c for c in self.pose_coordinates if c not in self.task)
+
+    @property
+    def dof_names(self) -> list[str]:
+        return self.kinematics.dof_names
+
+    @property
+    def actuator_names(self) -> list[str]:
+        return [self.kinematics.dof_names[d] for d in self.actuators]
+
+    @property
+    def actuator_kinds(self) -> list[str]:
+        return [self.kinematics.dof_kind[d] for d in self.actuators]
+
+    @property
+    def f(self) -> int:
+        """Degrees of freedom of the mechanism (number of actuators)."""
+        return len(self.actuators)
+
+    def geometry_model(self, kind=pin.GeometryType.VISUAL) -> pin.GeometryModel:
+        """Pinocchio visual (or collision) geometry of the URDF."""
+        key = ("geometry", kind)
+        if key not in self._cache:
+            dirs = [str(Path(self.source).resolve().parent)] if Path(self.source).exists() else []
+            self._cache[key] = pin.buildGeomFromUrdfString(self.model, self.xml, kind, package_dirs=dirs)
+        return self._cache[key]
+
+    def __repr__(self) -> str:
+        return (
+            f"Mechanism('{self.name}', f={self.f}, limbs={len(self.limbs)}, "
+            f"task={' '.join(self.task)}, layout={'floating' if self.floating else 'tree'})"
+        )
+
+
+# ---------------------------------------------------------------------------
+# loading
+# ---------------------------------------------------------------------------
+
+
+def load(path: str | Path) -> Mechanism:
+    """Load and validate a mechanism from a URDF file with ``pkm:`` elements."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ModelError(f"cannot read the file ({exc.strerror})", str(path)) from exc
+    return loads(text, source=str(path))
+
+
+def loads(xml: str, source: str = "<string>") -> Mechanism:
+    """Load and validate a mechanism from URDF text."""
+    root = _parse_xml(xml, source)
+    _check_tree(root, source)
+    try:
+        model = pin.buildModelFromXML(xml)
+    except Exception as exc:  # pinocchio raises RuntimeError/ValueError with its own text
+        raise ModelError(f"Pinocchio could not build the model: {exc}", source) from exc
+    return _Builder(root, xml, source, model).build()
+
+
+def _parse_xml(xml: str, source: str):
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, remove_comments=True)
+    try:
+        root = etree.fromstring(xml.encode() if isinstance(xml, str) else xml, parser)
+    except etree.XMLSyntaxError as exc:
+        raise ModelError(f"not well-formed XML: {exc}", source) from exc
+    if etree.QName(root).localname != "robot":
+        raise ModelError("the root element must be <robot>", source, describe(root))
+    return root
+
+
+def _check_tree(root, source: str) -> None:
+    """Names exist and every link has at most one parent (Pinocchio does not check)."""
+    links = [el.get("name") for el in root.findall("link")]
+    link_set = set(links)
+    seen = set()
+    for name, el in zip(links, root.findall("link")):
+        if name in seen:
+            raise TopologyError(f"link '{name}' is defined twice", source, describe(el))
+        seen.add(name)
+    parent_of: dict[str, str] = {}
+    for joint in root.findall("joint"):
+        jname = joint.get("name")
+        for role in ("parent", "child"):
+            el = joint.find(role)
+            if el is None or el.get("link") is None:
+                raise ModelError(f"joint '{jname}' has no <{role} link=...>", source, describe(joint))
+            if el.get("link") not in link_set:
+                raise NameNotFound("link", el.get("link"), link_set, source, describe(joint))
+        child = joint.find("child").get("link")
+        if child in parent_of:
+            raise TopologyError(
+                f"link '{child}' has two parent joints, '{parent_of[child]}' and '{jname}'. A URDF must be a "
+                "tree: describe the second connection as a <pkm:closure> between two frames instead",
+                source,
+                describe(joint),
+            )
+        parent_of[child] = jname
+    roots = [name for name in links if name not in parent_of]
+    if len(roots) != 1:
+        raise TopologyError(f"the URDF must have exactly one root link; it has {roots}", source)
+
+
+class _Builder:
+    """Reads the ``pkm:`` elements and assembles a Mechanism."""
+
+    def __init__(self, root, xml: str, source: str, model: pin.Model):
+        self.root, self.xml, self.source, self.model = root, xml, source, model
+        self.data = model.createData()
+        self.q0 = pin.neutral(model)
+        pin.framesForwardKinematics(model, self.data, self.q0)
+        try:
+            self.kin = TreeKinematics(model)
+        except ValueError as exc:
+            raise ModelError(
+                f"unsupported joint type {exc}; limbs may use revolute, continuous and prismatic joints, "
+                "and the platform one floating joint",
+                source,
+            ) from exc
+
+    def error(self, cls, message, element=None):
+        return cls(message, self.source, describe(element) if element is not None else None)
+
+    def one(self, name: str, required: bool = True):
+        found = self.root.findall(_tag(name))
+        if len(found) > 1:
+            raise self.error(ModelError, f"only one <pkm:{name}> element is allowed", found[1])
+        if not found and required:
+            raise ModelError(f"missing <pkm:{name}> element (namespace {NAMESPACE})", self.source)
+        return found[0] if found else None
+
+    def attr(self, element, name: str, default=None):
+        value = element.get(name, default)
+        if value is None:
+            raise self.error(ModelError, f"attribute '{name}' is required", element)
+        return value
+
+    # ----- frames ----------------------------------------------------------
+    def frame(self, name: str, element) -> FrameRef:
+        model = self.model
+        ids = [i for i, f in enumerate(model.frames) if f.name == name]
+        if not ids:
+            raise NameNotFound("frame", name, [f.name for f in model.frames], self.source, describe(element))
+        bodies = [i for i in ids if model.frames[i].type == pin.FrameType.BODY]
+        fid = (bodies or ids)[0]
+        frame = model.frames[fid]
+        return FrameRef(
+            name, int(frame.parentJoint), np.asarray(frame.placement.rotation).copy(),
+            np.asarray(frame.placement.translation).copy(),
+        )
+
+    def world(self, frame: FrameRef) -> pin.SE3:
+        return self.data.oMi[frame.joint] * pin.SE3(frame.R, frame.p)
+
+    # ----- elements --------------------------------------------------------
+    def build(self) -> Mechanism:
+        platform_el = self.one("platform")
+        link = self.attr(platform_el, "link")
+        if link not in [el.get("name") for el in self.root.findall("link")]:
+            raise NameNotFound("link", link, [el.get("name") for el in self.root.findall("link")], self.source,
+                               describe(platform_el))
+        platform = self.frame(platform_el.get("reference", link), platform_el)
+        floating = self.kin.freeflyer is not None
+        self.check_platform_joint(platform, platform_el)
+        closures = [self.closure(el) for el in self.root.findall(_tag("closure"))]
+        names = [c.name for c in closures]
+        if len(set(names)) != len(names):
+            raise ModelError(f"closure names must be unique; got {names}", self.source)
+        actuated = self.actuated()
+        limbs = self.limbs(platform, closures, actuated)
+        task, orientation = self.task()
+        jac = self.jacobian_settings()
+        positions = [np.asarray(self.data.oMi[j].translation) for j in range(1, self.model.njoints)]
+        scale = max([1e-3] + [float(np.linalg.norm(p)) for p in positions])
+        mech = Mechanism(
+            name=self.root.get("name", Path(self.source).stem),
+            source=self.source,
+            xml=self.xml,
+            model=self.model,
+            kinematics=self.kin,
+            platform=platform,
+            floating=floating,
+            closures=closures,
+            limbs=limbs,
+            actuators=tuple(actuated[k] for k in sorted(actuated)),
+            task=task,
+            orientation=orientation,
+            jacobian=jac,
+            length_scale=scale,
+        )
+        self.check_mobility(mech)
+        return mech
+
+    def check_platform_joint(self, platform: FrameRef, element) -> None:
+        kin = self.kin
+        if platform.joint == 0:
+            raise self.error(TopologyError, "the platform is fixed to the base; it must move", element)
+        if kin.freeflyer is not None:
+            if kin.freeflyer != platform.joint:
+                raise self.error(
+                    TopologyError,
+                    f"the floating joint '{self.model.names[kin.freeflyer]}' must carry the platform link",
+                    element,
+                )
+            if kin.parent[kin.freeflyer] != 0:
+                raise self.error(TopologyError, "the platform's floating joint must hang from the base link", element)
+
+    def closure(self, el) -> Closure:
+        name = self.attr(el, "name")
+        kind = self.attr(el, "type")
+        if kind not in CLOSURE_TYPES:
+            raise self.error(ClosureError, f"unknown closure type '{kind}'; expected one of {sorted(CLOSURE_TYPES)}", el)
+        f1 = self.frame(self.attr(el, "frame1"), el)
+        f2 = self.frame(self.attr(el, "frame2"), el)
+        if f1.joint == f2.joint:
+            raise self.error(ClosureError, f"frames '{f1.name}' and '{f2.name}' are on the same body", el)
+        M1, M2 = self.world(f1), self.world(f2)
+        gap = float(np.linalg.norm(M1.translation - M2.translation))
+        tol = 1e-9 * max(1.0, float(np.linalg.norm(M1.translation)))
+        if gap > tol:
+            raise self.error(
+                ClosureError,
+                f"frames '{f1.name}' and '{f2.name}' are {gap:.6g} m apart at the reference configuration "
+                "q = 0; a closure joins two frames whose origins coincide there (assemble the model at q = 0)",
+                el,
+            )
+        axis = self.vector(el, "axis", (0.0, 0.0, 1.0))
+        axis2 = self.vector(el, "axis2", (0.0, 0.0, 1.0) if kind != "universal" else None)
+        R12 = np.asarray(M1.rotation.T @ M2.rotation)
+        if kind == "universal" and abs(float(axis @ (R12 @ axis2))) > 1e-6:
+            raise self.error(ClosureError, "the two axes of a universal closure must be perpendicular at q = 0", el)
+        return Closure(name, kind, f1, f2, axis, axis2, R12, describe(el))
+
+    def vector(self, el, name, default):
+        text = el.get(name)
+        if text is None:
+            if default is None:
+                raise self.error(ClosureError, f"attribute '{name}' is required for this closure type", el)
+            return np.array(default, float)
+        try:
+            v = np.array([float(t) for t in text.split()])
+        except ValueError:
+            v = np.zeros(0)
+        if v.shape != (3,) or np.linalg.norm(v) < 1e-12:
+            raise self.error(ClosureError, f"attribute {name}='{text}' must be a non-zero 3-vector", el)
+        return v / np.linalg.norm(v)
+
+    def actuated(self) -> dict[int, int]:
+        """Actuated joints: {order of declaration: dof index}."""
+        out = {}
+        for k, el in enumerate(self.root.findall(_tag("actuated"))):
+            name = self.attr(el, "joint")
+            if name not in self.kin.dof_names:
+                movable = self.kin.dof_names
+                raise NameNotFound("one-DOF joint", name, movable, self.source, describe(el))
+            d = self.kin.dof_names.index(name)
+            if d in out.values():
+                raise self.error(ModelError, f"joint '{name}' is declared actuated twice", el)
+            out[k] = d
+        if not out:
+            raise ModelError("no <pkm:actuated joint=...> element: declare the actuated joints", self.source)
+        return out
+
+    def limbs(self, platform: FrameRef, closures: list[Closure], actuated: dict[int, int]) -> list[Limb]:
+        model, kin = self.model, self.kin
+        supports = [list(model.supports[j]) for j in range(model.njoints)]
+        jP = platform.joint
+        platform_chain = set(supports[jP]) - {0}
+        movable = lambda js: [j for j in js if j != 0 and kin.kind[j] != FREEFLYER]  # noqa: E731
+        limbs: list[tuple[str, list[int], list[int], Closure | None, FrameRef | None]] = []
+        tree_chain = movable(supports[jP])
+        if tree_chain:
+            last = tree_chain[-1]
+            att = FrameRef(model.names[last], last, np.eye(3), np.zeros(3))
+            limbs.append((f"{model.names[tree_chain[0]]}..{model.names[last]}", tree_chain, [1] * len(tree_chain), None, att))
+        for c in closures:
+            in1, in2 = jP in supports[c.frame1.joint], jP in supports[c.frame2.joint]
+            if in1 == in2:
+                where = "both on" if in1 else "both off"
+                raise ClosureError(
+                    f"closure '{c.name}': frames '{c.frame1.name}' and '{c.frame2.name}' are {where} the "
+                    "platform side; a closure must join a limb to the platform",
+                    self.source, c.element,
+                )
+            ground, plat = (c.frame2, c.frame1) if in1 else (c.frame1, c.frame2)
+            ground_chain = supports[ground.joint]
+            shared = [j for j in ground_chain if j in platform_chain]
+            if shared:
+                raise TopologyError(
+                    f"closure '{c.name}': the limb through '{ground.name}' shares joint "
+                    f"'{model.names[shared[-1]]}' with the limb carrying the platform; limbs must be serial chains",
+                    self.source, c.element,
+                )
+            down = [j for j in supports[plat.joint] if j not in supports[jP]]
+            joints = movable(ground_chain) + movable(reversed(down))
+            signs = [1] * len(movable(ground_chain)) + [-1] * len(movable(down))
+            limbs.append((c.name, joints, signs, c, plat))
+        owner: dict[int, str] = {}
+        for name, joints, *_ in limbs:
+            for j in joints:
+                if j in owner:
+                    raise TopologyError(
+                        f"joint '{model.names[j]}' belongs to limbs '{owner[j]}' and '{name}'; each limb must be "
+                        "its own serial chain from the base to the platform",
+                        self.source,
+                    )
+                owner[j] = name
+        for j in kin.joint_of_dof:
+            if j not in owner:
+                raise TopologyError(
+                    f"joint '{model.names[j]}' lies on no limb (no closure path through it to the platform)",
+                    self.source,
+                )
+        out = []
+        declared = set(actuated.values())
+        for name, joints, signs, closure, att in limbs:
+            dofs = [kin.dof_of_joint[j] for j in joints]
+            act = [k for k, d in enumerate(dofs) if d in declared]
+            if len(act) > 1:
+                names = [kin.dof_names[dofs[k]] for k in act]
+                raise MobilityError(f"limb '{name}' has more than one actuated joint: {names}", self.source)
+            out.append(Limb(name, tuple(dofs), tuple(signs), closure, act[0] if act else None, att))
+        return out
+
+    def task(self) -> tuple[tuple[str, ...], str]:
+        el = self.one("task")
+        orientation = el.get("orientation", "zxz")
+        if orientation not in ORIENTATIONS:
+            raise self.error(ModelError, f"orientation '{orientation}' is not one of {sorted(ORIENTATIONS)}", el)
+        coords = tuple(self.attr(el, "coordinates").split())
+        allowed = POSITION_NAMES + ORIENTATIONS[orientation]
+        bad = [c for c in coords if c not in allowed]
+        if bad or len(set(coords)) != len(coords) or not coords:
+            raise self.error(
+                ModelError,
+                f"task coordinates {list(coords)} must be distinct names among {list(allowed)}",
+                el,
+            )
+        return coords, orientation
+
+    def jacobian_settings(self) -> JacobianSettings:
+        el = self.one("jacobian", required=False)
+        if el is None:
+            return JacobianSettings()
+        method = el.get("method", "eq12")
+        if method not in ("eq12", "eq14"):
+            raise self.error(ModelError, f"method '{method}' must be 'eq12' or 'eq14'", el)
+        rows = tuple(el.get("rows").split()) if el.get("rows") else None
+        try:
+            radius = parse_quantity(el.get("radius")) if el.get("radius") else None
+            angles = tuple(parse_quantity(t) for t in el.get("angles").split()) if el.get("angles") else None
+        except ValueError as exc:
+            raise self.error(ModelError, str(exc), el) from exc
+        independent = el.get("independent", "translation")
+        if independent not in ("translation", "rotation"):
+            raise self.error(ModelError, "independent must be 'translation' or 'rotation'", el)
+        return JacobianSettings(method, el.get("motion"), rows, radius, angles, independent)
+
+    def check_mobility(self, mech: Mechanism) -> None:
+        from .jacobian import constraint_rank_at_reference
+
+        rank = constraint_rank_at_reference(mech)
+        mobility = 6 - rank
+        mech.mobility = mobility
+        if mobility != mech.f:
+            raise MobilityError(
+                f"the limbs' screw systems leave the platform {mobility} degrees of freedom at q = 0, but "
+                f"{mech.f} joints are declared actuated ({', '.join(mech.actuator_names)}); declare {mobility}",
+                self.source,
+            )
+        if len(mech.task) != mobility:
+            raise ModelError(
+                f"<pkm:task> names {len(mech.task)} coordinates ({' '.join(mech.task)}) but the mechanism has "
+                f"{mobility} degrees of freedom",
+                self.source,
+            )
+
+
+__all__ = ["Mechanism", "Limb", "JacobianSettings", "load", "loads", "REVOLUTE", "PRISMATIC", "perpendiculars"]

@@ -1,0 +1,95 @@
+"""Orientation conventions of the platform, batched over poses.
+
+Two conventions, each naming its three angles [rad]:
+
+* ``"zxz"``: ``R = Rz(psi) Rx(theta) Rz(phi)`` (precession, nutation, spin), paper eq. 19.
+* ``"rpy"``: ``R = Rz(yaw) Ry(pitch) Rx(roll)`` (URDF roll-pitch-yaw).
+
+``R`` is the orientation of the platform frame R0 with respect to the base frame
+R (equivalently R', whose axes are parallel to R).  Arrays of angles have shape
+``(N, 3)`` in the order of :data:`ORIENTATIONS`; rotations have shape ``(N, 3, 3)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+ORIENTATIONS: dict[str, tuple[str, str, str]] = {
+    "zxz": ("psi", "theta", "phi"),
+    "rpy": ("roll", "pitch", "yaw"),
+}
+
+_AXIS = {"x": 0, "y": 1, "z": 2}
+# Elementary rotation sequence (left to right) and, for each factor, which angle drives it.
+_SEQUENCE = {"zxz": (("z", 0), ("x", 1), ("z", 2)), "rpy": (("z", 2), ("y", 1), ("x", 0))}
+
+
+def elementary(axis: str, angle: np.ndarray) -> np.ndarray:
+    """Rotations about a base axis by ``angle`` (shape (N,)) -> (N, 3, 3)."""
+    c, s = np.cos(angle), np.sin(angle)
+    n = angle.shape[0]
+    out = np.zeros((n, 3, 3))
+    k = _AXIS[axis]
+    i, j = [m for m in range(3) if m != k]
+    out[:, k, k] = 1.0
+    out[:, i, i] = c
+    out[:, j, j] = c
+    out[:, i, j] = -s
+    out[:, j, i] = s
+    return out
+
+
+def check_convention(convention: str) -> None:
+    if convention not in ORIENTATIONS:
+        raise ValueError(f"unknown orientation convention '{convention}'; expected one of {sorted(ORIENTATIONS)}")
+
+
+def rotation(convention: str, angles: np.ndarray) -> np.ndarray:
+    """Rotation matrices R_world_platform from angles (N, 3) [rad]."""
+    check_convention(convention)
+    out = None
+    for axis, k in _SEQUENCE[convention]:
+        factor = elementary(axis, angles[:, k])
+        out = factor if out is None else out @ factor
+    return out
+
+
+def angular_axes(convention: str, angles: np.ndarray) -> np.ndarray:
+    """World angular velocity per unit rate of each angle: (N, 3 angles, 3) [rad/s per rad/s].
+
+    For ``R = R_a R_b R_c`` the rates give ``w = e_a da + R_a e_b db + R_a R_b e_c dc``.
+    """
+    check_convention(convention)
+    n = angles.shape[0]
+    out = np.zeros((n, 3, 3))
+    partial = np.broadcast_to(np.eye(3), (n, 3, 3))
+    for axis, k in _SEQUENCE[convention]:
+        out[:, k, :] = partial[:, :, _AXIS[axis]]
+        partial = partial @ elementary(axis, angles[:, k])
+    return out
+
+
+def angles_from_rotation(convention: str, R: np.ndarray) -> np.ndarray:
+    """Angles (N, 3) [rad] of rotations (N, 3, 3).
+
+    At the gimbal lock of a convention (theta = 0 for zxz, pitch = +-90 deg for
+    rpy) the split between the two coupled angles is not defined; the first of
+    them is then set to zero.
+    """
+    check_convention(convention)
+    out = np.zeros((R.shape[0], 3))
+    if convention == "zxz":
+        out[:, 1] = np.arccos(np.clip(R[:, 2, 2], -1.0, 1.0))
+        out[:, 0] = np.arctan2(R[:, 0, 2], -R[:, 1, 2])
+        out[:, 2] = np.arctan2(R[:, 2, 0], R[:, 2, 1])
+        lock = np.abs(np.sin(out[:, 1])) < 1e-9
+        out[lock, 0] = 0.0
+        out[lock, 2] = np.arctan2(R[lock, 1, 0], R[lock, 0, 0]) * np.sign(R[lock, 2, 2])
+    else:
+        out[:, 1] = np.arcsin(np.clip(-R[:, 2, 0], -1.0, 1.0))
+        out[:, 0] = np.arctan2(R[:, 2, 1], R[:, 2, 2])
+        out[:, 2] = np.arctan2(R[:, 1, 0], R[:, 0, 0])
+        lock = np.abs(np.cos(out[:, 1])) < 1e-9
+        out[lock, 0] = 0.0
+        out[lock, 2] = np.arctan2(-R[lock, 0, 1], R[lock, 1, 1])
+    return out

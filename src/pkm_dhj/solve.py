@@ -1,0 +1,388 @@
+"""Pose solving: task coordinates <-> configuration, batched over poses.
+
+Inverse problem: given the f task coordinates, find every joint value and the
+6 - f parasitic pose components such that all closures hold.  Forward problem:
+given the actuated joint values, find the other joints and the platform pose.
+Both are one (square, or consistent over-determined) nonlinear system solved by
+damped Gauss-Newton, with analytic Jacobians built from joint screws.
+
+Unknowns: the free one-DOF joint values [rad or m] and the free pose
+components of the platform.  Parasitic positions are x, y, z of O' [m];
+parasitic angles are those of the model's orientation convention, except when
+all three angles are free: the orientation then moves by a world-axes rotation
+increment, so that no convention's gimbal lock can stall the solver.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .closure import Closure, FrameRef
+from .errors import CoordinateError
+from .kinematics import FREEFLYER, PRISMATIC, Placements
+from .rotations import angles_from_rotation, angular_axes, rotation
+
+MAX_STEP_ANGLE = 0.3  # [rad] largest change of an angle per iteration
+MAX_STEP_LENGTH = 0.3  # [length_scale] largest change of a length per iteration
+
+
+def rodrigues(w: np.ndarray) -> np.ndarray:
+    """Rotation matrices exp([w]x) of rotation vectors (N, 3)."""
+    angle = np.linalg.norm(w, axis=1)
+    safe = np.where(angle > 1e-300, angle, 1.0)
+    k = w / safe[:, None]
+    K = np.zeros((w.shape[0], 3, 3))
+    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -k[:, 2], k[:, 1], -k[:, 0]
+    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = k[:, 2], -k[:, 1], k[:, 0]
+    s, c = np.sin(angle)[:, None, None], np.cos(angle)[:, None, None]
+    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+
+
+@dataclass
+class PoseState:
+    """Poses of a batch: joint values, platform placement and pose coordinates.
+
+    ``theta`` (N, ndof) [rad, m]; ``R`` (N, 3, 3) orientation of R0 in R;
+    ``p`` (N, 3) [m] position of O'; ``angles`` (N, 3) [rad] in the model's
+    orientation convention.
+    """
+
+    theta: np.ndarray
+    R: np.ndarray
+    p: np.ndarray
+    angles: np.ndarray
+
+    def take(self, idx) -> PoseState:
+        return PoseState(self.theta[idx].copy(), self.R[idx].copy(), self.p[idx].copy(), self.angles[idx].copy())
+
+    def put(self, idx, other: PoseState) -> None:
+        self.theta[idx], self.R[idx], self.p[idx], self.angles[idx] = other.theta, other.R, other.p, other.angles
+
+    @property
+    def coords(self) -> np.ndarray:
+        """The six pose coordinates (N, 6): x, y, z [m] and three angles [rad]."""
+        return np.concatenate([self.p, self.angles], axis=1)
+
+
+@dataclass
+class SolveResult:
+    """Outcome of a batched solve.
+
+    ``residual`` (N,) is the largest closure residual [m or rad], ``worst`` (N,)
+    the name of the equation holding it, ``converged`` (N,) where it is below the
+    tolerance; ``placements`` are the joint placements at the solution.
+    """
+
+    state: PoseState
+    residual: np.ndarray
+    worst: np.ndarray
+    converged: np.ndarray
+    iterations: int
+    placements: Placements
+
+
+class PoseSystem:
+    """The closure equations of a mechanism, with one choice of unknowns.
+
+    Args:
+        mech: the mechanism.
+        mode: ``"inverse"`` (task coordinates given) or ``"forward"``
+            (actuated joint values given).
+    """
+
+    def __init__(self, mech, mode: str):
+        self.mech = mech
+        self.mode = mode
+        kin = mech.kinematics
+        self.kin = kin
+        fixed = set(mech.actuators) if mode == "forward" else set()
+        self.free_dofs = np.array([d for d in range(kin.ndof) if d not in fixed], int)
+        self.column_of_dof = {int(d): k for k, d in enumerate(self.free_dofs)}
+        nd = len(self.free_dofs)
+        names = mech.pose_coordinates
+        if mode == "inverse":
+            free_coords = [k for k, c in enumerate(names) if c not in mech.task]
+        elif mech.floating:
+            free_coords = list(range(6))
+        else:
+            free_coords = []
+        self.free_positions = [k for k in free_coords if k < 3]
+        free_angles = [k - 3 for k in free_coords if k >= 3]
+        self.local_rotation = len(free_angles) == 3
+        self.free_angles = [] if self.local_rotation else free_angles
+        n_rot = 3 if self.local_rotation else len(self.free_angles)
+        self.pos_cols = list(range(nd, nd + len(self.free_positions)))
+        self.rot_cols = list(range(nd + len(self.free_positions), nd + len(self.free_positions) + n_rot))
+        self.n_unknowns = nd + len(self.free_positions) + n_rot
+        self.pose_equation = mode == "inverse" and not mech.floating
+        # per-unknown step clamp
+        clamp = []
+        for d in self.free_dofs:
+            clamp.append(MAX_STEP_LENGTH * mech.length_scale if kin.dof_kind[d] == PRISMATIC else MAX_STEP_ANGLE)
+        clamp += [MAX_STEP_LENGTH * mech.length_scale] * len(self.free_positions) + [MAX_STEP_ANGLE] * n_rot
+        self.clamp = np.array(clamp)
+        self.equation_names: list[str] = []
+        for c in mech.closures:
+            self.equation_names += [c.name] * c.n_constraints
+        if self.pose_equation:
+            self.equation_names += ["platform pose"] * 6
+        self.n_equations = len(self.equation_names)
+        self._pose_closure = None
+        if self.pose_equation:
+            target = FrameRef("target", -1, np.eye(3), np.zeros(3))
+            self._pose_closure = Closure("platform pose", "fixed", target, mech.platform, np.array([0, 0, 1.0]),
+                                         np.array([0, 0, 1.0]), np.eye(3))
+        self.tol = 1e-12 * max(1.0, mech.length_scale)
+        self._frame_cols = {}
+
+    # ----- frames ------------------------------------------------------------
+    def _support_columns(self, joint: int):
+        if joint not in self._frame_cols:
+            model, kin = self.mech.model, self.kin
+            rev, rev_cols, pri, pri_cols, moves_with_platform = [], [], [], [], False
+            for j in model.supports[joint]:
+                if j == 0:
+                    continue
+                if kin.kind[j] == FREEFLYER:
+                    moves_with_platform = True
+                    continue
+                col = self.column_of_dof.get(kin.dof_of_joint[j])
+                if col is None:
+                    continue
+                (pri if kin.kind[j] == PRISMATIC else rev).append(j)
+                (pri_cols if kin.kind[j] == PRISMATIC else rev_cols).append(col)
+            self._frame_cols[joint] = (rev, rev_cols, pri, pri_cols, moves_with_platform)
+        return self._frame_cols[joint]
+
+    def frame_twists(self, joint: int, point: np.ndarray, fk: Placements, pose_axes) -> np.ndarray:
+        """World twists (N, 6, n_unknowns) of a point fixed to the body of ``joint``."""
+        n = point.shape[0]
+        out = np.zeros((n, 6, self.n_unknowns))
+        if joint >= 0:
+            rev, rev_cols, pri, pri_cols, with_platform = self._support_columns(joint)
+            if rev:
+                a = fk.axis[:, rev]
+                out[:, 3:, rev_cols] = np.swapaxes(a, 1, 2)
+                out[:, :3, rev_cols] = np.swapaxes(np.cross(a, point[:, None, :] - fk.p[:, rev]), 1, 2)
+            if pri:
+                out[:, :3, pri_cols] = np.swapaxes(fk.axis[:, pri], 1, 2)
+        else:
+            with_platform = True
+        if with_platform and (self.pos_cols or self.rot_cols):
+            p_platform, w_axes = pose_axes
+            for k, col in zip(self.free_positions, self.pos_cols):
+                out[:, k, col] = 1.0
+            if self.rot_cols:
+                w = w_axes  # (N, n_rot, 3)
+                out[:, 3:, self.rot_cols] = np.swapaxes(w, 1, 2)
+                out[:, :3, self.rot_cols] = np.swapaxes(np.cross(w, (point - p_platform)[:, None, :]), 1, 2)
+        return out
+
+    # ----- evaluation --------------------------------------------------------
+    def _freeflyer_placement(self, state: PoseState):
+        plat = self.mech.platform
+        R_j = state.R @ plat.R.T
+        return R_j, state.p - np.einsum("nij,j->ni", R_j, plat.p)
+
+    def placements(self, state: PoseState) -> Placements:
+        if self.mech.floating:
+            R_j, p_j = self._freeflyer_placement(state)
+            return self.kin.forward(state.theta, R_j, p_j)
+        return self.kin.forward(state.theta)
+
+    def platform_from_tree(self, fk: Placements) -> tuple[np.ndarray, np.ndarray]:
+        plat = self.mech.platform
+        return plat.world(fk.R[:, plat.joint], fk.p[:, plat.joint])
+
+    def _rotation_axes(self, state: PoseState) -> np.ndarray:
+        n = state.R.shape[0]
+        if self.local_rotation:
+            return np.broadcast_to(np.eye(3), (n, 3, 3))
+        if not self.free_angles:
+            return np.zeros((n, 0, 3))
+        return angular_axes(self.mech.orientation, state.angles)[:, self.free_angles]
+
+    def evaluate(self, state: PoseState, with_jacobian: bool = True):
+        """Residuals (N, m), Jacobian (N, m, n_unknowns) or None, placements."""
+        fk = self.placements(state)
+        pose_axes = (state.p, self._rotation_axes(state))
+        res, jac = [], []
+        equations = [(c, None) for c in self.mech.closures]
+        if self._pose_closure is not None:
+            equations.append((self._pose_closure, "target"))
+        for closure, special in equations:
+            frames = []
+            for frame in (closure.frame1, closure.frame2):
+                if special and frame.joint < 0:
+                    R, p = state.R, state.p
+                else:
+                    R, p = frame.world(fk.R[:, frame.joint], fk.p[:, frame.joint])
+                tw = self.frame_twists(frame.joint, p, fk, pose_axes) if with_jacobian else None
+                frames.append((R, p, tw))
+            (R1, p1, t1), (R2, p2, t2) = frames
+            if with_jacobian:
+                r, J = closure.residual_and_jacobian(R1, p1, t1, R2, p2, t2)
+                jac.append(J)
+            else:
+                zero = np.zeros((R1.shape[0], 6, 0))
+                r, _ = closure.residual_and_jacobian(R1, p1, zero, R2, p2, zero)
+            res.append(r)
+        n = state.theta.shape[0]
+        r = np.concatenate(res, axis=1) if res else np.zeros((n, 0))
+        J = (np.concatenate(jac, axis=1) if jac else np.zeros((n, 0, self.n_unknowns))) if with_jacobian else None
+        return r, J, fk
+
+    def update(self, state: PoseState, step: np.ndarray) -> None:
+        nd = len(self.free_dofs)
+        state.theta[:, self.free_dofs] += step[:, :nd]
+        for k, col in zip(self.free_positions, self.pos_cols):
+            state.p[:, k] += step[:, col]
+        if self.local_rotation:
+            state.R = rodrigues(step[:, self.rot_cols]) @ state.R
+        elif self.free_angles:
+            state.angles[:, self.free_angles] += step[:, self.rot_cols]
+            state.R = rotation(self.mech.orientation, state.angles)
+
+    def finish(self, state: PoseState, fk: Placements) -> None:
+        """Pose outputs consistent with the solved joints."""
+        if not self.mech.floating:
+            R, p = self.platform_from_tree(fk)
+            if self.mode == "forward":
+                state.R, state.p = R, p
+        if self.local_rotation:
+            state.angles = angles_from_rotation(self.mech.orientation, state.R)
+
+    def flipped(self, state: PoseState, fk: Placements) -> np.ndarray:
+        """Poses where a full orientation constraint holds only up to a half turn."""
+        bad = np.zeros(state.theta.shape[0], bool)
+        for c in self.mech.closures:
+            R1, _ = c.frame1.world(fk.R[:, c.frame1.joint], fk.p[:, c.frame1.joint])
+            R2, _ = c.frame2.world(fk.R[:, c.frame2.joint], fk.p[:, c.frame2.joint])
+            bad |= c.flipped(R1, R2)
+        if self._pose_closure is not None:
+            bad |= self._pose_closure.flipped(state.R, self.platform_from_tree(fk)[0])
+        return bad
+
+    # ----- Newton ------------------------------------------------------------
+    def solve(self, state: PoseState, max_iter: int = 40) -> SolveResult:
+        """Drive the residuals of ``state`` (modified in place) to zero."""
+        n = state.theta.shape[0]
+        residual = np.full(n, np.inf)
+        worst = np.zeros(n, int)
+        done = np.zeros(n, bool)
+        J_count = self.kin.njoints
+        out_R = np.zeros((n, J_count, 3, 3))
+        out_p = np.zeros((n, J_count, 3))
+        out_a = np.zeros((n, J_count, 3))
+        active = np.arange(n)
+        sub = state.take(active)
+        iterations = 0
+        for iterations in range(1, max_iter + 1):
+            r, J, fk = self.evaluate(sub)
+            err = np.abs(r).max(axis=1) if r.shape[1] else np.zeros(len(active))
+            ok = err < self.tol
+            residual[active] = err
+            worst[active] = np.abs(r).argmax(axis=1) if r.shape[1] else 0
+            if ok.any():
+                idx = active[ok]
+                finished = sub.take(ok)
+                fk_ok = Placements(fk.R[ok], fk.p[ok], fk.axis[ok])
+                self.finish(finished, fk_ok)
+                state.put(idx, finished)
+                out_R[idx], out_p[idx], out_a[idx] = fk_ok.R, fk_ok.p, fk_ok.axis
+                done[idx] = True
+            keep = ~ok
+            if not keep.any():
+                break
+            active = active[keep]
+            sub = sub.take(keep)
+            r, J = r[keep], J[keep]
+            step = self._step(r, J)
+            self.update(sub, step)
+        else:
+            # record the last iterate of the poses that did not converge
+            r, _, fk = self.evaluate(sub, with_jacobian=False)
+            residual[active] = np.abs(r).max(axis=1) if r.shape[1] else 0.0
+            worst[active] = np.abs(r).argmax(axis=1) if r.shape[1] else 0
+            self.finish(sub, fk)
+            state.put(active, sub)
+            out_R[active], out_p[active], out_a[active] = fk.R, fk.p, fk.axis
+        placements = Placements(out_R, out_p, out_a)
+        if done.any():
+            flips = self.flipped(state.take(done), Placements(out_R[done], out_p[done], out_a[done]))
+            idx = np.flatnonzero(done)[flips]
+            done[idx] = False
+        names = np.array(self.equation_names + ["-"], dtype=object)
+        worst_names = names[np.where(np.isfinite(residual), worst, len(names) - 1)] if self.n_equations else names[[-1] * n]
+        return SolveResult(state, residual, worst_names, done, iterations, placements)
+
+    def _step(self, r: np.ndarray, J: np.ndarray) -> np.ndarray:
+        """Damped Gauss-Newton step (N, n_unknowns) for residuals r and Jacobians J."""
+        Jt = np.swapaxes(J, 1, 2)
+        A = Jt @ J
+        g = np.einsum("nki,nk->ni", J, r)
+        scale = np.trace(A, axis1=1, axis2=2) / max(1, A.shape[1])
+        A = A + (1e-13 * scale + 1e-300)[:, None, None] * np.eye(A.shape[1])
+        step = -np.linalg.solve(A, g[:, :, None])[:, :, 0]
+        ratio = np.abs(step) / self.clamp
+        factor = np.maximum(1.0, ratio.max(axis=1))
+        return step / factor[:, None]
+
+    # ----- starting points -----------------------------------------------------
+    def reference_state(self, n: int) -> PoseState:
+        """The reference configuration q = 0, repeated n times."""
+        mech = self.mech
+        key = "reference_state"
+        if key not in mech._cache:
+            theta = np.zeros((1, self.kin.ndof))
+            if mech.floating:
+                kin = self.kin
+                fk = kin.forward(theta, np.asarray(kin.R_place[kin.freeflyer])[None], kin.p_place[kin.freeflyer][None])
+            else:
+                fk = self.kin.forward(theta)
+            plat = mech.platform
+            R, p = plat.world(fk.R[:, plat.joint], fk.p[:, plat.joint])
+            mech._cache[key] = PoseState(theta, R, p, angles_from_rotation(mech.orientation, R))
+        ref = mech._cache[key]
+        return PoseState(
+            np.repeat(ref.theta, n, 0), np.repeat(ref.R, n, 0), np.repeat(ref.p, n, 0), np.repeat(ref.angles, n, 0)
+        )
+
+    def set_task(self, state: PoseState, task_values: np.ndarray) -> None:
+        """Write task coordinates (N, f) [SI] into a state."""
+        names = self.mech.pose_coordinates
+        for k, c in enumerate(self.mech.task):
+            i = names.index(c)
+            if i < 3:
+                state.p[:, i] = task_values[:, k]
+            else:
+                state.angles[:, i - 3] = task_values[:, k]
+        if self.local_rotation:
+            return
+        state.R = rotation(self.mech.orientation, state.angles)
+
+    def set_actuators(self, state: PoseState, values: np.ndarray) -> None:
+        state.theta[:, list(self.mech.actuators)] = values
+
+
+def system(mech, mode: str) -> PoseSystem:
+    """The (cached) pose system of a mechanism for ``mode``."""
+    key = ("system", mode)
+    if key not in mech._cache:
+        mech._cache[key] = PoseSystem(mech, mode)
+    return mech._cache[key]
+
+
+def task_array(mech, coordinates: dict[str, float]) -> np.ndarray:
+    """Task coordinate values (1, f) from a name -> value mapping [SI]."""
+    missing = [c for c in mech.task if c not in coordinates]
+    extra = [c for c in coordinates if c not in mech.task]
+    if missing or extra:
+        raise CoordinateError(
+            f"{mech.name}: the task coordinates are {' '.join(mech.task)}"
+            + (f"; missing {' '.join(missing)}" if missing else "")
+            + (f"; not task coordinates: {' '.join(extra)}" if extra else "")
+        )
+    return np.array([[float(coordinates[c]) for c in mech.task]])
