@@ -162,63 +162,94 @@ class DhjBatch:
     """J_pa and its indices at N poses.
 
     ``J_pa`` (N, f, f); ``singular_values`` (N, f), descending; ``kappa`` (N,);
-    ``status`` (N,) one of :data:`STATUS`; ``message`` (N,) why a pose is not ok.
-    Entries of poses that are not ``ok`` are NaN.
+    ``code`` (N,) index into :data:`STATUS`; ``reasons`` {pose index: why it is
+    not ok}.  Entries of poses that are not ``ok`` are NaN.
     """
 
     J_pa: np.ndarray
     singular_values: np.ndarray
     kappa: np.ndarray
-    status: np.ndarray
-    message: np.ndarray
+    code: np.ndarray
+    reasons: dict
     jacobian: GeneralizedJacobian | None = None
 
+    @property
+    def status(self) -> np.ndarray:
+        """Status names (N,), see :data:`STATUS`."""
+        return np.array(STATUS, dtype=object)[self.code]
 
-def _unit_rank_ratio(J: np.ndarray, length: float) -> np.ndarray:
-    """Smallest / largest singular value of J after making its entries unit-free."""
+    @property
+    def message(self) -> np.ndarray:
+        out = np.full(self.code.shape, "", dtype=object)
+        for k, text in self.reasons.items():
+            out[k] = text
+        return out
+
+
+def _unit_free(J: np.ndarray, length: float) -> np.ndarray:
+    """J with its linear-velocity columns scaled by a model length and unit rows.
+
+    The rank tests below then do not depend on the unit of length.
+    """
     Jn = J.copy()
     Jn[:, :, :3] *= length
     norms = np.linalg.norm(Jn, axis=2, keepdims=True)
-    Jn = Jn / np.where(norms > 0, norms, 1.0)
-    s = np.linalg.svd(Jn, compute_uv=False)
-    return s[:, -1] / s[:, 0], s
+    return Jn / np.where(norms > 0, norms, 1.0)
 
 
-def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = False) -> DhjBatch:
-    """J_pa (eq. 12 or 14), singular values, kappa and status at solved poses."""
+def _maybe_singular(J: np.ndarray, length: float) -> np.ndarray:
+    """Poses where J (N, m, 6) may have a relative singular value below SINGULAR_TOL.
+
+    With unit rows every singular value of the unit-free J is at most sqrt(m),
+    so ``sqrt(det(Jn^T Jn)) = prod(s) >= 1e3 * SINGULAR_TOL * sqrt(m)^6`` guarantees
+    ``s_min / s_max > SINGULAR_TOL``; only the other poses need an SVD.
+    """
+    Jn = _unit_free(J, length)
+    m = J.shape[1]
+    det = np.abs(np.linalg.det(Jn)) if m == 6 else np.sqrt(np.abs(np.linalg.det(np.swapaxes(Jn, 1, 2) @ Jn)))
+    candidates = det < 1e3 * SINGULAR_TOL * m**3
+    out = np.zeros(J.shape[0], bool)
+    if candidates.any():
+        s = np.linalg.svd(Jn[candidates], compute_uv=False)
+        out[candidates] = s[:, -1] < SINGULAR_TOL * s[:, 0]
+    return out
+
+
+def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = False, want_J_pa: bool = True) -> DhjBatch:
+    """J_pa (eq. 12 or 14), singular values, kappa and status at solved poses.
+
+    With ``want_J_pa=False`` only the singular values and kappa are computed
+    (J_pa is left NaN), which is what sweeps store.
+    """
     n = solved.state.theta.shape[0]
     f = mech.f
-    status = np.zeros(n, dtype=object)
-    status[:] = "ok"
-    message = np.zeros(n, dtype=object)
-    message[:] = ""
-    bad = ~solved.converged
-    status[bad] = "unreachable"
-    for k in np.flatnonzero(bad):
-        message[k] = f"closure '{solved.worst[k]}' residual {solved.residual[k]:.3g} after solving"
+    code = np.zeros(n, np.int8)
+    reasons: dict[int, str] = {}
+
+    def flag(idx, name: str, text) -> None:
+        code[idx] = STATUS.index(name)
+        for k in np.atleast_1d(idx):
+            reasons[int(k)] = text(int(k)) if callable(text) else text
+
+    flag(np.flatnonzero(~solved.converged), "unreachable",
+         lambda k: f"closure '{solved.worst[k]}' residual {solved.residual[k]:.3g} after solving")
     origin = solved.state.p
-    gj = generalized_jacobian(mech, solved.placements, origin)
+    gj = generalized_jacobian(mech, solved.placements, origin, with_twists=keep_jacobian)
     for bases in gj.limbs:
-        limb_bad = (bases.conditioning < LIMB_TOL) & (status == "ok")
-        status[limb_bad] = "singular-limb"
-        message[limb_bad] = f"the joint screws of limb '{bases.name}' are dependent"
+        flag(np.flatnonzero((bases.conditioning < LIMB_TOL) & (code == 0)), "singular-limb",
+             f"the joint screws of limb '{bases.name}' are dependent")
     J = gj.J
     L = mech.length_scale
-    ratio, _ = _unit_rank_ratio(J, L)
-    singular = (ratio < SINGULAR_TOL) & (status == "ok")
-    if singular.any():
+    singular = np.flatnonzero(_maybe_singular(J, L) & (code == 0))
+    if singular.size:
         rc = 6 - f
-        if gj.J_c.shape[1]:
-            _, s_c = _unit_rank_ratio(gj.J_c[singular], L)
-            lost = s_c[:, min(rc, s_c.shape[1]) - 1] / s_c[:, 0] < SINGULAR_TOL if rc > 0 else np.zeros(len(s_c), bool)
-        else:
-            lost = np.zeros(singular.sum(), bool)
-        idx = np.flatnonzero(singular)
-        status[idx[lost]] = "singular-constraint"
-        message[idx[lost]] = "constraint singularity: the constraint wrenches J_c lose rank"
-        status[idx[~lost]] = "singular-actuation"
-        message[idx[~lost]] = "actuation singularity: J loses rank while J_c keeps full rank"
-    ok = status == "ok"
+        lost = np.zeros(len(singular), bool)
+        if gj.J_c.shape[1] and rc > 0:
+            s_c = np.linalg.svd(_unit_free(gj.J_c[singular], L), compute_uv=False)
+            lost = s_c[:, min(rc, s_c.shape[1]) - 1] / s_c[:, 0] < SINGULAR_TOL
+        flag(singular[lost], "singular-constraint", "constraint singularity: the constraint wrenches J_c lose rank")
+        flag(singular[~lost], "singular-actuation", "actuation singularity: J loses rank while J_c keeps full rank")
+    ok = code == 0
     J_pa = np.full((n, f, f), np.nan)
     sv = np.full((n, f), np.nan)
     kappa = np.full(n, np.nan)
@@ -228,7 +259,8 @@ def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = Fal
             s_m = np.linalg.svd(M, compute_uv=False)
             good = s_m[:, -1] > s_m[:, 0] / KAPPA_MAX
             J_ok = np.full_like(M, np.nan)
-            J_ok[good] = np.linalg.inv(M[good])
+            if want_J_pa:
+                J_ok[good] = np.linalg.inv(M[good])
             s_ok = 1.0 / s_m[:, ::-1]
         else:
             if J.shape[1] != 6:
@@ -245,9 +277,9 @@ def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = Fal
         J_pa[idx[good]] = J_ok[good]
         sv[idx[good]] = s_ok[good]
         kappa[idx[good]] = s_ok[good, 0] / s_ok[good, -1]
-        status[idx[~good]] = "singular-points" if spec.method == "eq12" else "singular-actuation"
-        message[idx[~good]] = (
-            "the chosen point rows cannot measure the platform motion here" if spec.method == "eq12"
-            else "J_ww (or J_vv) is singular: the chosen coordinates are not independent here"
-        )
-    return DhjBatch(J_pa, sv, kappa, status, message, gj if keep_jacobian else None)
+        if spec.method == "eq12":
+            flag(idx[~good], "singular-points", "the chosen point rows cannot measure the platform motion here")
+        else:
+            flag(idx[~good], "singular-actuation",
+                 "J_ww (or J_vv) is singular: the chosen coordinates are not independent here")
+    return DhjBatch(J_pa, sv, kappa, code, reasons, gj if keep_jacobian else None)

@@ -31,6 +31,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .batched import cross
+
 # position constraint kind, orientation constraint kind, permissions (kind, direction, frame)
 CLOSURE_TYPES: dict[str, tuple[str, str | None, tuple[tuple[str, str, int], ...]]] = {
     "fixed": ("point", "full", ()),
@@ -40,6 +42,18 @@ CLOSURE_TYPES: dict[str, tuple[str, str | None, tuple[tuple[str, str, int], ...]
     "cylindrical": ("line", "axis", (("rot", "axis", 1), ("trans", "axis", 1))),
     "prismatic": ("line", "full", (("trans", "axis", 1),)),
     "planar": ("plane", "axis", (("trans", "u", 1), ("trans", "v", 1), ("rot", "axis", 1))),
+}
+# The implicit joint's own constraint wrenches, reciprocal to its permissions:
+# ("force", direction) is a pure force through the joint centre, ("couple", direction) a pure moment.
+CLOSURE_WRENCHES: dict[str, tuple[tuple[str, str, int], ...]] = {
+    "fixed": (("force", "ex", 1), ("force", "ey", 1), ("force", "ez", 1),
+              ("couple", "ex", 1), ("couple", "ey", 1), ("couple", "ez", 1)),
+    "revolute": (("force", "ex", 1), ("force", "ey", 1), ("force", "ez", 1), ("couple", "u", 1), ("couple", "v", 1)),
+    "universal": (("force", "ex", 1), ("force", "ey", 1), ("force", "ez", 1), ("couple", "normal12", 1)),
+    "spherical": (("force", "ex", 1), ("force", "ey", 1), ("force", "ez", 1)),
+    "cylindrical": (("force", "u", 1), ("force", "v", 1), ("couple", "u", 1), ("couple", "v", 1)),
+    "prismatic": (("force", "u", 1), ("force", "v", 1), ("couple", "ex", 1), ("couple", "ey", 1), ("couple", "ez", 1)),
+    "planar": (("force", "axis", 1), ("couple", "u", 1), ("couple", "v", 1)),
 }
 _POSITION_COUNT = {"point": 3, "line": 2, "plane": 1}
 _ROTATION_COUNT = {"full": 3, "axis": 2, "normal": 1, None: 0}
@@ -69,7 +83,19 @@ class FrameRef:
 
     def world(self, R_joint: np.ndarray, p_joint: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """World placement (N, 3, 3), (N, 3) from the joint's world placement."""
-        return R_joint @ self.R, p_joint + R_joint @ self.p
+        p = p_joint + np.einsum("nij,j->ni", R_joint, self.p) if self.offset else p_joint
+        R = R_joint if self.aligned else np.einsum("nij,jk->nik", R_joint, self.R)
+        return R, p
+
+    @property
+    def aligned(self) -> bool:
+        """True when the frame's axes are those of its joint."""
+        return self.__dict__.setdefault("_aligned", bool(np.array_equal(self.R, np.eye(3))))
+
+    @property
+    def offset(self) -> bool:
+        """True when the frame's origin is off its joint's origin."""
+        return self.__dict__.setdefault("_offset", bool(np.any(self.p)))
 
 
 @dataclass(frozen=True)
@@ -108,15 +134,20 @@ class Closure:
     def residual_and_jacobian(self, R1, p1, twist1, R2, p2, twist2):
         """Constraint residuals (N, m) [m, rad] and their derivatives (N, m, k).
 
+        Residuals are in frame1 axes, except those of a spherical closure,
+        which are the world-axes gap between the two frame origins.
+
         Args:
             R1, p1, R2, p2: world placements of the two frames.
             twist1, twist2: (N, 6, k) world-axes twists ``[v; w]`` of the frame
                 origins per unit rate of each of the k unknowns.
         """
-        R1t = np.swapaxes(R1, -1, -2)
         d = p2 - p1
+        if self.position_kind == "point" and self.rotation_kind is None:  # residual in world axes
+            return d, twist2[:, :3] - twist1[:, :3]
+        R1t = np.swapaxes(R1, -1, -2)
         p_rel = np.einsum("nji,nj->ni", R1, d)  # frame2 origin in frame1 [m]
-        v_rel = twist2[:, :3] - twist1[:, :3] - np.cross(twist1[:, 3:], d[:, :, None], axis=1)
+        v_rel = twist2[:, :3] - twist1[:, :3] - cross(twist1[:, 3:], d[:, :, None], axis=1)
         dp_rel = R1t @ v_rel
         w_rel = R1t @ (twist2[:, 3:] - twist1[:, 3:])  # relative angular velocity, frame1 axes
         res, jac = [], []
@@ -142,13 +173,13 @@ class Closure:
                 b = R12 @ (self.R12_ref.T @ self.axis)  # the held axis, as carried by frame2
                 u, v = self._u_v()
                 res.append(np.stack([b @ u, b @ v], axis=-1))
-                bu, bv = np.cross(b, u), np.cross(b, v)
+                bu, bv = cross(b, u), cross(b, v)
                 jac.append(np.stack([np.einsum("ni,nik->nk", bu, w_rel), np.einsum("ni,nik->nk", bv, w_rel)], 1))
             else:  # "normal": the two universal axes keep their reference angle
                 b = R12 @ self.axis2
                 ref = float(self.axis @ (self.R12_ref @ self.axis2))
                 res.append((b @ self.axis - ref)[:, None])
-                jac.append(np.einsum("ni,nik->nk", np.cross(b, self.axis), w_rel)[:, None, :])
+                jac.append(np.einsum("ni,nik->nk", cross(b, self.axis), w_rel)[:, None, :])
         return np.concatenate(res, axis=1), np.concatenate(jac, axis=1)
 
     def flipped(self, R1, R2) -> np.ndarray:
@@ -158,17 +189,43 @@ class Closure:
         E = np.swapaxes(R1, -1, -2) @ R2 @ self.R12_ref.T
         return np.trace(E, axis1=1, axis2=2) < 1.0
 
+    def _direction(self, name: str, R1, R2) -> np.ndarray:
+        """World direction (N, 3) named in the permission and wrench tables."""
+        if name in ("ex", "ey", "ez"):
+            return R1[:, :, "xyz".index(name[1])]
+        if name == "axis2":
+            return R2 @ self.axis2
+        if name == "normal12":
+            normal = cross(R1 @ self.axis, R2 @ self.axis2)
+            return normal / np.linalg.norm(normal, axis=1, keepdims=True)
+        local = {"axis": self.axis, "u": self._u_v()[0], "v": self._u_v()[1]}[name]
+        return R1 @ local
+
+    def wrenches(self, R1, R2, p2, origin) -> np.ndarray:
+        """The implicit joint's constraint wrenches ``[f; tau]`` at O', (N, 6, n_constraints).
+
+        They span the wrenches reciprocal to :meth:`screws`: forces through the
+        joint centre and couples (table :data:`CLOSURE_WRENCHES`).
+        """
+        arm = p2 - origin
+        table = CLOSURE_WRENCHES[self.type]
+        out = np.zeros((R1.shape[0], 6, len(table)))
+        for k, (kind, name, _) in enumerate(table):
+            d = self._direction(name, R1, R2)
+            if kind == "force":
+                out[:, :3, k] = d
+                out[:, 3:, k] = cross(arm, d)
+            else:
+                out[:, 3:, k] = d
+        return out
+
     def screws(self, R1, R2, p2, origin) -> np.ndarray:
         """Unit twists of the implicit joint at O' in world axes, (N, 6, n_permissions)."""
         from .screws import prismatic_screw, revolute_screw
 
-        u, v = self._u_v()
-        local = {"axis": self.axis, "axis2": self.axis2, "u": u, "v": v}
         cols = []
-        for kind, name, frame in CLOSURE_TYPES[self.type][2]:
-            direction = local[name] if name in local else np.eye(3)["xyz".index(name[1])]
-            R = R1 if frame == 1 else R2
-            axis_world = R @ direction
+        for kind, name, _ in CLOSURE_TYPES[self.type][2]:
+            axis_world = self._direction(name, R1, R2)
             if kind == "rot":
                 cols.append(revolute_screw(axis_world, p2, origin))
             else:

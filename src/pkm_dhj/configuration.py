@@ -133,7 +133,7 @@ class Configuration:
         batch = evaluate(mech, spec, self._one())
         status = batch.status[0]
         if status != "ok":
-            raise SingularityError(f"{mech.name}: {batch.message[0]} at {self._describe()}", status.split("-")[-1])
+            raise SingularityError(f"{mech.name}: {batch.reasons[0]} at {self._describe()}", status.split("-")[-1])
         return Dexterity(batch.J_pa[0], batch.singular_values[0], float(batch.kappa[0]), spec.rows, spec.method, spec)
 
     def _describe(self) -> str:
@@ -161,9 +161,12 @@ def solve_pose(mech, start: Configuration | None = None, **task) -> Configuratio
     """
     sys = system(mech, "inverse")
     values = task_array(mech, task)
-    state = sys.reference_state(1) if start is None else _state_of(start)
-    sys.set_task(state, values)
-    result = sys.solve(state)
+    if start is None:
+        result = sys.solve_from_reference(values)
+    else:
+        state = _state_of(start)
+        sys.set_task(state, values)
+        result = sys.solve(state)
     _raise_unreachable(mech, result, ", ".join(f"{k}={v:.6g}" for k, v in task.items()))
     return Configuration(mech, result)
 
@@ -181,9 +184,13 @@ def solve_forward(mech, start: Configuration | None = None, **actuators) -> Conf
 
         raise CoordinateError(f"{mech.name}: actuators are {' '.join(names)}; missing {missing}, unknown {extra}")
     sys = system(mech, "forward")
-    state = sys.reference_state(1) if start is None else _state_of(start)
-    sys.set_actuators(state, np.array([[actuators[n] for n in names]]))
-    result = sys.solve(state)
+    values = np.array([[float(actuators[n]) for n in names]])
+    if start is None:
+        result = sys.solve_from_reference(values)
+    else:
+        state = _state_of(start)
+        sys.set_actuators(state, values)
+        result = sys.solve(state)
     _raise_unreachable(mech, result, "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items()))
     return Configuration(mech, result)
 

@@ -134,6 +134,10 @@ def best_rows(permitted_twists_R0: np.ndarray, f: int, beta=DEFAULT_BETA) -> tup
 
 def twist_map(J: np.ndarray, J_a: np.ndarray) -> np.ndarray:
     """``(J^T J)^-1 J_a^T`` (N, 6, f): platform twist at O' per unit actuator rate (eq. 12)."""
+    if J.shape[1] == 6:  # square J: (J^T J)^-1 J^T = J^-1, and J^T [I; 0] = J_a^T
+        rhs = np.zeros((J.shape[0], 6, J_a.shape[1]))
+        rhs[:, np.arange(J_a.shape[1]), np.arange(J_a.shape[1])] = 1.0
+        return np.linalg.solve(J, rhs)
     Jt = np.swapaxes(J, 1, 2)
     return np.linalg.solve(Jt @ J, np.swapaxes(J_a, 1, 2))
 

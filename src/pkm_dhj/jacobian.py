@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .kinematics import PRISMATIC, Placements
-from .screws import actuation_wrenches, prismatic_screw, reciprocal_bases, revolute_screw
+from .batched import diagonal_ratio
+from .screws import prismatic_screw, reciprocal_bases, revolute_screw
 
 LIMB_TOL = 1e-9  # relative singular value below which a limb's screws are dependent
 
@@ -25,11 +26,13 @@ class LimbBases:
 
     Attributes:
         Ta: joint unit twists as columns (N, 6, n_i) - the twist space of permissions.
-        Wc: constraint wrenches as columns (N, 6, 6 - n_i), orthonormal.
-        Tc: restriction twists (N, 6, 6 - n_i), ``Wc^T Tc = I``.
+        Wc: constraint wrenches as columns (N, 6, 6 - n_i).
+        Tc: restriction twists (N, 6, 6 - n_i), ``Tc = Wc (Wc^T Wc)^-1`` so that
+            ``Wc^T Tc = I`` and every J_c row is normalised to unit work.
         Wa: normalised actuation wrench (N, 6) or None for a passive limb;
             ``Wa . Ta[:, :, g] = 1`` and ``Wa . Ta[:, :, j] = 0`` for j != g.
-        conditioning: smallest / largest singular value of Ta (N,).
+        conditioning: smallest / largest |R_kk| of the QR factor of Ta (N,),
+            zero where the limb's joint screws are dependent.
     """
 
     name: str
@@ -58,8 +61,12 @@ class GeneralizedJacobian:
         return np.concatenate([self.J_a, self.J_c], axis=1)
 
 
-def limb_screws(mech, limb, fk: Placements, origin: np.ndarray) -> np.ndarray:
-    """Joint unit twists of a limb at O' (``origin`` (N, 3) [m]), (N, 6, n_i)."""
+def tree_screws(mech, limb, fk: Placements, origin: np.ndarray) -> np.ndarray:
+    """Unit twists of a limb's tree joints at O' (``origin`` (N, 3) [m]), (N, 6, n_t).
+
+    A joint traversed from child to parent on the way to the platform counts
+    with the opposite sign.
+    """
     kin = mech.kinematics
     cols = []
     for d, sign in zip(limb.dofs, limb.signs):
@@ -69,39 +76,58 @@ def limb_screws(mech, limb, fk: Placements, origin: np.ndarray) -> np.ndarray:
             screw = prismatic_screw(axis)
         else:
             screw = revolute_screw(axis, fk.p[:, j], origin)
-        cols.append(sign * screw)
-    S = np.stack(cols, axis=-1) if cols else np.zeros((origin.shape[0], 6, 0))
+        cols.append(screw if sign > 0 else -screw)
+    return np.stack(cols, axis=-1) if cols else np.zeros((origin.shape[0], 6, 0))
+
+
+def _closure_frames(limb, fk: Placements):
     c = limb.closure
-    if c is not None:
-        R1, _ = c.frame1.world(fk.R[:, c.frame1.joint], fk.p[:, c.frame1.joint])
-        R2, p2 = c.frame2.world(fk.R[:, c.frame2.joint], fk.p[:, c.frame2.joint])
-        S = np.concatenate([S, c.screws(R1, R2, p2, origin)], axis=-1)
+    R1, _ = c.frame1.world(fk.R[:, c.frame1.joint], fk.p[:, c.frame1.joint])
+    R2, p2 = c.frame2.world(fk.R[:, c.frame2.joint], fk.p[:, c.frame2.joint])
+    return R1, R2, p2
+
+
+def limb_screws(mech, limb, fk: Placements, origin: np.ndarray) -> np.ndarray:
+    """All joint unit twists of a limb at O', tree joints then closure joints, (N, 6, n_i)."""
+    S = tree_screws(mech, limb, fk, origin)
+    if limb.closure is not None:
+        R1, R2, p2 = _closure_frames(limb, fk)
+        S = np.concatenate([S, limb.closure.screws(R1, R2, p2, origin)], axis=-1)
     return S
 
 
-def limb_bases(mech, limb, fk: Placements, origin: np.ndarray) -> LimbBases:
-    """Ta, Wc, Tc and the actuation wrench of one limb (METHOD.md sec. 2)."""
-    S = limb_screws(mech, limb, fk, origin)
-    n = S.shape[-1]
-    if n > 6:
-        raise ValueError(f"limb '{limb.name}' has {n} joints; at most 6 are supported")
-    U, s, Vt = reciprocal_bases(S)
-    Wc = U[:, :, n:]
-    conditioning = s[:, -1] / s[:, 0] if n else np.ones(S.shape[0])
-    Wa = None
-    if limb.actuated is not None:
-        Wa = actuation_wrenches(U, np.where(s > 0, s, np.inf), Vt, limb.actuated)
-    return LimbBases(limb.name, S, Wc, Wc, Wa, conditioning)
+def limb_bases(mech, limb, fk: Placements, origin: np.ndarray, with_twists: bool = True) -> LimbBases:
+    """Ta, Wc, Tc and the actuation wrench of one limb (METHOD.md sec. 2).
+
+    With ``with_twists=False`` the twist bases ``Ta`` and ``Tc`` are left out
+    (None): J needs only the wrenches.
+    """
+    S_tree = tree_screws(mech, limb, fk, origin)
+    W_closure = None
+    if limb.closure is not None:
+        R1, R2, p2 = _closure_frames(limb, fk)
+        W_closure = limb.closure.wrenches(R1, R2, p2, origin)
+    m = 6 if W_closure is None else W_closure.shape[-1]
+    if S_tree.shape[-1] > m:
+        raise ValueError(f"limb '{limb.name}' has {S_tree.shape[-1] + 6 - m} joints; at most 6 are supported")
+    Wc, Wa, R = reciprocal_bases(W_closure, S_tree, limb.actuated)
+    conditioning = diagonal_ratio(R) if S_tree.shape[-1] else np.ones(origin.shape[0])
+    Ta = Tc = None
+    if with_twists:
+        Ta = limb_screws(mech, limb, fk, origin)
+        gram = np.swapaxes(Wc, 1, 2) @ Wc
+        Tc = Wc @ np.linalg.inv(gram) if Wc.shape[-1] else Wc
+    return LimbBases(limb.name, Ta, Wc, Tc, Wa, conditioning)
 
 
-def generalized_jacobian(mech, fk: Placements, origin: np.ndarray) -> GeneralizedJacobian:
+def generalized_jacobian(mech, fk: Placements, origin: np.ndarray, with_twists: bool = True) -> GeneralizedJacobian:
     """J_a and J_c of eq. 8 at O' for the poses of ``fk``.
 
     J_a row k is ``$wa,g_k,k^T / ($wa^T $ta,g_k,k)``, J_c rows are
     ``$wc,j,i^T / ($wc^T $tc,j,i)``; with the bases of :func:`limb_bases`
-    both normalisations are 1.
+    both normalisations are 1 (``Wa . $ta,g = 1`` and ``Wc^T Tc = I``).
     """
-    limbs = [limb_bases(mech, limb, fk, origin) for limb in mech.limbs]
+    limbs = [limb_bases(mech, limb, fk, origin, with_twists) for limb in mech.limbs]
     n = origin.shape[0]
     J_a = np.zeros((n, mech.f, 6))
     for limb, bases in zip(mech.limbs, limbs):

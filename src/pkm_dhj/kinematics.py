@@ -51,7 +51,7 @@ def joint_kind_and_axis(joint) -> tuple[str, np.ndarray | None]:
     raise ValueError(name)
 
 
-@dataclass(frozen=True)
+@dataclass
 class Placements:
     """World placements of every Pinocchio joint for N poses.
 
@@ -94,6 +94,9 @@ class TreeKinematics:
         self.p_place = [np.asarray(model.jointPlacements[j].translation).copy() for j in range(model.njoints)]
         self.K = [None if a is None else skew(a) for a in self.local_axis]
         self.K2 = [None if k is None else k @ k for k in self.K]
+        self.place_identity = [bool(np.allclose(Rp, np.eye(3), rtol=0, atol=0)) for Rp in self.R_place]
+        self.RK = [None if k is None else Rp @ k for Rp, k in zip(self.R_place, self.K)]
+        self.RK2 = [None if k is None else Rp @ k for Rp, k in zip(self.R_place, self.K2)]
         self.dof_names = [model.names[j] for j in self.joint_of_dof]
         self.dof_kind = [self.kind[j] for j in self.joint_of_dof]
 
@@ -124,15 +127,24 @@ class TreeKinematics:
                 R[:, j] = freeflyer_R
                 p[:, j] = freeflyer_p
                 continue
-            Rp = R[:, parent] @ self.R_place[j]  # orientation of the joint frame at theta = 0
-            origin = p[:, parent] + R[:, parent] @ self.p_place[j]
             value = theta[:, self.dof_of_joint[j]]
-            axis_world = Rp @ self.local_axis[j]
+            if parent == 0:  # the joint frame at theta = 0 is fixed in the world
+                Rp, K, K2 = self.R_place[j], self.RK[j], self.RK2[j]
+                origin, axis_world = self.p_place[j], self.R_place[j] @ self.local_axis[j]
+            else:
+                Rpar = R[:, parent]
+                Rp = Rpar if self.place_identity[j] else Rpar @ self.R_place[j]
+                origin = p[:, parent] + np.einsum("nij,j->ni", Rpar, self.p_place[j]) if self.p_place[j].any() \
+                    else p[:, parent]
+                axis_world = np.einsum("nij,j->ni", Rp, self.local_axis[j])
             axis[:, j] = axis_world
             if kind == REVOLUTE:
                 s = np.sin(value)[:, None, None]
                 c = np.cos(value)[:, None, None]
-                R[:, j] = Rp + Rp @ (s * self.K[j] + (1.0 - c) * self.K2[j])
+                if parent == 0:
+                    R[:, j] = Rp + s * K + (1.0 - c) * K2
+                else:
+                    R[:, j] = Rp + Rp @ (s * self.K[j] + (1.0 - c) * self.K2[j])
                 p[:, j] = origin
             else:
                 R[:, j] = Rp

@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .batched import apply_q, cross, householder_reflectors, row_of_inverse_upper
+
 
 def revolute_screw(axis_world: np.ndarray, point_world: np.ndarray, origin_world: np.ndarray) -> np.ndarray:
     """Unit twist ``[(c - O') x s; s]`` of a revolute axis, (N, 6).
@@ -30,7 +32,7 @@ def revolute_screw(axis_world: np.ndarray, point_world: np.ndarray, origin_world
         point_world: a point ``c`` of the axis (N, 3) [m].
         origin_world: the reference point O' (N, 3) [m].
     """
-    return np.concatenate([np.cross(point_world - origin_world, axis_world), axis_world], axis=-1)
+    return np.concatenate([cross(point_world - origin_world, axis_world), axis_world], axis=-1)
 
 
 def prismatic_screw(axis_world: np.ndarray) -> np.ndarray:
@@ -53,28 +55,41 @@ def to_platform_axes(twist_world_axes: np.ndarray, R_world_platform: np.ndarray)
     return np.concatenate([Rt @ twist_world_axes[:, :3], Rt @ twist_world_axes[:, 3:]], axis=1)
 
 
-def reciprocal_bases(screws: np.ndarray):
-    """Permission / constraint split of a limb's screw system (METHOD.md sec. 2).
+def reciprocal_bases(closure_wrenches: np.ndarray, tree_screws: np.ndarray, actuated: int | None = None):
+    """Constraint wrenches and actuation wrench of a limb (METHOD.md sec. 2, paper eq. 8).
+
+    The limb's wrenches reciprocal to its implicit closure joint are the
+    combinations ``W y`` of that joint's own constraint wrenches ``W``
+    (6 x m).  Of those, the constraint wrenches of the limb are the ones also
+    reciprocal to its tree joints: ``y`` in the left null space of the small
+    matrix ``M = W^T S`` (m x n_t, S the tree joint screws).  With the QR
+    factorisation ``M = Q [R; 0]``:
+
+    * ``Wc = W Q[:, n_t:]``: a basis of ``Ta^perp``, dimension ``6 - n_i``;
+    * the actuation wrench of tree joint ``actuated`` is ``W y_a`` with ``y_a``
+      row ``actuated`` of the pseudo-inverse ``R^-1 Q_n^T``: it does unit work
+      on that joint's screw and none on the limb's other joints.  Any other
+      representative differs by a constraint wrench and gives the same J_pa
+      (METHOD.md sec. 4).
 
     Args:
-        screws: joint unit twists of the limb as columns, (N, 6, n).
+        closure_wrenches: ``W`` (N, 6, m), or None for a limb without closure
+            (then ``W = I``).
+        tree_screws: ``S`` (N, 6, n_t) unit twists of the limb's tree joints.
+        actuated: index of the actuated joint among the tree joints, or None.
 
     Returns:
-        ``(U, s, Vt)`` of the SVD ``screws = U diag(s) Vt`` with ``U`` (N, 6, 6).
-        The constraint wrenches ``Wc = Ta^perp`` are the columns ``U[:, :, n:]``
-        (orthonormal, so the restriction screws ``Tc = Wc (Wc^T Wc)^-1 = Wc``).
+        ``Wc`` (N, 6, m - n_t), ``Wa`` (N, 6) or None, and ``R`` (N, n_t, n_t).
     """
-    return np.linalg.svd(screws, full_matrices=True)
-
-
-def actuation_wrenches(U: np.ndarray, s: np.ndarray, Vt: np.ndarray, joint: int) -> np.ndarray:
-    """Actuation wrench of joint ``joint`` of a limb, normalised (paper eq. 8, J_a row).
-
-    The wrench is the row ``joint`` of the pseudo-inverse of the screw matrix:
-    it does unit work on that joint's screw and none on the limb's other joints,
-    and it is orthogonal to the constraint wrenches (any other representative
-    differs by a constraint wrench and gives the same J_pa, METHOD.md sec. 4).
-    Returns (N, 6).
-    """
-    n = s.shape[-1]
-    return np.einsum("pk,pik->pi", Vt[:, :, joint] / s, U[:, :, :n])
+    N, _, n = tree_screws.shape
+    M = tree_screws if closure_wrenches is None else np.einsum("nim,nij->nmj", closure_wrenches, tree_screws)
+    m = M.shape[1]
+    V, beta, R = householder_reflectors(M)
+    X = np.zeros((N, m, m - n + (actuated is not None)))
+    X[:, n:, : m - n] = np.eye(m - n)
+    if actuated is not None:
+        X[:, :n, -1] = row_of_inverse_upper(R, actuated)
+    Y = apply_q(V, beta, X)
+    WY = Y if closure_wrenches is None else closure_wrenches @ Y
+    Wa = WY[:, :, -1] if actuated is not None else None
+    return WY[:, :, : m - n], Wa, R

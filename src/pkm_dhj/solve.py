@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .batched import cross
 from .closure import Closure, FrameRef
 from .errors import CoordinateError
 from .kinematics import FREEFLYER, PRISMATIC, Placements
@@ -165,7 +166,7 @@ class PoseSystem:
             if rev:
                 a = fk.axis[:, rev]
                 out[:, 3:, rev_cols] = np.swapaxes(a, 1, 2)
-                out[:, :3, rev_cols] = np.swapaxes(np.cross(a, point[:, None, :] - fk.p[:, rev]), 1, 2)
+                out[:, :3, rev_cols] = np.swapaxes(cross(a, point[:, None, :] - fk.p[:, rev]), 1, 2)
             if pri:
                 out[:, :3, pri_cols] = np.swapaxes(fk.axis[:, pri], 1, 2)
         else:
@@ -177,7 +178,7 @@ class PoseSystem:
             if self.rot_cols:
                 w = w_axes  # (N, n_rot, 3)
                 out[:, 3:, self.rot_cols] = np.swapaxes(w, 1, 2)
-                out[:, :3, self.rot_cols] = np.swapaxes(np.cross(w, (point - p_platform)[:, None, :]), 1, 2)
+                out[:, :3, self.rot_cols] = np.swapaxes(cross(w, (point - p_platform)[:, None, :]), 1, 2)
         return out
 
     # ----- evaluation --------------------------------------------------------
@@ -204,35 +205,55 @@ class PoseSystem:
             return np.zeros((n, 0, 3))
         return angular_axes(self.mech.orientation, state.angles)[:, self.free_angles]
 
-    def evaluate(self, state: PoseState, with_jacobian: bool = True):
-        """Residuals (N, m), Jacobian (N, m, n_unknowns) or None, placements."""
-        fk = self.placements(state)
-        pose_axes = (state.p, self._rotation_axes(state))
-        res, jac = [], []
-        equations = [(c, None) for c in self.mech.closures]
+    def _equations(self):
+        out = [(c, False) for c in self.mech.closures]
         if self._pose_closure is not None:
-            equations.append((self._pose_closure, "target"))
-        for closure, special in equations:
-            frames = []
-            for frame in (closure.frame1, closure.frame2):
-                if special and frame.joint < 0:
-                    R, p = state.R, state.p
-                else:
-                    R, p = frame.world(fk.R[:, frame.joint], fk.p[:, frame.joint])
-                tw = self.frame_twists(frame.joint, p, fk, pose_axes) if with_jacobian else None
-                frames.append((R, p, tw))
-            (R1, p1, t1), (R2, p2, t2) = frames
-            if with_jacobian:
-                r, J = closure.residual_and_jacobian(R1, p1, t1, R2, p2, t2)
-                jac.append(J)
-            else:
-                zero = np.zeros((R1.shape[0], 6, 0))
-                r, _ = closure.residual_and_jacobian(R1, p1, zero, R2, p2, zero)
-            res.append(r)
+            out.append((self._pose_closure, True))
+        return out
+
+    def _frame(self, frame: FrameRef, virtual: bool, state: PoseState, fk: Placements):
+        if virtual and frame.joint < 0:
+            return state.R, state.p
+        return frame.world(fk.R[:, frame.joint], fk.p[:, frame.joint])
+
+    def residuals(self, state: PoseState) -> tuple[np.ndarray, Placements]:
+        """Residuals (N, m) [m, rad] of all equations and the joint placements.
+
+        The placements carry the frames' world placements for :meth:`jacobian`.
+        """
+        fk = self.placements(state)
         n = state.theta.shape[0]
-        r = np.concatenate(res, axis=1) if res else np.zeros((n, 0))
-        J = (np.concatenate(jac, axis=1) if jac else np.zeros((n, 0, self.n_unknowns))) if with_jacobian else None
-        return r, J, fk
+        none = np.zeros((n, 6, 0))
+        res, frames = [], []
+        for closure, virtual in self._equations():
+            f1 = self._frame(closure.frame1, virtual, state, fk)
+            f2 = self._frame(closure.frame2, virtual, state, fk)
+            frames.append((f1, f2))
+            res.append(closure.residual_and_jacobian(f1[0], f1[1], none, f2[0], f2[1], none)[0])
+        fk.frames = frames
+        return (np.concatenate(res, axis=1) if res else np.zeros((n, 0))), fk
+
+    def jacobian(self, state: PoseState, fk: Placements) -> np.ndarray:
+        """Derivatives (N, m, n_unknowns) of the residuals with respect to the unknowns."""
+        pose_axes = (state.p, self._rotation_axes(state))
+        jac = []
+        frames = getattr(fk, "frames", None)
+        for k, (closure, virtual) in enumerate(self._equations()):
+            if frames is not None:
+                (R1, p1), (R2, p2) = frames[k]
+            else:
+                R1, p1 = self._frame(closure.frame1, virtual, state, fk)
+                R2, p2 = self._frame(closure.frame2, virtual, state, fk)
+            t1 = self.frame_twists(closure.frame1.joint, p1, fk, pose_axes)
+            t2 = self.frame_twists(closure.frame2.joint, p2, fk, pose_axes)
+            jac.append(closure.residual_and_jacobian(R1, p1, t1, R2, p2, t2)[1])
+        n = state.theta.shape[0]
+        return np.concatenate(jac, axis=1) if jac else np.zeros((n, 0, self.n_unknowns))
+
+    def evaluate(self, state: PoseState):
+        """Residuals, their Jacobian and the placements (for tests and diagnostics)."""
+        r, fk = self.residuals(state)
+        return r, self.jacobian(state, fk), fk
 
     def update(self, state: PoseState, step: np.ndarray) -> None:
         nd = len(self.free_dofs)
@@ -266,8 +287,18 @@ class PoseSystem:
         return bad
 
     # ----- Newton ------------------------------------------------------------
-    def solve(self, state: PoseState, max_iter: int = 40) -> SolveResult:
-        """Drive the residuals of ``state`` (modified in place) to zero."""
+    def solve(self, state: PoseState, max_iter: int = 40, tol: float | None = None) -> SolveResult:
+        """Drive the residuals of ``state`` (modified in place) to zero.
+
+        Damped Gauss-Newton; once the residual falls quadratically the last
+        Jacobian is reused for the final (chord) steps.
+
+        Args:
+            state: starting poses; on return, the solved poses.
+            max_iter: iteration limit.
+            tol: largest accepted residual [m or rad] (default ``self.tol``).
+        """
+        tol = self.tol if tol is None else tol
         n = state.theta.shape[0]
         residual = np.full(n, np.inf)
         worst = np.zeros(n, int)
@@ -279,10 +310,12 @@ class PoseSystem:
         active = np.arange(n)
         sub = state.take(active)
         iterations = 0
+        r, fk = self.residuals(sub)
+        factor = None  # the last Jacobian, as needed by _step
+        previous = None
         for iterations in range(1, max_iter + 1):
-            r, J, fk = self.evaluate(sub)
             err = np.abs(r).max(axis=1) if r.shape[1] else np.zeros(len(active))
-            ok = err < self.tol
+            ok = err < tol
             residual[active] = err
             worst[active] = np.abs(r).argmax(axis=1) if r.shape[1] else 0
             if ok.any():
@@ -293,22 +326,27 @@ class PoseSystem:
                 state.put(idx, finished)
                 out_R[idx], out_p[idx], out_a[idx] = fk_ok.R, fk_ok.p, fk_ok.axis
                 done[idx] = True
-            keep = ~ok
-            if not keep.any():
+            if ok.all():
                 break
-            active = active[keep]
-            sub = sub.take(keep)
-            r, J = r[keep], J[keep]
-            step = self._step(r, J)
-            self.update(sub, step)
-        else:
-            # record the last iterate of the poses that did not converge
-            r, _, fk = self.evaluate(sub, with_jacobian=False)
-            residual[active] = np.abs(r).max(axis=1) if r.shape[1] else 0.0
-            worst[active] = np.abs(r).argmax(axis=1) if r.shape[1] else 0
-            self.finish(sub, fk)
-            state.put(active, sub)
-            out_R[active], out_p[active], out_a[active] = fk.R, fk.p, fk.axis
+            if ok.any():
+                keep = ~ok
+                active, sub, r, err = active[keep], sub.take(keep), r[keep], err[keep]
+                fk = _subset(fk, keep)
+                if factor is not None:
+                    factor = (factor[0],) + tuple(a[keep] for a in factor[1:])
+                previous = previous[keep] if previous is not None else None
+            if iterations == max_iter:
+                self.finish(sub, fk)
+                state.put(active, sub)
+                out_R[active], out_p[active], out_a[active] = fk.R, fk.p, fk.axis
+                break
+            quadratic = previous is not None and bool(np.all(err < 1e-3 * previous)) and err.max() < 1e-6 * max(
+                1.0, self.mech.length_scale)
+            if factor is None or not quadratic:
+                factor = self._factor(self.jacobian(sub, fk))
+            previous = err
+            self.update(sub, self._step(r, factor))
+            r, fk = self.residuals(sub)
         placements = Placements(out_R, out_p, out_a)
         if done.any():
             flips = self.flipped(state.take(done), Placements(out_R[done], out_p[done], out_a[done]))
@@ -318,17 +356,81 @@ class PoseSystem:
         worst_names = names[np.where(np.isfinite(residual), worst, len(names) - 1)] if self.n_equations else names[[-1] * n]
         return SolveResult(state, residual, worst_names, done, iterations, placements)
 
-    def _step(self, r: np.ndarray, J: np.ndarray) -> np.ndarray:
-        """Damped Gauss-Newton step (N, n_unknowns) for residuals r and Jacobians J."""
-        Jt = np.swapaxes(J, 1, 2)
-        A = Jt @ J
-        g = np.einsum("nki,nk->ni", J, r)
+    def _factor(self, J: np.ndarray):
+        """What the Newton steps need of a Jacobian: J itself, or its damped normal matrix.
+
+        Square systems are solved by LU directly; over-determined ones (and
+        batches with an exactly singular J) by damped normal equations.
+        """
+        if J.shape[1] == J.shape[2]:
+            return ("square", J)
+        A = np.swapaxes(J, 1, 2) @ J
         scale = np.trace(A, axis1=1, axis2=2) / max(1, A.shape[1])
         A = A + (1e-13 * scale + 1e-300)[:, None, None] * np.eye(A.shape[1])
-        step = -np.linalg.solve(A, g[:, :, None])[:, :, 0]
+        return ("normal", J, A)
+
+    def _step(self, r: np.ndarray, factor) -> np.ndarray:
+        """Damped Gauss-Newton step (N, n_unknowns), each pose's step clamped."""
+        if factor[0] == "square":
+            try:
+                step = -np.linalg.solve(factor[1], r[:, :, None])[:, :, 0]
+            except np.linalg.LinAlgError:
+                J = factor[1]
+                A = np.swapaxes(J, 1, 2) @ J
+                factor = ("normal", J, A + (1e-13 * np.trace(A, axis1=1, axis2=2) / A.shape[1] + 1e-300)[
+                    :, None, None] * np.eye(A.shape[1]))
+        if factor[0] == "normal":
+            _, J, A = factor
+            g = np.einsum("nki,nk->ni", J, r)
+            step = -np.linalg.solve(A, g[:, :, None])[:, :, 0]
         ratio = np.abs(step) / self.clamp
-        factor = np.maximum(1.0, ratio.max(axis=1))
-        return step / factor[:, None]
+        limit = np.maximum(1.0, ratio.max(axis=1))
+        return step / limit[:, None]
+
+    def solve_from_reference(self, values: np.ndarray, tol: float | None = None) -> SolveResult:
+        """Solve from the reference configuration by continuation.
+
+        The targets ``values`` (N, f) (task coordinates in inverse mode,
+        actuator values in forward mode) are approached in steps of at most
+        30 deg or 10 % of the model size, so that the solution stays in the
+        assembly mode of the reference configuration.
+        """
+        n = values.shape[0]
+        state = self.reference_state(n)
+        start = self.reference_values()
+        delta = values - start
+        steps = int(np.ceil(np.max(np.abs(delta) / self.continuation_scale, initial=0.0)))
+        steps = max(1, steps)
+        result = None
+        for k in range(1, steps + 1):
+            target = start + delta * (k / steps)
+            if self.mode == "inverse":
+                self.set_task(state, target)
+            else:
+                self.set_actuators(state, target)
+            final = k == steps
+            result = self.solve(state, tol=tol if final else 1e-6 * max(1.0, self.mech.length_scale),
+                                max_iter=40 if final else 12)
+            state = result.state
+        return result
+
+    @property
+    def continuation_scale(self) -> np.ndarray:
+        """Largest change of each target value per continuation step."""
+        mech = self.mech
+        if self.mode == "inverse":
+            kinds = ["length" if c in ("x", "y", "z") else "angle" for c in mech.task]
+        else:
+            kinds = ["length" if mech.kinematics.dof_kind[d] == PRISMATIC else "angle" for d in mech.actuators]
+        return np.array([0.1 * mech.length_scale if k == "length" else np.radians(30.0) for k in kinds])
+
+    def reference_values(self) -> np.ndarray:
+        """Task coordinates (inverse) or actuator values (forward) at q = 0, (1, f)."""
+        ref = self.reference_state(1)
+        if self.mode == "forward":
+            return ref.theta[:, list(self.mech.actuators)]
+        names = self.mech.pose_coordinates
+        return np.array([[ref.coords[0, names.index(c)] for c in self.mech.task]])
 
     # ----- starting points -----------------------------------------------------
     def reference_state(self, n: int) -> PoseState:
@@ -365,6 +467,15 @@ class PoseSystem:
 
     def set_actuators(self, state: PoseState, values: np.ndarray) -> None:
         state.theta[:, list(self.mech.actuators)] = values
+
+
+def _subset(fk: Placements, keep: np.ndarray) -> Placements:
+    """Placements (and cached frame placements) of a subset of poses."""
+    out = Placements(fk.R[keep], fk.p[keep], fk.axis[keep])
+    frames = getattr(fk, "frames", None)
+    if frames is not None:
+        out.frames = [tuple((R[keep], p[keep]) for R, p in pair) for pair in frames]
+    return out
 
 
 def system(mech, mode: str) -> PoseSystem:

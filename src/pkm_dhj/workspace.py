@@ -1,0 +1,427 @@
+"""Workspace sweeps: J_pa conditioning over grids or lists of task poses.
+
+A sweep solves every pose (warm-started from its neighbour), evaluates J_pa
+and returns an ``xarray.Dataset`` labelled by the task coordinates, in SI
+units, with a status per cell: failed cells hold NaN and say why (``status``
+codes, see :data:`pkm_dhj.analysis.STATUS`).  Saved as NetCDF.
+
+Warm start: the grid is swept along its first axis; every slice starts from
+the solution of the previous slice, extrapolated linearly from the two
+previous ones.  The first slice is itself swept the same way along its first
+axis, down to a line of poses solved from the reference configuration.
+Slices larger than ``chunk_size`` are processed in chunks, so that working
+memory is bounded by the chunk size; the result arrays take about
+``8 (f + ndof + 9)`` bytes per pose.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from .analysis import STATUS, DhjSpec, evaluate, make_spec
+from .errors import CoordinateError
+from .rotations import rotation
+from .solve import PoseState, system
+from .units import ANGLE_UNITS, parse_quantity, unit_of
+
+CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
+EVALUATE_BATCH = 1024  # solved poses gathered before J_pa is evaluated
+SWEEP_TOL = 1e-10  # closure residual accepted in sweeps [m or rad], times max(1, model size)
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One grid axis: a task coordinate name and its values [m or rad]."""
+
+    name: str
+    values: np.ndarray
+
+
+def parse_axis(text: str) -> Axis:
+    """``"z=536.4mm:736.4mm:21"`` (START:STOP:COUNT, inclusive) or ``"psi=0,90deg,180deg"``."""
+    if "=" not in text:
+        raise CoordinateError(f"grid '{text}' must look like NAME=START:STOP:COUNT, e.g. z=536.4mm:736.4mm:21")
+    name, spec = text.split("=", 1)
+    name = name.strip()
+    try:
+        if ":" in spec:
+            parts = spec.split(":")
+            if len(parts) != 3:
+                raise ValueError("expected START:STOP:COUNT")
+            start, stop = _with_shared_unit(parts[0], parts[1])
+            count = int(parts[2])
+            if count < 1:
+                raise ValueError("COUNT must be at least 1")
+            values = np.linspace(start, stop, count)
+        else:
+            items = spec.split(",")
+            values = np.array(_with_shared_unit(*items))
+    except ValueError as exc:
+        raise CoordinateError(f"grid '{text}': {exc}") from exc
+    return Axis(name, values)
+
+
+def _with_shared_unit(*items: str) -> list[float]:
+    """Values where a unit written on the last item also applies to bare numbers (``0:40deg``)."""
+    unit = unit_of(items[-1])
+    return [parse_quantity(t + unit if unit and unit_of(t) == "" else t) for t in items]
+
+
+def check_axes(mech, axes: list[Axis]) -> None:
+    names = [a.name for a in axes]
+    if sorted(names) != sorted(mech.task):
+        raise CoordinateError(
+            f"{mech.name}: a sweep grid needs one axis for each task coordinate ({' '.join(mech.task)}); "
+            f"got {' '.join(names) or 'none'}"
+        )
+
+
+class _Sweeper:
+    """Solves and evaluates a grid slice by slice."""
+
+    def __init__(self, mech, spec: DhjSpec, axes: list[Axis], chunk_size: int, progress, tol: float | None = None):
+        self.mech, self.spec, self.axes = mech, spec, axes
+        self.tol = SWEEP_TOL * max(1.0, mech.length_scale) if tol is None else tol
+        self.sys = system(mech, "inverse")
+        self.chunk_size = chunk_size
+        self.progress = progress
+        self.order = [mech.task.index(a.name) for a in axes]
+        shape = tuple(len(a.values) for a in axes)
+        self.shape = shape
+        n = int(np.prod(shape))
+        f, ndof = mech.f, mech.kinematics.ndof
+        self.kappa = np.full(n, np.nan)
+        self.sv = np.full((n, f), np.nan)
+        self.status = np.zeros(n, np.int8)
+        self.residual = np.full(n, np.nan)
+        self.joints = np.full((n, ndof), np.nan)
+        self.pose = np.full((n, 6), np.nan)
+        self._pending: list = []
+        self._pending_size = 0
+
+    def task_values(self, flat_index: np.ndarray) -> np.ndarray:
+        multi = np.unravel_index(flat_index, self.shape)
+        values = np.empty((len(flat_index), self.mech.f))
+        for axis, idx in zip(self.axes, multi):
+            values[:, self.mech.task.index(axis.name)] = axis.values[idx]
+        return values
+
+    def solve_cells(self, cells: np.ndarray, start: PoseState | None) -> PoseState:
+        """Solve and evaluate the given flat cells from ``start`` (or the reference)."""
+        out = None
+        for lo in range(0, len(cells), self.chunk_size):
+            part = cells[lo : lo + self.chunk_size]
+            st = self.sys.reference_state(len(part)) if start is None else start.take(slice(lo, lo + len(part)))
+            solved = self._solve(part, st, cold=start is None)
+            out = solved if out is None else _concatenate([out, solved])
+            if self.progress is not None:
+                self.progress.update(len(part))
+        return out
+
+    def _solve(self, cells: np.ndarray, state: PoseState, cold: bool) -> PoseState:
+        values = self.task_values(cells)
+        sys = self.sys
+        if cold:
+            result = sys.solve_from_reference(values, tol=self.tol)
+        else:
+            sys.set_task(state, values)
+            result = sys.solve(state, tol=self.tol)
+            failed = ~result.converged
+            if failed.any():  # continuation from the reference for the cells that did not converge
+                idx = np.flatnonzero(failed)
+                retry = sys.solve_from_reference(values[idx], tol=self.tol)
+                _replace(result, idx, retry)
+        self._pending.append((cells, result))
+        self._pending_size += len(cells)
+        if self._pending_size >= EVALUATE_BATCH:
+            self.flush()
+        ok = result.converged
+        # cells that failed restart from the reference in the next slice
+        st = result.state
+        if (~ok).any():
+            st.put(np.flatnonzero(~ok), sys.reference_state(int((~ok).sum())))
+        return st
+
+    def flush(self) -> None:
+        """Evaluate J_pa for the solved cells waiting (batched for speed)."""
+        if not self._pending:
+            return
+        cells = np.concatenate([c for c, _ in self._pending])
+        result = _concatenate_results([r for _, r in self._pending])
+        self._pending, self._pending_size = [], 0
+        batch = evaluate(self.mech, self.spec, result, want_J_pa=False)
+        self.kappa[cells] = batch.kappa
+        self.sv[cells] = batch.singular_values
+        self.status[cells] = batch.code
+        self.residual[cells] = result.residual
+        ok = result.converged
+        self.joints[cells[ok]] = result.state.theta[ok]
+        self.pose[cells[ok]] = result.state.coords[ok]
+
+    def run(self) -> None:
+        self._sweep(np.arange(int(np.prod(self.shape))).reshape(self.shape), None, collect=False)
+        self.flush()
+
+    def _sweep(self, cells: np.ndarray, start: PoseState | None, collect: bool = True) -> PoseState | None:
+        """Sweep an N-d block of cells along its first axis.
+
+        Returns the solved states of the whole block in C order (when ``collect``).
+        """
+        if cells.ndim == 1:
+            return self.solve_cells(cells, start)
+        first = self._sweep(cells[0], start.take(slice(0, cells[0].size)) if start is not None else None)
+        kept = [first] if collect else []
+        history = [first]  # the last three solved slices, oldest first
+        for k in range(1, cells.shape[0]):
+            guess = _extrapolate(history, self.sys)
+            history = history[-2:] + [self.solve_cells(cells[k].ravel(), guess)]
+            if collect:
+                kept.append(history[-1])
+        return _concatenate(kept) if collect else None
+
+
+def _concatenate(states: list[PoseState]) -> PoseState:
+    return PoseState(*(np.concatenate(parts) for parts in zip(*((s.theta, s.R, s.p, s.angles) for s in states))))
+
+
+def _extrapolate(history: list[PoseState], sys) -> PoseState:
+    """Polynomial predictor (up to quadratic) from the last solved slices, oldest first."""
+    weights = {1: (1.0,), 2: (-1.0, 2.0), 3: (1.0, -3.0, 3.0)}[len(history)]
+    guess = PoseState(*(sum(w * getattr(h, name) for w, h in zip(weights, history))
+                        for name in ("theta", "R", "p", "angles")))
+    last = history[-1]
+    if sys.local_rotation:
+        guess.R = last.R.copy()
+        if len(history) > 1:  # repeat the last relative rotation
+            guess.R = last.R @ np.swapaxes(history[-2].R, 1, 2) @ last.R
+    else:
+        guess.R = rotation(sys.mech.orientation, guess.angles)
+    return guess
+
+
+def _concatenate_results(results):
+    if len(results) == 1:
+        return results[0]
+    from .kinematics import Placements
+    from .solve import SolveResult
+
+    cat = np.concatenate
+    return SolveResult(
+        _concatenate([r.state for r in results]), cat([r.residual for r in results]),
+        cat([r.worst for r in results]), cat([r.converged for r in results]), max(r.iterations for r in results),
+        Placements(cat([r.placements.R for r in results]), cat([r.placements.p for r in results]),
+                   cat([r.placements.axis for r in results])),
+    )
+
+
+def _replace(result, idx: np.ndarray, other) -> None:
+    """Overwrite poses ``idx`` of a solve result with those of another."""
+    for name in ("residual", "worst", "converged"):
+        getattr(result, name)[idx] = getattr(other, name)
+    result.state.put(idx, other.state)
+    result.placements.R[idx] = other.placements.R
+    result.placements.p[idx] = other.placements.p
+    result.placements.axis[idx] = other.placements.axis
+
+
+def _run_block(args):
+    """Worker entry: sweep one block of the grid (the last axis split between workers)."""
+    source, xml, spec, axes, chunk_size = args
+    from .model import loads
+
+    mech = loads(xml, source)
+    sweeper = _Sweeper(mech, spec, axes, chunk_size, None)
+    sweeper.run()
+    return sweeper.kappa, sweeper.sv, sweeper.status, sweeper.residual, sweeper.joints, sweeper.pose
+
+
+def sweep(mech, axes, spec: DhjSpec | None = None, chunk_size: int = CHUNK_SIZE, workers: int = 1,
+          progress: bool | None = None):
+    """kappa(J_pa) over the Cartesian product of ``axes``; returns an ``xarray.Dataset``.
+
+    Args:
+        mech: the mechanism.
+        axes: list of :class:`Axis` (or ``(name, values)`` pairs, or strings
+            ``"z=536.4mm:736.4mm:21"``), one per task coordinate, in the order of
+            the dataset's dimensions.
+        spec: how J_pa is formed (default: the model's, see :func:`make_spec`).
+        chunk_size: largest number of poses solved in one batch.
+        workers: processes to use (the last axis is split between them).
+        progress: show a progress bar (default: when stderr is a terminal).
+    """
+    axes = [parse_axis(a) if isinstance(a, str) else a if isinstance(a, Axis) else Axis(a[0], np.asarray(a[1], float))
+            for a in axes]
+    check_axes(mech, axes)
+    spec = spec or make_spec(mech)
+    shape = tuple(len(a.values) for a in axes)
+    n = int(np.prod(shape))
+    workers = max(1, min(int(workers), len(axes[-1].values)))
+    bar = _progress_bar(n, progress, f"sweep {mech.name}")
+    if workers == 1:
+        sweeper = _Sweeper(mech, spec, axes, chunk_size, bar)
+        sweeper.run()
+        arrays = (sweeper.kappa, sweeper.sv, sweeper.status, sweeper.residual, sweeper.joints, sweeper.pose)
+    else:
+        arrays = _parallel(mech, spec, axes, chunk_size, workers, bar)
+    if bar is not None:
+        bar.close()
+    return _dataset(mech, spec, axes, shape, arrays)
+
+
+def _parallel(mech, spec, axes, chunk_size, workers, bar):
+    import multiprocessing as mp
+
+    splits = np.array_split(np.arange(len(axes[-1].values)), workers)
+    jobs = [(mech.source, mech.xml, spec, axes[:-1] + [Axis(axes[-1].name, axes[-1].values[s])], chunk_size)
+            for s in splits]
+    ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
+    with ctx.Pool(workers) as pool:
+        parts = []
+        for part, s in zip(pool.imap(_run_block, jobs), splits):
+            parts.append(part)
+            if bar is not None:
+                bar.update(int(np.prod([len(a.values) for a in axes[:-1]])) * len(s))
+    shape_head = tuple(len(a.values) for a in axes[:-1])
+    out = []
+    for k in range(6):
+        blocks = [p[k].reshape(shape_head + (len(s),) + p[k].shape[1:]) for p, s in zip(parts, splits)]
+        joined = np.concatenate(blocks, axis=len(shape_head))
+        out.append(joined.reshape((-1,) + p[k].shape[1:]))
+    return tuple(out)
+
+
+def _progress_bar(total: int, progress: bool | None, desc: str):
+    import sys
+
+    if progress is None:
+        progress = sys.stderr.isatty()
+    if not progress:
+        return None
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, desc=desc, unit="pose", unit_scale=True, smoothing=0.1)
+
+
+def sweep_poses(mech, poses: np.ndarray, spec: DhjSpec | None = None, chunk_size: int = CHUNK_SIZE,
+                progress: bool | None = None):
+    """kappa(J_pa) at an explicit list of task poses (P, f) [SI], in ``mech.task`` order.
+
+    Each pose is warm-started from the previous one's solution when they are
+    processed in the given order within a chunk... poses are solved in batches
+    from the reference configuration, with continuation for those that fail.
+    """
+    poses = np.atleast_2d(np.asarray(poses, float))
+    if poses.shape[1] != mech.f:
+        raise CoordinateError(f"{mech.name}: poses need {mech.f} columns ({' '.join(mech.task)}), got {poses.shape[1]}")
+    spec = spec or make_spec(mech)
+    axes = [Axis("pose", np.arange(len(poses), dtype=float))]
+    sweeper = _Sweeper(mech, spec, axes, chunk_size, _progress_bar(len(poses), progress, f"poses {mech.name}"))
+    sweeper.task_values = lambda cells: poses[cells]
+    sweeper.solve_cells(np.arange(len(poses)), None)
+    sweeper.flush()
+    if sweeper.progress is not None:
+        sweeper.progress.close()
+    arrays = (sweeper.kappa, sweeper.sv, sweeper.status, sweeper.residual, sweeper.joints, sweeper.pose)
+    ds = _dataset(mech, spec, axes, (len(poses),), arrays)
+    for k, name in enumerate(mech.task):
+        ds = ds.assign_coords({name: ("pose", poses[:, k], _coord_attrs(name))})
+    return ds
+
+
+def _coord_attrs(name: str) -> dict:
+    angle = name not in ("x", "y", "z", "pose")
+    return {"units": "rad" if angle else ("1" if name == "pose" else "m"),
+            "long_name": f"task coordinate {name}" if name != "pose" else "pose index"}
+
+
+def _dataset(mech, spec: DhjSpec, axes, shape, arrays):
+    import xarray as xr
+
+    from . import __version__
+
+    kappa, sv, status, residual, joints, pose = arrays
+    dims = tuple(a.name for a in axes)
+    coords = {a.name: (a.name, a.values, _coord_attrs(a.name)) for a in axes}
+    coords["singular_value"] = ("singular_value", np.arange(1, mech.f + 1))
+    coords["joint"] = ("joint", np.array(mech.dof_names, dtype=object))
+    coords["pose_coordinate"] = ("pose_coordinate", np.array(mech.pose_coordinates, dtype=object))
+    unit = spec.units.unit
+    data = {
+        "kappa": (dims, kappa.reshape(shape), {"long_name": "condition number of J_pa", "units": "1"}),
+        "singular_values": (dims + ("singular_value",), sv.reshape(shape + (mech.f,)),
+                            {"long_name": "singular values of J_pa, descending", "units": unit}),
+        "status": (dims, status.reshape(shape), {
+            "long_name": "cell status", "flag_values": np.arange(len(STATUS), dtype=np.int8),
+            "flag_meanings": " ".join(STATUS)}),
+        "residual": (dims, residual.reshape(shape), {"long_name": "largest closure residual", "units": "m or rad"}),
+        "joints": (dims + ("joint",), joints.reshape(shape + (joints.shape[1],)),
+                   {"long_name": "joint values (displacement from q = 0)", "units": "m or rad"}),
+        "pose": (dims + ("pose_coordinate",), pose.reshape(shape + (6,)),
+                 {"long_name": "platform pose: O' position and orientation angles", "units": "m, rad"}),
+    }
+    attrs = {
+        "title": f"kappa(J_pa) of {mech.name}",
+        "model": os.path.abspath(mech.source) if os.path.exists(mech.source) else mech.source,
+        "model_name": mech.name,
+        "task_coordinates": " ".join(mech.task),
+        "orientation": mech.orientation,
+        "method": spec.method,
+        "rows": " ".join(spec.rows),
+        "rows_chosen_by": spec.chosen_by,
+        "p": spec.p,
+        "p_units": "m",
+        "beta": np.array(spec.beta),
+        "dimensionless": int(spec.units.dimensionless),
+        "J_pa_units": unit,
+        "units_note": spec.units.note,
+        "pkm_dhj_version": __version__,
+        "Conventions": "CF-1.8",
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def save(ds, path) -> None:
+    """Write a sweep to NetCDF (netCDF4 format)."""
+    ds.to_netcdf(path, engine="netcdf4")
+
+
+def open_sweep(path):
+    """Open a saved sweep as an ``xarray.Dataset`` (loaded into memory)."""
+    import xarray as xr
+
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()
+
+
+def figures_of_merit(ds) -> dict[str, float]:
+    """Global indices over the cells that are ok.
+
+    ``mean_kappa``, ``worst_kappa``, ``best_kappa``, and the global conditioning
+    index ``gci`` = workspace mean of 1/kappa (over the grid cells; cells are
+    equally weighted), plus the fraction of cells that failed.
+    """
+    kappa = np.asarray(ds["kappa"].values, float).ravel()
+    ok = np.asarray(ds["status"].values).ravel() == 0
+    values = kappa[ok]
+    if values.size == 0:
+        return {"mean_kappa": math.nan, "worst_kappa": math.nan, "best_kappa": math.nan, "gci": math.nan,
+                "failed_fraction": 1.0, "cells": int(kappa.size)}
+    return {
+        "mean_kappa": float(values.mean()),
+        "worst_kappa": float(values.max()),
+        "best_kappa": float(values.min()),
+        "gci": float((1.0 / values).mean()),
+        "failed_fraction": float(1.0 - ok.mean()),
+        "cells": int(kappa.size),
+    }
+
+
+def angle_axes_in_degrees(name: str) -> bool:
+    return name not in ("x", "y", "z")
+
+
+__all__ = ["Axis", "parse_axis", "sweep", "sweep_poses", "save", "open_sweep", "figures_of_merit", "ANGLE_UNITS"]

@@ -1,0 +1,598 @@
+"""Bad inputs: every validation error, triggered by a small broken model.
+
+Each broken model is a bundled model with one edit, written to a file so that
+the messages can be checked for the file name, the XML element and the names
+involved (not only for the exception type).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import pkm_dhj
+from pkm_dhj import (
+    ClosureError,
+    CoordinateError,
+    MixedActuationError,
+    MobilityError,
+    ModelError,
+    NameNotFound,
+    SingularityError,
+    TopologyError,
+    UnreachablePoseError,
+)
+
+LEG1_P_AXIS = '<axis xyz="0.166913146187 -0.0963673498824 0.981250903442"/>'
+CLOSURE_LEG3 = '<pkm:closure name="leg3_S" type="spherical" frame1="leg3_tip" frame2="platform_A3"/>'
+
+
+def edit(text: str, old: str, new: str) -> str:
+    """Replace the first occurrence of ``old``, which must be there."""
+    assert old in text, f"the bundled model no longer contains {old!r}"
+    return text.replace(old, new, 1)
+
+
+def load_broken(write_urdf, name: str, text: str, error):
+    """Load a broken model from a file; return the exception info and the path."""
+    path = write_urdf(name, text)
+    with pytest.raises(error) as info:
+        pkm_dhj.load(path)
+    message = str(info.value)
+    assert str(path) in message, f"{name}: the message does not name the file: {message}"
+    assert info.value.source == str(path)
+    return info.value, message
+
+
+# ---------------------------------------------------------------------------
+# unknown names
+# ---------------------------------------------------------------------------
+
+
+def test_unknown_closure_frame(model_text, write_urdf):
+    text = edit(model_text("3rps"), 'frame1="leg1_tip"', 'frame1="leg1_tipx"')
+    exc, message = load_broken(write_urdf, "unknown_frame", text, NameNotFound)
+    assert exc.kind == "frame" and exc.name == "leg1_tipx"
+    assert "<pkm:closure name='leg1_S'>" in message
+    assert "'leg1_tipx'" in message
+    # the available frames are listed
+    assert "leg1_tip" in exc.available and "platform_A1" in exc.available
+    assert "leg1_tip, " in message and "platform_A1" in message
+
+
+def test_unknown_platform_link(model_text, write_urdf):
+    text = edit(model_text("3rps"), '<pkm:platform link="platform"/>', '<pkm:platform link="plate"/>')
+    exc, message = load_broken(write_urdf, "unknown_platform", text, NameNotFound)
+    assert exc.kind == "link" and exc.name == "plate"
+    assert "<pkm:platform link='plate'>" in message
+    assert "no link named 'plate'" in message
+    assert "platform" in exc.available and "leg2_rod" in message
+
+
+def test_unknown_platform_reference_frame(model_text, write_urdf):
+    text = edit(
+        model_text("3rps"), '<pkm:platform link="platform"/>', '<pkm:platform link="platform" reference="O_prime"/>'
+    )
+    exc, message = load_broken(write_urdf, "unknown_reference", text, NameNotFound)
+    assert exc.kind == "frame" and exc.name == "O_prime"
+    assert "<pkm:platform link='platform'>" in message and "'O_prime'" in message
+    assert "platform_A3" in message
+
+
+def test_unknown_actuated_joint(model_text, write_urdf):
+    text = edit(model_text("3rps"), '<pkm:actuated joint="leg2_P"/>', '<pkm:actuated joint="leg2_Q"/>')
+    exc, message = load_broken(write_urdf, "unknown_actuator", text, NameNotFound)
+    assert exc.name == "leg2_Q"
+    assert "<pkm:actuated joint='leg2_Q'>" in message
+    assert exc.available == ["leg1_P", "leg1_R", "leg2_P", "leg2_R", "leg3_P", "leg3_R"]
+    assert "leg2_P" in message
+
+
+def test_actuated_fixed_joint_is_not_a_one_dof_joint(model_text, write_urdf):
+    text = edit(model_text("3rps"), '<pkm:actuated joint="leg2_P"/>', '<pkm:actuated joint="leg2_tip"/>')
+    exc, message = load_broken(write_urdf, "fixed_actuator", text, NameNotFound)
+    assert "<pkm:actuated joint='leg2_tip'>" in message
+    assert "leg2_tip" not in exc.available  # only movable joints are offered
+    assert "one-DOF joint" in message
+
+
+def test_unknown_parent_link_of_a_urdf_joint(model_text, write_urdf):
+    text = edit(model_text("3rps"), '<parent link="leg2_cylinder"/>', '<parent link="leg2_cyl"/>')
+    exc, message = load_broken(write_urdf, "unknown_parent", text, NameNotFound)
+    assert exc.kind == "link" and exc.name == "leg2_cyl"
+    assert "<joint name='leg2_P'>" in message
+    assert "leg2_cylinder" in exc.available
+
+
+# ---------------------------------------------------------------------------
+# topology
+# ---------------------------------------------------------------------------
+
+SECOND_PARENT = (
+    '<joint name="extra" type="fixed"><parent link="leg2_rod"/><child link="leg1_tip"/>'
+    '<origin xyz="0 0 0" rpy="0 0 0"/></joint>'
+)
+
+
+def test_link_with_two_parents(model_text, write_urdf):
+    text = edit(model_text("3rps"), "<pkm:closure", SECOND_PARENT + "\n  <pkm:closure")
+    exc, message = load_broken(write_urdf, "two_parents", text, TopologyError)
+    assert "link 'leg1_tip' has two parent joints" in message
+    assert "'leg1_tip'" in message and "'extra'" in message
+    assert "<joint name='extra'>" in message
+    assert "pkm:closure" in message  # says what to do instead
+
+
+def test_pinocchio_alone_accepts_a_link_with_two_parents(model_text):
+    """Why the loader checks: Pinocchio builds a model without complaint (and drops a joint)."""
+    text = edit(model_text("3rps"), "<pkm:closure", SECOND_PARENT + "\n  <pkm:closure")
+    try:
+        model = pin.buildModelFromXML(text)
+    except Exception:  # a future Pinocchio may refuse it itself; then there is nothing to show
+        pytest.skip("this Pinocchio refuses a link with two parents by itself")
+    names = [f.name for f in model.frames]
+    assert "extra" not in names, "Pinocchio kept both parents; the corruption this check guards against is gone"
+
+
+def test_link_defined_twice(model_text, write_urdf):
+    link = '<link name="platform_A3"/>'
+    text = edit(model_text("3rps"), link, link + link)
+    _, message = load_broken(write_urdf, "link_twice", text, TopologyError)
+    assert "link 'platform_A3' is defined twice" in message
+    assert "<link name='platform_A3'>" in message
+
+
+def test_two_closures_share_one_leg(model_text, write_urdf):
+    """A second closure through leg 1: its joints would belong to two limbs."""
+    dup = '<pkm:closure name="leg1_bis" type="spherical" frame1="leg1_tip" frame2="platform_A1"/>\n  '
+    text = edit(model_text("3rps"), "<pkm:actuated", dup + "<pkm:actuated")
+    _, message = load_broken(write_urdf, "shared_leg", text, TopologyError)
+    assert "joint 'leg1_R' belongs to limbs 'leg1_S' and 'leg1_bis'" in message
+    assert "serial chain" in message
+
+
+def test_moving_joint_on_no_limb(model_text, write_urdf):
+    """Without leg 3's closure, leg 3's joints lie on no path to the platform."""
+    text = edit(model_text("3rps"), CLOSURE_LEG3, "")
+    _, message = load_broken(write_urdf, "no_limb", text, TopologyError)
+    assert "joint 'leg3_R' lies on no limb" in message
+
+
+def test_closure_onto_the_limb_that_carries_the_platform(model_text, write_urdf):
+    """Tree layout: a closure from leg 1 (which carries the platform) back onto the platform."""
+    probe = (
+        '<joint name="leg1_probe" type="fixed"><parent link="leg1_rod"/><child link="leg1_probe"/>'
+        '<origin xyz="0.108253175473 -0.0625 0.6364" rpy="0 0 0"/></joint><link name="leg1_probe"/>\n  '
+        '<pkm:closure name="leg1_S" type="spherical" frame1="leg1_probe" frame2="platform_A1"/>\n  '
+    )
+    text = edit(model_text("3rps_tree"), "<pkm:closure", probe + "<pkm:closure")
+    _, message = load_broken(write_urdf, "tree_shared", text, TopologyError)
+    assert "closure 'leg1_S'" in message and "<pkm:closure name='leg1_S'>" in message
+    assert "shares joint 'leg1_P'" in message and "'leg1_probe'" in message
+
+
+def test_closure_with_both_frames_off_the_platform(model_text, write_urdf):
+    """Two coincident frames on legs 1 and 2: the closure does not reach the platform."""
+    # A1 seen from leg 2's rod frame, whose origin is B2 = (-0.108253175473, -0.0625, 0)
+    probe = (
+        '<joint name="leg2_probe" type="fixed"><parent link="leg2_rod"/><child link="leg2_probe"/>'
+        '<origin xyz="0.324759526419 -0.0625 0.6364" rpy="0 0 0"/></joint><link name="leg2_probe"/>\n  '
+        '<pkm:closure name="legs12" type="spherical" frame1="leg1_tip" frame2="leg2_probe"/>\n  '
+    )
+    text = edit(model_text("3rps"), "<pkm:actuated", probe + "<pkm:actuated")
+    _, message = load_broken(write_urdf, "both_off", text, ClosureError)
+    assert "closure 'legs12'" in message and "both off the platform side" in message
+    assert "'leg1_tip'" in message and "'leg2_probe'" in message
+
+
+def test_limb_at_a_serial_singularity_at_q0(model_text, write_urdf):
+    """Leg 1's P axis along (B1 - A1) x s1: its R and P screws are dependent at q = 0."""
+    s1 = np.array([0.5, 0.866025403784, 0.0])
+    a_minus_b = np.array([0.108253175473, -0.0625, 0.6364])
+    axis = np.cross(a_minus_b, s1)
+    axis /= np.linalg.norm(axis)
+    text = edit(model_text("3rps"), LEG1_P_AXIS, '<axis xyz="{:.15g} {:.15g} {:.15g}"/>'.format(*axis))
+    _, message = load_broken(write_urdf, "limb_singular", text, TopologyError)
+    assert "limb 'leg1_S'" in message and "dependent at q = 0" in message and "rank 4" in message
+
+
+# ---------------------------------------------------------------------------
+# closures
+# ---------------------------------------------------------------------------
+
+
+def test_closure_frames_apart_at_q0(model_text, write_urdf):
+    old = '<origin xyz="-0.216506350946 -0.125 0" rpy="0 0 0"/>'  # platform_A2
+    text = edit(model_text("3rps"), old, '<origin xyz="-0.2 -0.125 0" rpy="0 0 0"/>')
+    _, message = load_broken(write_urdf, "apart", text, ClosureError)
+    assert "<pkm:closure name='leg2_S'>" in message
+    assert "'leg2_tip'" in message and "'platform_A2'" in message and "q = 0" in message
+    gap = float(re.search(r"are ([0-9.eE+-]+) m apart", message).group(1))
+    assert gap == pytest.approx(0.216506350946 - 0.2, rel=1e-5)
+
+
+def test_unknown_closure_type(model_text, write_urdf):
+    text = edit(model_text("3rps"), 'type="spherical" frame1="leg2_tip"', 'type="ball" frame1="leg2_tip"')
+    _, message = load_broken(write_urdf, "closure_type", text, ClosureError)
+    assert "<pkm:closure name='leg2_S'>" in message
+    assert "unknown closure type 'ball'" in message
+    for kind in ("fixed", "revolute", "universal", "spherical", "cylindrical", "prismatic", "planar"):
+        assert kind in message
+
+
+def test_closure_frames_on_one_body(model_text, write_urdf):
+    text = edit(model_text("3rps"), 'frame1="leg3_tip" frame2="platform_A3"', 'frame1="platform" frame2="platform_A3"')
+    _, message = load_broken(write_urdf, "same_body", text, ClosureError)
+    assert "<pkm:closure name='leg3_S'>" in message
+    assert "'platform'" in message and "'platform_A3'" in message and "same body" in message
+
+
+def test_universal_closure_axes_not_perpendicular(model_text, write_urdf):
+    universal = 'name="leg1_S" type="universal" axis="1 0 0" axis2="1 0 0"'
+    text = edit(model_text("3rps"), 'name="leg1_S" type="spherical"', universal)
+    _, message = load_broken(write_urdf, "universal_axes", text, ClosureError)
+    assert "<pkm:closure name='leg1_S'>" in message and "perpendicular" in message
+
+
+def test_closure_axis_zero_vector(model_text, write_urdf):
+    text = edit(model_text("3rps"), 'name="leg1_S" type="spherical"', 'name="leg1_S" type="revolute" axis="0 0 0"')
+    _, message = load_broken(write_urdf, "zero_axis", text, ClosureError)
+    assert "<pkm:closure name='leg1_S'>" in message and "axis='0 0 0'" in message
+
+
+# ---------------------------------------------------------------------------
+# actuators, mobility and task coordinates
+# ---------------------------------------------------------------------------
+
+
+def test_one_actuator_missing(model_text, write_urdf):
+    text = edit(model_text("3rps"), '<pkm:actuated joint="leg2_P"/>', "")
+    _, message = load_broken(write_urdf, "two_actuators", text, MobilityError)
+    assert "3 degrees of freedom" in message and "2 joints are declared actuated" in message
+    assert "leg1_P, leg3_P" in message and "declare 3" in message
+
+
+def test_one_actuator_too_many(model_text, write_urdf):
+    """Tricept: actuating the passive UP limb's slider gives 4 actuators for 3 DOF."""
+    text = edit(
+        model_text("tricept"),
+        '<pkm:actuated joint="leg3_P"/>',
+        '<pkm:actuated joint="leg3_P"/><pkm:actuated joint="center_P"/>',
+    )
+    _, message = load_broken(write_urdf, "four_actuators", text, MobilityError)
+    assert "3 degrees of freedom" in message and "4 joints are declared actuated" in message
+    assert "center_P" in message and "declare 3" in message
+
+
+def test_two_actuators_in_one_limb(model_text, write_urdf):
+    text = edit(
+        model_text("3rps"),
+        '<pkm:actuated joint="leg2_P"/>',
+        '<pkm:actuated joint="leg2_P"/><pkm:actuated joint="leg2_R"/>',
+    )
+    _, message = load_broken(write_urdf, "limb_two_actuators", text, MobilityError)
+    assert "limb 'leg2_S' has more than one actuated joint" in message
+    assert "leg2_R" in message and "leg2_P" in message
+
+
+def test_actuator_declared_twice(model_text, write_urdf):
+    text = edit(
+        model_text("3rps"),
+        '<pkm:actuated joint="leg2_P"/>',
+        '<pkm:actuated joint="leg2_P"/><pkm:actuated joint="leg2_P"/>',
+    )
+    _, message = load_broken(write_urdf, "actuator_twice", text, ModelError)
+    assert "joint 'leg2_P' is declared actuated twice" in message
+    assert "<pkm:actuated joint='leg2_P'>" in message
+
+
+def test_no_actuators(model_text, write_urdf):
+    text = model_text("3rps")
+    for k in (1, 2, 3):
+        text = edit(text, f'<pkm:actuated joint="leg{k}_P"/>', "")
+    _, message = load_broken(write_urdf, "no_actuators", text, ModelError)
+    assert "<pkm:actuated" in message
+
+
+@pytest.mark.parametrize(
+    ("coordinates", "count"),
+    [("z theta", 2), ("x y z theta", 4)],
+)
+def test_task_coordinate_count(model_text, write_urdf, coordinates, count):
+    text = edit(model_text("3rps"), 'coordinates="z theta psi"', f'coordinates="{coordinates}"')
+    exc, message = load_broken(write_urdf, f"task_{count}", text, ModelError)
+    assert not isinstance(exc, MobilityError | TopologyError | ClosureError)
+    assert f"<pkm:task> names {count} coordinates ({coordinates})" in message
+    assert "3 degrees of freedom" in message
+
+
+def test_task_coordinate_unknown_name(model_text, write_urdf):
+    text = edit(model_text("3rps"), 'coordinates="z theta psi"', 'coordinates="z theta yaw"')
+    _, message = load_broken(write_urdf, "task_name", text, ModelError)
+    assert "<pkm:task>" in message and "'yaw'" in message
+    for name in ("x", "y", "z", "psi", "theta", "phi"):
+        assert f"'{name}'" in message
+
+
+def test_unknown_orientation_convention(model_text, write_urdf):
+    text = edit(model_text("3rps"), 'orientation="zxz"', 'orientation="xyz"')
+    _, message = load_broken(write_urdf, "orientation", text, ModelError)
+    assert "<pkm:task>" in message and "'xyz'" in message and "rpy" in message and "zxz" in message
+
+
+def test_unknown_jacobian_method(model_text, write_urdf):
+    text = edit(model_text("3rps"), 'method="eq12"', 'method="eq13"')
+    _, message = load_broken(write_urdf, "method", text, ModelError)
+    assert "<pkm:jacobian>" in message and "'eq13'" in message
+
+
+def test_missing_platform_element(model_text, write_urdf):
+    text = edit(model_text("3rps"), '<pkm:platform link="platform"/>', "")
+    _, message = load_broken(write_urdf, "no_platform", text, ModelError)
+    assert "<pkm:platform>" in message and "urn:pkm-dhj:1" in message
+
+
+def test_malformed_xml(model_text, write_urdf):
+    text = edit(model_text("3rps"), "</robot>", "")
+    _, message = load_broken(write_urdf, "malformed", text, ModelError)
+    assert "not well-formed XML" in message
+
+
+def test_loads_names_its_source(model_text):
+    text = edit(model_text("3rps"), 'frame1="leg1_tip"', 'frame1="nowhere"')
+    with pytest.raises(NameNotFound) as info:
+        pkm_dhj.loads(text, source="my_string_model")
+    assert str(info.value).startswith("my_string_model: <pkm:closure name='leg1_S'>")
+
+
+def test_wrong_task_and_actuator_names(mechanisms):
+    mech = mechanisms["3rps"]
+    with pytest.raises(CoordinateError) as info:
+        pkm_dhj.solve_pose(mech, x=0.0, theta=0.1, psi=0.2)
+    message = str(info.value)
+    assert message.startswith("3rps:") and "z theta psi" in message and "missing z" in message and "x" in message
+    with pytest.raises(CoordinateError) as info:
+        pkm_dhj.solve_forward(mech, leg1_P=0.0, leg2_P=0.0, leg3_R=0.0)
+    message = str(info.value)
+    assert "leg1_P leg2_P leg3_P" in message and "leg3_R" in message and "['leg3_P']" in message
+
+
+# ---------------------------------------------------------------------------
+# mixed actuation
+# ---------------------------------------------------------------------------
+
+
+@pytest.fixture
+def mixed_3rps(model_text):
+    """3-RPS with leg 1 driven at its R joint instead of its P joint."""
+    text = edit(model_text("3rps"), '<pkm:actuated joint="leg1_P"/>', '<pkm:actuated joint="leg1_R"/>')
+    return pkm_dhj.loads(text, source="mixed_3rps.urdf")
+
+
+def test_mixed_actuation(mixed_3rps):
+    mech = mixed_3rps
+    # still a valid mechanism: the mobility does not depend on which joints are driven
+    assert mech.mobility == mech.f == 3
+    assert mech.actuator_names == ["leg1_R", "leg2_P", "leg3_P"]
+    assert sorted(set(mech.actuator_kinds)) == ["prismatic", "revolute"]
+    conf = pkm_dhj.solve_pose(mech, z=0.6364, theta=0.2, psi=0.3)
+    assert conf.residual < 1e-10
+    assert conf.generalized_jacobian().J.shape == (1, 6, 6)
+    with pytest.raises(MixedActuationError) as info:
+        conf.dexterity()
+    message = str(info.value)
+    assert "prismatic and revolute" in message and "no J_pa" in message
+    with pytest.raises(MixedActuationError):
+        pkm_dhj.make_spec(mech)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="MixedActuationError does not name the mechanism or its actuated joints (DESIGN.md: messages name "
+    "the file, element, joint or frame)",
+)
+def test_mixed_actuation_message_names_the_joints(mixed_3rps):
+    conf = pkm_dhj.solve_pose(mixed_3rps, z=0.6364, theta=0.2, psi=0.3)
+    with pytest.raises(MixedActuationError) as info:
+        conf.dexterity()
+    message = str(info.value)
+    assert "leg1_R" in message and "leg2_P" in message
+
+
+# ---------------------------------------------------------------------------
+# unreachable poses
+# ---------------------------------------------------------------------------
+
+
+def test_unreachable_forward_problem(mechanisms):
+    """Leg 1 three metres longer than legs 2 and 3: no triangle closes."""
+    mech = mechanisms["3rps"]
+    with pytest.raises(UnreachablePoseError) as info:
+        pkm_dhj.solve_forward(mech, leg1_P=3.0, leg2_P=0.0, leg3_P=0.0)
+    exc = info.value
+    message = str(exc)
+    assert exc.closure in {"leg1_S", "leg2_S", "leg3_S"}
+    assert exc.residual > 0.1  # metres: the legs miss the platform by a lot
+    assert f"closure '{exc.closure}'" in message and f"{exc.residual:.3g}" in message
+    assert message.startswith("3rps:") and "leg1_P=3" in message
+
+
+@pytest.fixture
+def tricept_2dof(model_text):
+    """Tricept whose passive limb is U only (no slider): O' stays on a sphere of radius 1.1 m about O."""
+    text = model_text("tricept")
+    text = edit(text, '<joint name="center_P" type="prismatic">', '<joint name="center_P" type="fixed">')
+    text = edit(text, '<pkm:actuated joint="leg3_P"/>', "")
+    text = edit(text, 'coordinates="x y z"', 'coordinates="x y"')
+    text = edit(text, '<pkm:jacobian method="eq14" independent="translation"/>', "")
+    return pkm_dhj.loads(text, source="tricept_2dof.urdf")
+
+
+def test_unreachable_inverse_problem(tricept_2dof):
+    mech = tricept_2dof
+    assert mech.f == mech.mobility == 2
+    conf = pkm_dhj.solve_pose(mech, x=0.3, y=-0.2)  # reachable: on the sphere
+    assert np.linalg.norm(conf.p_world_Oprime) == pytest.approx(1.1, rel=1e-9)
+    with pytest.raises(UnreachablePoseError) as info:
+        pkm_dhj.solve_pose(mech, x=2.0, y=0.0)  # outside the sphere
+    exc = info.value
+    message = str(exc)
+    # the solver reports whichever equation keeps the largest residual when it gives up
+    assert exc.closure in {c.name for c in mech.closures}
+    assert exc.residual > 0.1
+    assert f"closure '{exc.closure}'" in message and f"{exc.residual:.3g}" in message
+    assert message.startswith("tricept:") and "x=2" in message
+
+
+# ---------------------------------------------------------------------------
+# singular poses
+# ---------------------------------------------------------------------------
+
+
+def test_actuation_singularity_platform_in_the_base_plane(mechanisms):
+    """3-RPS at z = 0: the three legs and the three constraint forces all lie in the plane z = 0.
+
+    Six coplanar lines span at most three dimensions, so J loses rank, while the
+    three constraint forces (tangent to the platform circle) stay independent.
+    """
+    mech = mechanisms["3rps"]
+    conf = pkm_dhj.solve_pose(mech, z=0.0, theta=0.0, psi=0.0)
+    gj = conf.generalized_jacobian()
+    s = np.linalg.svd(gj.J[0], compute_uv=False)
+    s_c = np.linalg.svd(gj.J_c[0], compute_uv=False)
+    assert s[3] < 1e-12 * s[0] and s_c[-1] > 0.1 * s_c[0]  # independent oracle: rank J = 3, rank J_c = 3
+    with pytest.raises(SingularityError) as info:
+        conf.dexterity()
+    assert info.value.kind == "actuation"
+    message = str(info.value)
+    assert message.startswith("3rps:") and "actuation singularity" in message and "z=0" in message
+    # a little above the base plane the pose is regular again
+    assert np.isfinite(pkm_dhj.solve_pose(mech, z=0.01, theta=0.0, psi=0.0).dexterity().kappa)
+
+
+def test_point_rows_that_cannot_see_the_motion(mechanisms):
+    """3-RPS at its home pose: O' moves only along z, so rows $0,10 $0,20 $0,30 are rank 1."""
+    mech = mechanisms["3rps"]
+    conf = pkm_dhj.solve_pose(mech, z=0.6364, theta=0.0, psi=0.0)
+    with pytest.raises(SingularityError) as info:
+        conf.dexterity(rows=["$0,10", "$0,20", "$0,30"])
+    assert info.value.kind == "points"
+    assert "point rows" in str(info.value) and "theta=0" in str(info.value)
+
+
+def _constraint_singular_3rps(a=0.25, b3=0.125, h=0.6, mu=0.12, theta_ref=0.25):
+    """A 3-RPS whose horizontal pose at height h is a constraint singularity.
+
+    Mirror-symmetric about the plane x = 0.  Platform joints A_i on a circle of
+    radius a at the paper's angles; at the singular pose S (O' = (0, 0, h),
+    platform level) the revolute axes s_i are horizontal and the lines through
+    A_i along s_i (the constraint forces of the legs) all pass through A_3, so
+    the three constraint wrenches are coplanar and concurrent: rank 2.  The model
+    is assembled at a regular pose tilted by theta_ref about x.
+
+    Returns the URDF text, the platform joint centres A_i in the platform
+    frame, and the revolute axes s_i (world) [m], [-].
+    """
+    ez = np.array([0.0, 0.0, 1.0])
+    angles = [11 * math.pi / 6 - k * 2 * math.pi / 3 for k in range(3)]
+    m = [a * np.array([math.cos(t), math.sin(t), 0.0]) for t in angles]  # A_i in the platform frame
+    A_S = [h * ez + mi for mi in m]
+    s = [(A_S[2] - A_S[k]) / np.linalg.norm(A_S[2] - A_S[k]) for k in (0, 1)] + [np.array([-1.0, 0.0, 0.0])]
+    B = []
+    for k in (0, 1):
+        inward = np.cross(ez, s[k])
+        inward = inward if inward @ m[k] < 0 else -inward
+        B.append(A_S[k] - h * ez + mu * inward)
+    B.append(np.array([0.0, b3, 0.0]))
+    # reference pose: R = Rx(theta_ref), O' = (0, y0, h) with leg 1 (and by symmetry leg 2) in its plane
+    c, sn = math.cos(theta_ref), math.sin(theta_ref)
+    Rx = np.array([[1.0, 0.0, 0.0], [0.0, c, -sn], [0.0, sn, c]])
+    y0 = (s[0] @ B[0] - s[0] @ (Rx @ m[0])) / s[0][1]
+    O_ref = np.array([0.0, y0, h])
+    A_ref = [O_ref + Rx @ mi for mi in m]
+    for k in range(3):
+        assert abs(s[k] @ (A_ref[k] - B[k])) < 1e-14
+    v = lambda x: " ".join(f"{c:.17g}" for c in x)
+    out = ['<?xml version="1.0"?>', '<robot name="cs_3rps" xmlns:pkm="urn:pkm-dhj:1">', '<link name="base"/>']
+    for k in range(3):
+        i, leg = k + 1, A_ref[k] - B[k]
+        out += [
+            f'<joint name="leg{i}_R" type="revolute"><parent link="base"/><child link="leg{i}_cylinder"/>'
+            f'<origin xyz="{v(B[k])}" rpy="0 0 0"/><axis xyz="{v(s[k])}"/>'
+            '<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>',
+            f'<link name="leg{i}_cylinder"/>',
+            f'<joint name="leg{i}_P" type="prismatic"><parent link="leg{i}_cylinder"/><child link="leg{i}_rod"/>'
+            f'<origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="{v(leg / np.linalg.norm(leg))}"/>'
+            '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>',
+            f'<link name="leg{i}_rod"/>',
+            f'<joint name="leg{i}_tip" type="fixed"><parent link="leg{i}_rod"/><child link="leg{i}_tip"/>'
+            f'<origin xyz="{v(leg)}" rpy="0 0 0"/></joint>',
+            f'<link name="leg{i}_tip"/>',
+        ]
+    out += [
+        '<joint name="platform_joint" type="floating"><parent link="base"/><child link="platform"/>'
+        f'<origin xyz="{v(O_ref)}" rpy="{theta_ref!r} 0 0"/></joint>',
+        '<link name="platform"/>',
+    ]
+    for k in range(3):
+        out += [
+            f'<joint name="platform_A{k + 1}" type="fixed"><parent link="platform"/><child link="platform_A{k + 1}"/>'
+            f'<origin xyz="{v(m[k])}" rpy="0 0 0"/></joint>',
+            f'<link name="platform_A{k + 1}"/>',
+        ]
+    out += [
+        f'<pkm:closure name="leg{k}_S" type="spherical" frame1="leg{k}_tip" frame2="platform_A{k}"/>' for k in (1, 2, 3)
+    ]
+    out += [f'<pkm:actuated joint="leg{k}_P"/>' for k in (1, 2, 3)]
+    out += [
+        '<pkm:platform link="platform"/>',
+        '<pkm:task coordinates="z theta psi" orientation="zxz"/>',
+        '<pkm:jacobian method="eq12" motion="1T2R"/>',
+        "</robot>",
+    ]
+    return "\n".join(out), m, s
+
+
+def _level_pose(mech, z_values=(0.6, 0.55, 0.65), start_thetas=(None, 0.1, 0.05, 0.02, 0.001)):
+    """A solved level pose (theta = 0) of the constraint-singular 3-RPS, or None.
+
+    Every level pose of this mechanism is singular (a one-parameter family), so
+    the pose solver iterates on a singular system there and may give up; try a
+    few heights and warm starts, and return the first that converges.
+    """
+    for z in z_values:
+        for theta in start_thetas:
+            try:
+                start = None if theta is None else pkm_dhj.solve_pose(mech, z=z, theta=theta, psi=0.0)
+                return pkm_dhj.solve_pose(mech, start=start, z=z, theta=0.0, psi=0.0)
+            except UnreachablePoseError:
+                continue
+    return None
+
+
+def test_constraint_singularity():
+    text, attachments, r_axes = _constraint_singular_3rps(h=0.6)
+    mech = pkm_dhj.loads(text, source="cs_3rps.urdf")
+    assert mech.mobility == 3  # regular where it is assembled
+    # approaching the level pose, kappa grows like 1 / theta
+    k1 = pkm_dhj.solve_pose(mech, z=0.6, theta=0.01, psi=0.0).dexterity().kappa
+    k2 = pkm_dhj.solve_pose(mech, z=0.6, theta=0.001, psi=0.0).dexterity().kappa
+    assert 50 < k1 < k2 and k2 / k1 == pytest.approx(10.0, rel=0.05)
+    conf = _level_pose(mech)
+    if conf is None:
+        pytest.skip("the pose solver converged onto none of the (singular) level poses; nothing to classify")
+    assert abs(conf.coordinates["theta"]) < 1e-9
+    # independent oracle: the constraint force lines through A_i along the R axes s_i have rank 2
+    R = conf.R_world_platform
+    lines = np.array([np.concatenate([s, np.cross(R @ a, s)]) for a, s in zip(attachments, r_axes, strict=True)])
+    sv = np.linalg.svd(lines, compute_uv=False)
+    assert sv[-1] < 1e-9 * sv[0] and sv[1] > 0.1 * sv[0]
+    with pytest.raises(SingularityError) as info:
+        conf.dexterity()
+    assert info.value.kind == "constraint"
+    message = str(info.value)
+    assert message.startswith("cs_3rps:") and "constraint singularity" in message and "theta=0" in message
