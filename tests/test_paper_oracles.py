@@ -192,14 +192,10 @@ def test_rps_leg_lengths(model, rps_confs, rps_tasks):
         np.testing.assert_allclose(got, q[k], rtol=0, atol=TOL)
 
 
-@pytest.mark.xfail(
-    raises=(pkm_dhj.UnreachablePoseError, AssertionError), strict=False,
-    reason="direct solve from q = 0 (phi = 0) for psi beyond ~90 deg: the floating layout returns the other "
-    "assembly mode phi = pi - psi, the tree layout converges to the rejected half turn of its pose closure",
-)
 @RPS_MODELS
 @pytest.mark.parametrize("theta_deg, psi_deg", [(0.6, 100.0), (17.2, 180.0), (29.7, 268.9)])
 def test_rps_direct_solve(model, theta_deg, psi_deg):
+    """A cold solve stays in the reference assembly mode (phi = -psi) for any psi."""
     mech = pkm_dhj.load(MODELS / model)
     conf = pkm_dhj.solve_pose(mech, z=0.6364, theta=np.radians(theta_deg), psi=np.radians(psi_deg))
     _, R = paper.rps_pose(0.6364, np.radians(theta_deg), np.radians(psi_deg))

@@ -390,11 +390,6 @@ def test_mixed_actuation(mixed_3rps):
         pkm_dhj.make_spec(mech)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="MixedActuationError does not name the mechanism or its actuated joints (DESIGN.md: messages name "
-    "the file, element, joint or frame)",
-)
 def test_mixed_actuation_message_names_the_joints(mixed_3rps):
     conf = pkm_dhj.solve_pose(mixed_3rps, z=0.6364, theta=0.2, psi=0.3)
     with pytest.raises(MixedActuationError) as info:
@@ -460,7 +455,7 @@ def test_actuation_singularity_platform_in_the_base_plane(mechanisms):
     three constraint forces (tangent to the platform circle) stay independent.
     """
     mech = mechanisms["3rps"]
-    conf = pkm_dhj.solve_pose(mech, z=0.0, theta=0.0, psi=0.0)
+    conf = pkm_dhj.solve_pose(mech, z=0.0, theta=0.0, psi=0.0, check_limits=False)
     gj = conf.generalized_jacobian()
     s = np.linalg.svd(gj.J[0], compute_uv=False)
     s_c = np.linalg.svd(gj.J_c[0], compute_uv=False)
@@ -471,7 +466,7 @@ def test_actuation_singularity_platform_in_the_base_plane(mechanisms):
     message = str(info.value)
     assert message.startswith("3rps:") and "actuation singularity" in message and "z=0" in message
     # a little above the base plane the pose is regular again
-    assert np.isfinite(pkm_dhj.solve_pose(mech, z=0.01, theta=0.0, psi=0.0).dexterity().kappa)
+    assert np.isfinite(pkm_dhj.solve_pose(mech, z=0.01, theta=0.0, psi=0.0, check_limits=False).dexterity().kappa)
 
 
 def test_point_rows_that_cannot_see_the_motion(mechanisms):
@@ -596,3 +591,14 @@ def test_constraint_singularity():
     assert info.value.kind == "constraint"
     message = str(info.value)
     assert message.startswith("cs_3rps:") and "constraint singularity" in message and "theta=0" in message
+
+
+def test_joint_limits_make_a_pose_unreachable(mechanisms):
+    """A pose whose legs would leave their URDF strokes is refused, naming the joint and its limits."""
+    with pytest.raises(pkm_dhj.JointLimitError) as info:
+        pkm_dhj.solve_pose(mechanisms["3rps"], z=5.0, theta=0.0, psi=0.0)
+    err = info.value
+    assert err.joint.endswith("_P") and err.value > err.upper
+    assert err.joint in str(err) and "limits" in str(err)
+    conf = pkm_dhj.solve_pose(mechanisms["3rps"], z=5.0, theta=0.0, psi=0.0, check_limits=False)
+    assert conf.residual < 1e-10

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ModelError
+from .errors import ModelError, OptionError
 from .homogeneous import (
     DEFAULT_BETA,
     MOTION_ROWS,
@@ -33,7 +33,8 @@ from .solve import SolveResult, system
 SINGULAR_TOL = 1e-10  # relative singular value of the (unit-normalised) J at a singularity
 KAPPA_MAX = 1e10  # condition numbers above this are reported as a singularity
 
-STATUS = ("ok", "unreachable", "singular-limb", "singular-constraint", "singular-actuation", "singular-points")
+STATUS = ("ok", "unreachable", "singular-limb", "singular-constraint", "singular-actuation", "singular-points",
+          "joint-limit")
 
 
 @dataclass(frozen=True)
@@ -127,17 +128,17 @@ def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, inde
     method = method or settings.method
     independent = independent or settings.independent
     if method not in ("eq12", "eq14"):
-        raise ValueError(f"method must be 'eq12' or 'eq14', not '{method}'")
-    units = units_verdict(mech.actuator_kinds, method, independent)
+        raise OptionError(f"method must be 'eq12' or 'eq14', not '{method}'")
+    units = units_verdict(mech.actuator_kinds, method, independent, mech.actuator_names, f"{mech.name} ({mech.source})")
     p_default, beta_default = default_points(mech) if (p is None and settings.radius is None) or (
         beta is None and settings.angles is None) else (None, None)
     p = p if p is not None else settings.radius if settings.radius is not None else p_default
     beta = tuple(beta) if beta is not None else settings.angles if settings.angles is not None else beta_default
     if len(beta) != 3:
-        raise ValueError(f"beta needs three angles, got {len(beta)}")
+        raise OptionError(f"beta needs three angles, got {len(beta)}")
     if method == "eq14":
         if mech.f != 3:
-            raise ValueError(f"eq. 14 needs a 3-DOF mechanism; {mech.name} has f = {mech.f}")
+            raise OptionError(f"eq. 14 needs a 3-DOF mechanism; {mech.name} has f = {mech.f}")
         return DhjSpec("eq14", (), float(p), beta, independent, "partitioned form", units)
     if rows is not None:
         rows, chosen = tuple(rows), "user"
@@ -153,7 +154,7 @@ def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, inde
         chosen = "systematic rule"
     row_indices(rows)
     if len(rows) != mech.f:
-        raise ValueError(f"{len(rows)} rows given ({' '.join(rows)}) for a mechanism with f = {mech.f}")
+        raise OptionError(f"{len(rows)} rows given ({' '.join(rows)}) for a mechanism with f = {mech.f}")
     return DhjSpec("eq12", tuple(rows), float(p), beta, independent, chosen, units)
 
 
@@ -215,7 +216,8 @@ def _maybe_singular(J: np.ndarray, length: float) -> np.ndarray:
     return out
 
 
-def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = False, want_J_pa: bool = True) -> DhjBatch:
+def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = False, want_J_pa: bool = True,
+             check_limits: bool = True) -> DhjBatch:
     """J_pa (eq. 12 or 14), singular values, kappa and status at solved poses.
 
     With ``want_J_pa=False`` only the singular values and kappa are computed
@@ -233,6 +235,10 @@ def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = Fal
 
     flag(np.flatnonzero(~solved.converged), "unreachable",
          lambda k: f"closure '{solved.worst[k]}' residual {solved.residual[k]:.3g} after solving")
+    if check_limits and solved.limit_violation is not None:
+        names = mech.dof_names
+        flag(np.flatnonzero((solved.limit_violation >= 0) & (code == 0)), "joint-limit",
+             lambda k: f"joint '{names[solved.limit_violation[k]]}' outside its URDF limits")
     origin = solved.state.p
     gj = generalized_jacobian(mech, solved.placements, origin, with_twists=keep_jacobian)
     for bases in gj.limbs:
@@ -264,7 +270,7 @@ def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = Fal
             s_ok = 1.0 / s_m[:, ::-1]
         else:
             if J.shape[1] != 6:
-                raise ValueError(f"eq. 14 needs a square J; {mech.name} has {J.shape[1]} rows (use eq12)")
+                raise OptionError(f"eq. 14 needs a square J; {mech.name} has {J.shape[1]} rows (use eq12)")
             cols = slice(3, 6) if spec.independent == "translation" else slice(0, 3)
             s_w = np.linalg.svd(gj.J_c[ok][:, :, cols], compute_uv=False)
             invertible = s_w[:, -1] > 1e-12 * s_w[:, 0]

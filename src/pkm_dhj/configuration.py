@@ -13,7 +13,7 @@ import numpy as np
 import pinocchio as pin
 
 from .analysis import DhjSpec, evaluate, make_spec
-from .errors import SingularityError, UnreachablePoseError
+from .errors import JointLimitError, SingularityError, UnreachablePoseError
 from .solve import PoseState, SolveResult, system, task_array
 
 
@@ -106,6 +106,7 @@ class Configuration:
             PoseState(st.theta[k : k + 1], st.R[k : k + 1], st.p[k : k + 1], st.angles[k : k + 1]),
             r.residual[k : k + 1], r.worst[k : k + 1], r.converged[k : k + 1], r.iterations,
             Placements(r.placements.R[k : k + 1], r.placements.p[k : k + 1], r.placements.axis[k : k + 1]),
+            None if r.limit_violation is None else r.limit_violation[k : k + 1],
         )
 
     @cached_property
@@ -130,7 +131,7 @@ class Configuration:
         """
         mech = self.mechanism
         spec = spec or make_spec(mech, **options)
-        batch = evaluate(mech, spec, self._one())
+        batch = evaluate(mech, spec, self._one(), check_limits=False)
         status = batch.status[0]
         if status != "ok":
             raise SingularityError(f"{mech.name}: {batch.reasons[0]} at {self._describe()}", status.split("-")[-1])
@@ -143,7 +144,16 @@ class Configuration:
         return f"Configuration({self.mechanism.name}: {self._describe()}, residual={self.residual:.2g})"
 
 
-def _raise_unreachable(mech, result: SolveResult, what: str) -> None:
+def _raise_unreachable(mech, result: SolveResult, what: str, check_limits: bool = True) -> None:
+    if result.converged[0] and check_limits and result.limit_violation is not None and result.limit_violation[0] >= 0:
+        d = int(result.limit_violation[0])
+        lower, upper = system(mech, "inverse").limits
+        name, value = mech.dof_names[d], float(result.state.theta[0, d])
+        raise JointLimitError(
+            f"{mech.name}: {what} puts joint '{name}' at {value:.6g} (m or rad), outside its URDF limits "
+            f"[{lower[d]:.6g}, {upper[d]:.6g}]; pass check_limits=False to ignore the limits",
+            name, value, float(lower[d]), float(upper[d]),
+        )
     if not result.converged[0]:
         closure, residual = str(result.worst[0]), float(result.residual[0])
         raise UnreachablePoseError(
@@ -154,10 +164,17 @@ def _raise_unreachable(mech, result: SolveResult, what: str) -> None:
         )
 
 
-def solve_pose(mech, start: Configuration | None = None, **task) -> Configuration:
+def solve_pose(mech, start: Configuration | None = None, check_limits: bool = True, **task) -> Configuration:
     """Inverse problem: the configuration at given task coordinates [m, rad].
 
     Example: ``solve_pose(mech, z=0.6364, theta=0.349, psi=0.524)``.
+
+    Without ``start``, the pose is reached by continuation from q = 0 and so
+    lies in the reference configuration's assembly mode.
+
+    Raises:
+        UnreachablePoseError: no configuration closes the loops (names the closure).
+        JointLimitError: one does, but a joint leaves its URDF limits.
     """
     sys = system(mech, "inverse")
     values = task_array(mech, task)
@@ -167,11 +184,11 @@ def solve_pose(mech, start: Configuration | None = None, **task) -> Configuratio
         state = _state_of(start)
         sys.set_task(state, values)
         result = sys.solve(state)
-    _raise_unreachable(mech, result, ", ".join(f"{k}={v:.6g}" for k, v in task.items()))
+    _raise_unreachable(mech, result, ", ".join(f"{k}={v:.6g}" for k, v in task.items()), check_limits)
     return Configuration(mech, result)
 
 
-def solve_forward(mech, start: Configuration | None = None, **actuators) -> Configuration:
+def solve_forward(mech, start: Configuration | None = None, check_limits: bool = True, **actuators) -> Configuration:
     """Forward problem: the configuration at given actuator values [m or rad].
 
     Actuator values are displacements from q = 0, keyed by joint name.
@@ -191,7 +208,8 @@ def solve_forward(mech, start: Configuration | None = None, **actuators) -> Conf
         state = _state_of(start)
         sys.set_actuators(state, values)
         result = sys.solve(state)
-    _raise_unreachable(mech, result, "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items()))
+    _raise_unreachable(mech, result, "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items()),
+                       check_limits)
     return Configuration(mech, result)
 
 

@@ -54,6 +54,10 @@ class MobilityError(ModelError):
     """The number of actuators does not match the mobility of the mechanism."""
 
 
+class OptionError(PkmError, ValueError):
+    """An analysis option (method, rows, motion type, point set) is invalid."""
+
+
 class CoordinateError(PkmError):
     """Task coordinates given by the user do not match the mechanism."""
 
@@ -70,6 +74,19 @@ class UnreachablePoseError(PkmError):
         self.closure = closure
         self.residual = residual
         super().__init__(message)
+
+
+class JointLimitError(UnreachablePoseError):
+    """The closures hold, but a joint is outside its URDF position limits.
+
+    Attributes:
+        joint: the joint's name; value, lower, upper [rad or m].
+    """
+
+    def __init__(self, message: str, joint: str, value: float, lower: float, upper: float):
+        self.joint, self.value, self.lower, self.upper = joint, value, lower, upper
+        PkmError.__init__(self, message)
+        self.closure, self.residual = None, 0.0
 
 
 class SingularityError(PkmError):

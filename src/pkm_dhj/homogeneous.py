@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import MixedActuationError
+from .errors import MixedActuationError, OptionError
 from .kinematics import PRISMATIC
 
 CANDIDATE_ROWS = ("$0,10", "$0,20", "$0,30", "$1,10", "$1,20", "$2,10", "$2,20", "$3,10", "$3,20", "$4,10", "$4,20")
@@ -81,7 +81,7 @@ def canonical_motion(text: str) -> str:
         name = (f"{counts['T']}T" if counts["T"] else "") + (f"{counts['R']}R" if counts["R"] else "")
         if name in MOTION_ROWS and len(t) % 2 == 0:
             return name
-    raise ValueError(f"unknown motion type '{text}'; expected one of {', '.join(MOTION_ROWS)}")
+    raise OptionError(f"unknown motion type '{text}'; expected one of {', '.join(MOTION_ROWS)}")
 
 
 def candidate_wrenches(p: float, beta=DEFAULT_BETA) -> np.ndarray:
@@ -110,7 +110,7 @@ def candidate_wrenches(p: float, beta=DEFAULT_BETA) -> np.ndarray:
 def row_indices(rows) -> list[int]:
     bad = [r for r in rows if r not in CANDIDATE_ROWS]
     if bad:
-        raise ValueError(f"unknown candidate rows {bad}; expected names among {' '.join(CANDIDATE_ROWS)}")
+        raise OptionError(f"unknown candidate rows {bad}; expected names among {' '.join(CANDIDATE_ROWS)}")
     return [CANDIDATE_ROWS.index(r) for r in rows]
 
 
@@ -175,12 +175,17 @@ class Units:
     note: str
 
 
-def units_verdict(actuator_kinds, method: str, independent: str = "translation") -> Units:
+def units_verdict(actuator_kinds, method: str, independent: str = "translation", actuator_names=None,
+                  mechanism: str = "the mechanism") -> Units:
+    """Units of J_pa (METHOD.md sec. 5); refuses mixed prismatic and revolute actuation."""
     kinds = set(actuator_kinds)
     if len(kinds) > 1:
+        names = actuator_names or [str(k) for k in range(len(actuator_kinds))]
+        listing = ", ".join(f"{n} ({k})" for n, k in zip(names, actuator_kinds))
         raise MixedActuationError(
-            "the mechanism mixes prismatic and revolute actuators; the dimensionally homogeneous Jacobian of "
-            "the paper needs one type of actuator (sec. V: special treatment needed), so no J_pa is formed"
+            f"{mechanism} mixes prismatic and revolute actuators ({listing}); the dimensionally homogeneous "
+            "Jacobian of the paper needs one type of actuator (sec. V: special treatment needed), so no J_pa is "
+            "formed. Actuate joints of one type only"
         )
     prismatic = kinds == {PRISMATIC}
     linear_outputs = method == "eq12" or independent == "translation"

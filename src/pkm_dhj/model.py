@@ -234,7 +234,7 @@ class _Builder:
             self.kin = TreeKinematics(model)
         except ValueError as exc:
             raise ModelError(
-                f"unsupported joint type {exc}; limbs may use revolute, continuous and prismatic joints, "
+                f"unsupported joint ({exc}); limbs may use revolute, continuous and prismatic joints, "
                 "and the platform one floating joint",
                 source,
             ) from exc
@@ -440,7 +440,13 @@ class _Builder:
             if len(act) > 1:
                 names = [kin.dof_names[dofs[k]] for k in act]
                 raise MobilityError(f"limb '{name}' has more than one actuated joint: {names}", self.source)
-            out.append(Limb(name, tuple(dofs), tuple(signs), closure, act[0] if act else None, att))
+            limb = Limb(name, tuple(dofs), tuple(signs), closure, act[0] if act else None, att)
+            if limb.connectivity > 6:
+                raise TopologyError(
+                    f"limb '{name}' has {limb.connectivity} one-DOF joints (closure included); a limb of a "
+                    "parallel mechanism has at most 6", self.source,
+                )
+            out.append(limb)
         return out
 
     def task(self) -> tuple[tuple[str, ...], str]:

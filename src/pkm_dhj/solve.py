@@ -82,6 +82,7 @@ class SolveResult:
     converged: np.ndarray
     iterations: int
     placements: Placements
+    limit_violation: np.ndarray | None = None  # (N,) index of a joint outside its URDF limits, or -1
 
 
 class PoseSystem:
@@ -352,9 +353,32 @@ class PoseSystem:
             flips = self.flipped(state.take(done), Placements(out_R[done], out_p[done], out_a[done]))
             idx = np.flatnonzero(done)[flips]
             done[idx] = False
+        violation = self.limit_violations(state.theta)
         names = np.array(self.equation_names + ["-"], dtype=object)
         worst_names = names[np.where(np.isfinite(residual), worst, len(names) - 1)] if self.n_equations else names[[-1] * n]
-        return SolveResult(state, residual, worst_names, done, iterations, placements)
+        return SolveResult(state, residual, worst_names, done, iterations, placements, violation)
+
+    def limit_violations(self, theta: np.ndarray) -> np.ndarray:
+        """Index of the first joint outside its URDF position limits (N,), -1 where none is."""
+        lower, upper = self.limits
+        margin = 1e-9 * np.maximum(1.0, np.abs(upper - lower))
+        margin = np.where(np.isfinite(margin), margin, 0.0)
+        bad = (theta < lower - margin) | (theta > upper + margin)
+        return np.where(bad.any(axis=1), bad.argmax(axis=1), -1)
+
+    @property
+    def limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper position limits (ndof,) of the one-DOF joints [rad or m]."""
+        model, kin = self.mech.model, self.kin
+        lower = np.full(kin.ndof, -np.inf)
+        upper = np.full(kin.ndof, np.inf)
+        for d, j in enumerate(kin.joint_of_dof):
+            jm = model.joints[j]
+            if jm.nq == 1:
+                lo, hi = model.lowerPositionLimit[jm.idx_q], model.upperPositionLimit[jm.idx_q]
+                if lo < hi:
+                    lower[d], upper[d] = lo, hi
+        return lower, upper
 
     def _factor(self, J: np.ndarray):
         """What the Newton steps need of a Jacobian: J itself, or its damped normal matrix.

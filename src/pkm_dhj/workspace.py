@@ -215,12 +215,13 @@ def _concatenate_results(results):
         cat([r.worst for r in results]), cat([r.converged for r in results]), max(r.iterations for r in results),
         Placements(cat([r.placements.R for r in results]), cat([r.placements.p for r in results]),
                    cat([r.placements.axis for r in results])),
+        cat([r.limit_violation for r in results]),
     )
 
 
 def _replace(result, idx: np.ndarray, other) -> None:
     """Overwrite poses ``idx`` of a solve result with those of another."""
-    for name in ("residual", "worst", "converged"):
+    for name in ("residual", "worst", "converged", "limit_violation"):
         getattr(result, name)[idx] = getattr(other, name)
     result.state.put(idx, other.state)
     result.placements.R[idx] = other.placements.R
