@@ -35,7 +35,7 @@
     <child link="leg1_rod"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="-0.210042012604 0.121267812518 0.970142500145"/>
-    <limit lower="-0.4" upper="0.4" effort="1000" velocity="1"/>
+    <limit lower="-0.5" upper="0.5" effort="1000" velocity="1"/>
   </joint>
   <link name="leg1_rod">
     <visual><origin xyz="-0.166709890229 0.09625 0.77" rpy="-0.124354994547 -0.21161793075 0.0132240508612"/><geometry><cylinder radius="0.018" length="0.680312428227"/></geometry><material name="rod"/></visual>
@@ -73,7 +73,7 @@
     <child link="leg2_rod"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0.210042012604 0.121267812518 0.970142500145"/>
-    <limit lower="-0.4" upper="0.4" effort="1000" velocity="1"/>
+    <limit lower="-0.5" upper="0.5" effort="1000" velocity="1"/>
   </joint>
   <link name="leg2_rod">
     <visual><origin xyz="0.166709890229 0.09625 0.77" rpy="-0.124354994547 0.21161793075 -0.0132240508612"/><geometry><cylinder radius="0.018" length="0.680312428227"/></geometry><material name="rod"/></visual>
@@ -111,7 +111,7 @@
     <child link="leg3_rod"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="-1.4851023844e-17 -0.242535625036 0.970142500145"/>
-    <limit lower="-0.4" upper="0.4" effort="1000" velocity="1"/>
+    <limit lower="-0.5" upper="0.5" effort="1000" velocity="1"/>
   </joint>
   <link name="leg3_rod">
     <visual><origin xyz="-1.17872254418e-17 -0.1925 0.77" rpy="0.244978663127 -1.4851023844e-17 -1.82824458138e-18"/><geometry><cylinder radius="0.018" length="0.680312428227"/></geometry><material name="rod"/></visual>

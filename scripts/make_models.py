@@ -116,7 +116,8 @@ def disc(radius, thickness, material):
 
 
 REVOLUTE_LIMIT = (-math.pi / 2, math.pi / 2)
-STROKE = (-0.4, 0.4)
+STROKE = (-0.4, 0.4)  # 3-RPS leg stroke [m]
+TRICEPT_STROKE = (-0.5, 0.5)  # Tricept leg stroke [m]: covers the workspace cylinder
 
 
 def rps_leg(u: Urdf, i: int, a: float, b: float, z0: float) -> tuple[np.ndarray, np.ndarray]:
@@ -218,7 +219,7 @@ def write_tricept(path: Path) -> None:
         u.link(f"leg{i}_cross", [sphere((0, 0, 0), 0.03, "joint")])
         u.joint(f"leg{i}_U2", "revolute", f"leg{i}_cross", f"leg{i}_cylinder", (0, 0, 0), s2, REVOLUTE_LIMIT)
         u.link(f"leg{i}_cylinder", [cylinder_between((0, 0, 0), 0.55 * L0 * s3, 0.028, "leg")])
-        u.joint(f"leg{i}_P", "prismatic", f"leg{i}_cylinder", f"leg{i}_rod", (0, 0, 0), s3, STROKE)
+        u.joint(f"leg{i}_P", "prismatic", f"leg{i}_cylinder", f"leg{i}_rod", (0, 0, 0), s3, TRICEPT_STROKE)
         u.link(f"leg{i}_rod", [cylinder_between(0.4 * L0 * s3, L0 * s3, 0.018, "rod")])
         u.joint(f"leg{i}_tip", "fixed", f"leg{i}_rod", f"leg{i}_tip", A - B)
         u.link(f"leg{i}_tip", [sphere((0, 0, 0), 0.03, "joint")])

@@ -30,7 +30,7 @@ def elementary(axis: str, angle: np.ndarray) -> np.ndarray:
     n = angle.shape[0]
     out = np.zeros((n, 3, 3))
     k = _AXIS[axis]
-    i, j = [m for m in range(3) if m != k]
+    i, j = (k + 1) % 3, (k + 2) % 3  # cyclic order: y z for x, z x for y, x y for z
     out[:, k, k] = 1.0
     out[:, i, i] = c
     out[:, j, j] = c

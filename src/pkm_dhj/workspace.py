@@ -25,11 +25,13 @@ import numpy as np
 from .analysis import STATUS, DhjSpec, evaluate, make_spec
 from .errors import CoordinateError
 from .rotations import rotation
-from .solve import PoseState, system
+from .closure import vee_antisym
+from .solve import PoseState, rodrigues, system
 from .units import ANGLE_UNITS, parse_quantity, unit_of
 
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
 EVALUATE_BATCH = 1024  # solved poses gathered before J_pa is evaluated
+JUMP_LIMIT = 1.0  # a warm start that moves a joint by more than one Newton step limit is redone by continuation
 SWEEP_TOL = 1e-10  # closure residual accepted in sweeps [m or rad], times max(1, model size)
 
 
@@ -110,41 +112,48 @@ class _Sweeper:
             values[:, self.mech.task.index(axis.name)] = axis.values[idx]
         return values
 
-    def solve_cells(self, cells: np.ndarray, start: PoseState | None) -> PoseState:
-        """Solve and evaluate the given flat cells from ``start`` (or the reference)."""
-        out = None
-        for lo in range(0, len(cells), self.chunk_size):
-            part = cells[lo : lo + self.chunk_size]
-            st = self.sys.reference_state(len(part)) if start is None else start.take(slice(lo, lo + len(part)))
-            solved = self._solve(part, st, cold=start is None)
-            out = solved if out is None else _concatenate([out, solved])
-            if self.progress is not None:
-                self.progress.update(len(part))
-        return out
+    def solve_cells(self, cells: np.ndarray, start: PoseState | None, cold: np.ndarray | None = None):
+        """Solve the given flat cells from ``start``; ``cold`` cells (or all, without start) from q = 0.
 
-    def _solve(self, cells: np.ndarray, state: PoseState, cold: bool) -> PoseState:
+        Returns the solved states and which of them are valid starting points.
+        """
+        states, valid = [], []
+        for lo in range(0, len(cells), self.chunk_size):
+            part = slice(lo, lo + self.chunk_size)
+            n = len(cells[part])
+            if start is None:
+                guess, cold_part = self.sys.reference_state(n), np.ones(n, bool)
+            else:
+                guess = start.take(part)
+                cold_part = np.zeros(n, bool) if cold is None else cold[part]
+            st, ok = self._solve(cells[part], guess, cold_part)
+            states.append(st)
+            valid.append(ok)
+            if self.progress is not None:
+                self.progress.update(n)
+        return _concatenate(states), np.concatenate(valid)
+
+    def _solve(self, cells: np.ndarray, guess: PoseState, cold: np.ndarray):
         values = self.task_values(cells)
         sys = self.sys
-        if cold:
+        if cold.all():
             result = sys.solve_from_reference(values, tol=self.tol)
         else:
+            state = guess.take(slice(None))
             sys.set_task(state, values)
             result = sys.solve(state, tol=self.tol)
-            failed = ~result.converged
-            if failed.any():  # continuation from the reference for the cells that did not converge
-                idx = np.flatnonzero(failed)
-                retry = sys.solve_from_reference(values[idx], tol=self.tol)
-                _replace(result, idx, retry)
+            # Continuation from q = 0 where there was no neighbour to start from, where Newton failed,
+            # or where it jumped far from the prediction (it may have left the assembly mode).
+            jump = np.abs(result.state.theta - guess.theta)[:, sys.free_dofs] / sys.clamp[: len(sys.free_dofs)]
+            redo = cold | ~result.converged | (jump.max(axis=1, initial=0.0) > JUMP_LIMIT)
+            if redo.any():
+                idx = np.flatnonzero(redo)
+                _replace(result, idx, sys.solve_from_reference(values[idx], tol=self.tol))
         self._pending.append((cells, result))
         self._pending_size += len(cells)
         if self._pending_size >= EVALUATE_BATCH:
             self.flush()
-        ok = result.converged
-        # cells that failed restart from the reference in the next slice
-        st = result.state
-        if (~ok).any():
-            st.put(np.flatnonzero(~ok), sys.reference_state(int((~ok).sum())))
-        return st
+        return result.state, result.converged.copy()
 
     def flush(self) -> None:
         """Evaluate J_pa for the solved cells waiting (batched for speed)."""
@@ -163,44 +172,70 @@ class _Sweeper:
         self.pose[cells[ok]] = result.state.coords[ok]
 
     def run(self) -> None:
-        self._sweep(np.arange(int(np.prod(self.shape))).reshape(self.shape), None, collect=False)
+        """Sweep the grid, its shortest axis leading (so batches are as large as possible)."""
+        order = sorted(range(len(self.shape)), key=lambda k: self.shape[k])
+        cells = np.arange(int(np.prod(self.shape))).reshape(self.shape).transpose(order)
+        self._sweep(cells, None, None, collect=False)
         self.flush()
 
-    def _sweep(self, cells: np.ndarray, start: PoseState | None, collect: bool = True) -> PoseState | None:
-        """Sweep an N-d block of cells along its first axis.
+    def _sweep(self, cells: np.ndarray, start: PoseState | None, cold: np.ndarray | None, collect: bool = True):
+        """Sweep an N-d block of cells along its first axis, each slice predicted from the previous ones.
 
-        Returns the solved states of the whole block in C order (when ``collect``).
+        Returns the solved states of the whole block in C order and their validity (when ``collect``).
         """
         if cells.ndim == 1:
-            return self.solve_cells(cells, start)
-        first = self._sweep(cells[0], start.take(slice(0, cells[0].size)) if start is not None else None)
+            return self.solve_cells(cells, start, cold)
+        m = cells[0].size
+        first = self._sweep(cells[0], None if start is None else start.take(slice(0, m)),
+                            None if cold is None else cold[:m])
         kept = [first] if collect else []
-        history = [first]  # the last three solved slices, oldest first
+        history = [first]  # the last three solved slices with their validity, oldest first
         for k in range(1, cells.shape[0]):
-            guess = _extrapolate(history, self.sys)
-            history = history[-2:] + [self.solve_cells(cells[k].ravel(), guess)]
+            guess, cold_k = _extrapolate(history, self.sys)
+            history = history[-2:] + [self.solve_cells(cells[k].ravel(), guess, cold_k)]
             if collect:
                 kept.append(history[-1])
-        return _concatenate(kept) if collect else None
+        if not collect:
+            return None
+        return _concatenate([st for st, _ in kept]), np.concatenate([v for _, v in kept])
 
 
 def _concatenate(states: list[PoseState]) -> PoseState:
     return PoseState(*(np.concatenate(parts) for parts in zip(*((s.theta, s.R, s.p, s.angles) for s in states))))
 
 
-def _extrapolate(history: list[PoseState], sys) -> PoseState:
-    """Polynomial predictor (up to quadratic) from the last solved slices, oldest first."""
-    weights = {1: (1.0,), 2: (-1.0, 2.0), 3: (1.0, -3.0, 3.0)}[len(history)]
-    guess = PoseState(*(sum(w * getattr(h, name) for w, h in zip(weights, history))
-                        for name in ("theta", "R", "p", "angles")))
-    last = history[-1]
-    if sys.local_rotation:
-        guess.R = last.R.copy()
-        if len(history) > 1:  # repeat the last relative rotation
-            guess.R = last.R @ np.swapaxes(history[-2].R, 1, 2) @ last.R
-    else:
+def _extrapolate(history: list[tuple[PoseState, np.ndarray]], sys) -> tuple[PoseState, np.ndarray]:
+    """Predict the next slice from the last solved ones (oldest first), cell by cell.
+
+    A cell uses the polynomial (constant, linear or quadratic) allowed by the
+    number of its trailing valid solutions; cells whose last solution failed
+    are returned as ``cold`` (to be solved from q = 0).
+    """
+    states = [st for st, _ in history]
+    valid = np.stack([v for _, v in history])  # (h, n)
+    run = np.zeros(valid.shape[1], int)  # trailing valid count
+    alive = np.ones(valid.shape[1], bool)
+    for v in valid[::-1]:
+        alive &= v
+        run += alive
+    weights = {1: (1.0,), 2: (-1.0, 2.0), 3: (1.0, -3.0, 3.0)}
+    last = states[-1]
+    guess = last.take(slice(None))
+    for order in (2, 3):
+        use = run >= order
+        if not use.any():
+            continue
+        w = weights[order]
+        hist = states[-order:]
+        for name in ("theta", "p", "angles"):
+            value = sum(wk * getattr(h, name)[use] for wk, h in zip(w, hist))
+            getattr(guess, name)[use] = value
+        if sys.local_rotation and order == 2:  # repeat the last relative rotation, as an exact rotation
+            step = vee_antisym(last.R[use] @ np.swapaxes(states[-2].R[use], 1, 2))
+            guess.R[use] = rodrigues(step) @ last.R[use]
+    if not sys.local_rotation:
         guess.R = rotation(sys.mech.orientation, guess.angles)
-    return guess
+    return guess, run == 0
 
 
 def _concatenate_results(results):
@@ -289,9 +324,10 @@ def _parallel(mech, spec, axes, chunk_size, workers, bar):
     shape_head = tuple(len(a.values) for a in axes[:-1])
     out = []
     for k in range(6):
-        blocks = [p[k].reshape(shape_head + (len(s),) + p[k].shape[1:]) for p, s in zip(parts, splits)]
+        tail = parts[0][k].shape[1:]
+        blocks = [part[k].reshape(shape_head + (len(s),) + tail) for part, s in zip(parts, splits)]
         joined = np.concatenate(blocks, axis=len(shape_head))
-        out.append(joined.reshape((-1,) + p[k].shape[1:]))
+        out.append(joined.reshape((-1,) + tail))
     return tuple(out)
 
 

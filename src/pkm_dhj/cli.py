@@ -1,0 +1,318 @@
+"""Command line: ``pkm-dhj solve | kappa | sweep | plot | view``.
+
+Values are SI (m, rad); the suffixes ``mm``, ``cm``, ``m``, ``deg`` and ``rad``
+are accepted: ``--pose z=636.4mm theta=20deg psi=30deg``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from .units import parse_quantity, unit_of
+
+LENGTH_COORDINATES = ("x", "y", "z")
+
+
+def get_argument_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="pkm-dhj",
+        description="Dimensionally homogeneous Jacobians of parallel manipulators (Liu, Huang, Chetwynd 2011).",
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    def model_arg(p):
+        p.add_argument("model", help="URDF file with pkm: extension elements (e.g. models/3rps.urdf)")
+
+    def pose_args(p, required_pose: bool = False):
+        g = p.add_mutually_exclusive_group(required=required_pose)
+        g.add_argument("--pose", nargs="+", metavar="NAME=VALUE",
+                       help="task coordinates, e.g. z=636.4mm theta=20deg psi=30deg")
+        g.add_argument("--actuators", nargs="+", metavar="JOINT=VALUE",
+                       help="actuated joint values (displacement from q = 0), e.g. leg1_P=10mm (forward problem)")
+        p.add_argument("--no-limits", action="store_true", help="ignore the URDF joint limits")
+        p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    def dhj_args(p):
+        p.add_argument("--method", choices=("eq12", "eq14"), help="eq. 12 (point rows) or eq. 14 (partitioned form)")
+        p.add_argument("--rows", help="candidate rows for eq. 12, e.g. '$1,20 $2,20 $3,20'")
+        p.add_argument("--motion", help="motion type whose rows to use, e.g. 1T2R, 2T2R, 3T3R")
+        p.add_argument("--systematic", action="store_true",
+                       help="choose the rows by the systematic rule (max smallest singular value at q = 0)")
+        p.add_argument("--p", dest="p", help="size of the point set (default: the platform joint circle radius)")
+        p.add_argument("--independent", choices=("translation", "rotation"), help="eq. 14: independent coordinates")
+
+    p = sub.add_parser("solve", help="solve one pose (task coordinates or actuator values)")
+    model_arg(p)
+    pose_args(p, required_pose=True)
+
+    p = sub.add_parser("kappa", help="J_pa, its singular values and condition number at one pose")
+    model_arg(p)
+    pose_args(p, required_pose=True)
+    dhj_args(p)
+
+    p = sub.add_parser("sweep", help="kappa(J_pa) over a grid of task coordinates, saved as NetCDF")
+    model_arg(p)
+    p.add_argument("--grid", action="append", required=True, metavar="NAME=START:STOP:COUNT",
+                   help="one axis per task coordinate (inclusive range), e.g. z=536.4mm:736.4mm:21")
+    p.add_argument("-o", "--output", required=True, help="output file (.nc)")
+    p.add_argument("--workers", type=int, default=1, help="processes to use (default 1)")
+    p.add_argument("--chunk", type=int, default=None, help="poses solved per batch")
+    p.add_argument("--progress", dest="progress", action="store_true", default=None, help="show a progress bar")
+    p.add_argument("--no-progress", dest="progress", action="store_false", help="hide the progress bar")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    dhj_args(p)
+
+    p = sub.add_parser("plot", help="plot a saved sweep (PNG, PDF or SVG)")
+    p.add_argument("sweep", help="sweep file written by 'pkm-dhj sweep'")
+    p.add_argument("-o", "--output", required=True, help="image file")
+    p.add_argument("--panels", type=int, default=3, help="number of panels (slices)")
+    p.add_argument("--radius", help="clip x-y maps to a cylinder of this radius, e.g. 500mm")
+
+    p = sub.add_parser("view", help="show the mechanism (and a sweep) in the browser with meshcat")
+    model_arg(p)
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--pose", nargs="+", metavar="NAME=VALUE", help="task coordinates of the pose to show")
+    g.add_argument("--sweep", help="sweep file whose poses to colour by kappa")
+    p.add_argument("--html", help="write a self-contained HTML file of the scene and exit")
+    p.add_argument("--open", action="store_true", help="open the page in the default browser")
+    return parser
+
+
+# ----- helpers --------------------------------------------------------------
+
+
+def parse_assignments(items, what: str) -> dict[str, str]:
+    out = {}
+    for item in items or ():
+        if "=" not in item:
+            raise SystemExit(f"pkm-dhj: error: {what} '{item}' must look like NAME=VALUE")
+        name, value = item.split("=", 1)
+        out[name.strip()] = value.strip()
+    return out
+
+
+def parse_pose(items) -> dict[str, float]:
+    """``["z=636.4mm", "theta=20deg"]`` -> {"z": 0.6364, "theta": 0.349...}, checking units."""
+    out = {}
+    for name, text in parse_assignments(items, "pose value").items():
+        unit = unit_of(text)
+        if name in LENGTH_COORDINATES and unit in ("deg", "rad"):
+            raise SystemExit(f"pkm-dhj: error: {name}={text}: {name} is a length (use m or mm)")
+        if name not in LENGTH_COORDINATES and unit in ("m", "mm", "cm"):
+            raise SystemExit(f"pkm-dhj: error: {name}={text}: {name} is an angle (use rad or deg)")
+        try:
+            out[name] = parse_quantity(text)
+        except ValueError as exc:
+            raise SystemExit(f"pkm-dhj: error: {name}: {exc}") from exc
+    return out
+
+
+def parse_values(items) -> dict[str, float]:
+    out = {}
+    for name, text in parse_assignments(items, "actuator value").items():
+        try:
+            out[name] = parse_quantity(text)
+        except ValueError as exc:
+            raise SystemExit(f"pkm-dhj: error: {name}: {exc}") from exc
+    return out
+
+
+def _solve(mech, args):
+    from .configuration import solve_forward, solve_pose
+
+    check = not args.no_limits
+    if args.pose:
+        return solve_pose(mech, check_limits=check, **parse_pose(args.pose))
+    return solve_forward(mech, check_limits=check, **parse_values(args.actuators))
+
+
+def _spec_options(args) -> dict:
+    options = {}
+    if args.method:
+        options["method"] = args.method
+    if args.rows:
+        options["rows"] = _split_rows(args.rows)
+    if args.motion:
+        options["motion"] = args.motion
+    if args.p:
+        options["p"] = parse_quantity(args.p)
+    if args.independent:
+        options["independent"] = args.independent
+    return options
+
+
+def _split_rows(text: str) -> list[str]:
+    """``"$1,20 $2,20"`` or ``"1,20 2,20"`` -> ``["$1,20", "$2,20"]``."""
+    return ["$" + t.lstrip("$") for t in text.split()]
+
+
+def _spec(mech, args):
+    from .analysis import make_spec
+
+    options = _spec_options(args)
+    if getattr(args, "systematic", False):
+        from dataclasses import replace
+
+        mech.jacobian = replace(mech.jacobian, method="eq12", motion=None, rows=None)
+        options.setdefault("method", "eq12")
+    return make_spec(mech, **options)
+
+
+def solution_fields(conf) -> dict:
+    mech = conf.mechanism
+    return {
+        "model": mech.source,
+        "name": mech.name,
+        "position": [float(v) for v in conf.p_world_Oprime],
+        "rotation": np.asarray(conf.R_world_platform).tolist(),
+        "coordinates": conf.task_coordinates,
+        "pose": conf.coordinates,
+        "orientation": mech.orientation,
+        "joints": conf.joints,
+        "actuators": conf.actuators,
+        "residual": conf.residual,
+    }
+
+
+def _print_table(rows: list[tuple[str, str]]) -> None:
+    width = max(len(k) for k, _ in rows)
+    for k, v in rows:
+        print(f"{k:<{width}}  {v}")
+
+
+def _pose_rows(conf) -> list[tuple[str, str]]:
+    mech = conf.mechanism
+    rows = [("model", f"{mech.name} ({mech.source})")]
+    for name, value in conf.coordinates.items():
+        tag = "task" if name in mech.task else "parasitic"
+        shown = f"{1000 * value:12.6f} mm" if name in LENGTH_COORDINATES else f"{np.degrees(value):12.6f} deg"
+        rows.append((f"{name} ({tag})", shown))
+    for name, value in conf.joints.items():
+        kind = mech.kinematics.dof_kind[mech.dof_names.index(name)]
+        shown = f"{1000 * value:12.6f} mm" if kind == "prismatic" else f"{np.degrees(value):12.6f} deg"
+        rows.append((f"joint {name}" + (" (actuated)" if name in conf.actuators else ""), shown))
+    rows.append(("closure residual", f"{conf.residual:.3g}"))
+    return rows
+
+
+# ----- commands ---------------------------------------------------------------
+
+
+def cmd_solve(args) -> int:
+    from .model import load
+
+    conf = _solve(load(args.model), args)
+    if args.json:
+        print(json.dumps(solution_fields(conf), indent=2))
+    else:
+        _print_table(_pose_rows(conf))
+    return 0
+
+
+def cmd_kappa(args) -> int:
+    from .model import load
+
+    mech = load(args.model)
+    spec = _spec(mech, args)
+    conf = _solve(mech, args)
+    d = conf.dexterity(spec)
+    out = solution_fields(conf)
+    out.update({
+        "kappa": d.kappa,
+        "singular_values": [float(s) for s in d.singular_values],
+        "J_pa": np.asarray(d.J_pa).tolist(),
+        "rows": list(d.rows),
+        "method": d.method,
+        "dimensionless": d.dimensionless,
+        "J_pa_units": spec.units.unit,
+        "units_note": spec.units.note,
+        "p": spec.p,
+        "beta": [float(b) for b in spec.beta],
+        "rows_chosen_by": spec.chosen_by,
+    })
+    if args.json:
+        print(json.dumps(out, indent=2))
+        return 0
+    rows = _pose_rows(conf)
+    rows += [
+        ("method", d.method + (f", rows {' '.join(d.rows)} ({spec.chosen_by}), p = {1000 * spec.p:.3f} mm"
+                               if d.method == "eq12" else f" ({spec.independent} coordinates)")),
+        ("kappa(J_pa)", f"{d.kappa:.12g}"),
+        ("singular values", "  ".join(f"{s:.9g}" for s in d.singular_values) + f"  [{spec.units.unit}]"),
+        ("units", spec.units.note),
+    ]
+    _print_table(rows)
+    print("J_pa =")
+    for r in d.J_pa:
+        print("  [" + "  ".join(f"{v:13.9f}" for v in r) + " ]")
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from .model import load
+    from .workspace import CHUNK_SIZE, figures_of_merit, save, sweep
+
+    mech = load(args.model)
+    spec = _spec(mech, args)
+    ds = sweep(mech, args.grid, spec, chunk_size=args.chunk or CHUNK_SIZE, workers=args.workers,
+               progress=args.progress)
+    ds.attrs["command"] = "pkm-dhj " + " ".join(sys.argv[1:]) if sys.argv else ""
+    save(ds, args.output)
+    merit = figures_of_merit(ds)
+    from .analysis import STATUS
+
+    counts = np.bincount(np.asarray(ds["status"].values).ravel(), minlength=len(STATUS))
+    summary = {"output": args.output, **merit, "status": {s: int(c) for s, c in zip(STATUS, counts) if c}}
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        _print_table([
+            ("wrote", f"{args.output} ({merit['cells']} poses, dims {' x '.join(ds['kappa'].dims)})"),
+            ("mean kappa", f"{merit['mean_kappa']:.6g}"),
+            ("best / worst kappa", f"{merit['best_kappa']:.6g} / {merit['worst_kappa']:.6g}"),
+            ("GCI (mean 1/kappa)", f"{merit['gci']:.6g}"),
+            ("cells", ", ".join(f"{k}: {v}" for k, v in summary["status"].items())),
+        ])
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from .plots import plot_sweep
+    from .workspace import open_sweep
+
+    ds = open_sweep(args.sweep)
+    plot_sweep(ds, args.output, panels=args.panels, radius=parse_quantity(args.radius) if args.radius else None)
+    print(f"wrote {args.output}")
+    return 0
+
+
+def cmd_view(args) -> int:
+    from . import viewer
+
+    return viewer.view(args.model, pose=parse_pose(args.pose) if args.pose else None, sweep_path=args.sweep,
+                       html=args.html, open_browser=args.open) or 0
+
+
+COMMANDS = {"solve": cmd_solve, "kappa": cmd_kappa, "sweep": cmd_sweep, "plot": cmd_plot, "view": cmd_view}
+
+
+def main(argv=None) -> int:
+    from .errors import PkmError
+
+    args = get_argument_parser().parse_args(argv)
+    try:
+        return COMMANDS[args.command](args)
+    except PkmError as exc:
+        print(f"pkm-dhj: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"pkm-dhj: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
