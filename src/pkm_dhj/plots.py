@@ -93,22 +93,28 @@ def plot_xy_maps(ds, path=None, z_panels: int = 3, radius: float | None = None, 
     status = np.asarray(d["status"].values)
     x_mm, y_mm = 1000 * d["x"].values, 1000 * d["y"].values
     X, Y = np.meshgrid(x_mm, y_mm, indexing="ij")
+    cell = max(np.ptp(x_mm) / max(1, len(x_mm) - 1), np.ptp(y_mm) / max(1, len(y_mm) - 1))
     inside = np.ones_like(X, bool) if radius is None else np.hypot(X, Y) <= 1000 * radius + 1e-9
-    kappa[:, ~inside] = np.nan
+    near = np.ones_like(X, bool) if radius is None else np.hypot(X, Y) <= 1000 * radius + 1.5 * cell
+    kappa[:, ~near] = np.nan  # cells just outside the cylinder are kept to draw up to its edge
     idx = _panel_indices(kappa.shape[0], z_panels)
-    vmin, vmax = _colour_limits(kappa[idx])
+    vmin, vmax = _colour_limits(np.where(inside, kappa, np.nan)[idx])
     fig, axes = plt.subplots(1, len(idx), figsize=figsize or (4.2 * len(idx) + 1.2, 4.4), squeeze=False,
                              constrained_layout=True)
     mesh = None
     for ax, k in zip(axes[0], idx):
         failed = (status[k] != 0) & inside
+        mesh = ax.pcolormesh(X, Y, np.ma.masked_invalid(kappa[k]), shading="gouraud", cmap=CMAP, vmin=vmin, vmax=vmax)
+        lines = ax.contour(X, Y, np.ma.masked_invalid(kappa[k]), levels=8, colors="k", linewidths=0.4, alpha=0.5)
+        if radius is not None:
+            from matplotlib.patches import Circle
+
+            edge = Circle((0, 0), 1000 * radius, transform=ax.transData, fill=False, color="k", lw=0.8)
+            ax.add_patch(edge)
+            mesh.set_clip_path(edge)
+            lines.set_clip_path(edge)
         if failed.any():
             ax.scatter(X[failed], Y[failed], s=6, c=FAILED_COLOUR, zorder=3)
-        mesh = ax.pcolormesh(X, Y, np.ma.masked_invalid(kappa[k]), shading="gouraud", cmap=CMAP, vmin=vmin, vmax=vmax)
-        ax.contour(X, Y, np.ma.masked_invalid(kappa[k]), levels=8, colors="k", linewidths=0.4, alpha=0.5)
-        if radius is not None:
-            t = np.linspace(0, 2 * math.pi, 200)
-            ax.plot(1000 * radius * np.cos(t), 1000 * radius * np.sin(t), "k-", lw=0.8)
         ax.set_aspect("equal")
         ax.set_xlabel("x of O' [mm]")
         ax.set_ylabel("y of O' [mm]")

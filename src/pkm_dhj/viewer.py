@@ -101,32 +101,36 @@ class _Server:
         except Exception:
             self.stop()
             raise
-        threading.Thread(target=_drain, args=(self.proc.stdout,), daemon=True).start()
 
     def _read_urls(self) -> tuple[str, str]:
-        import selectors
+        import queue
 
+        lines: queue.Queue = queue.Queue()
+        threading.Thread(target=_forward_lines, args=(self.proc.stdout, lines), daemon=True).start()
         urls: dict[str, str] = {}
         deadline = time.monotonic() + SERVER_START_TIMEOUT
-        with selectors.DefaultSelector() as sel:
-            sel.register(self.proc.stdout, selectors.EVENT_READ)
-            while len(urls) < 2:
-                left = deadline - time.monotonic()
-                if left <= 0 or self.proc.poll() is not None:
+        while len(urls) < 2:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                break
+            try:
+                line = lines.get(timeout=min(left, 0.5))
+            except queue.Empty:
+                if self.proc.poll() is not None:
                     break
-                if not sel.select(timeout=min(left, 0.5)):
-                    continue
-                line = self.proc.stdout.readline().decode("utf-8", "replace").strip()
-                if not line and self.proc.poll() is not None:
-                    break
-                key, _, value = line.partition("=")
-                if key in ("zmq_url", "web_url"):
-                    urls[key] = value
+                continue
+            if line is None:  # end of output: the server exited
+                break
+            key, _, value = line.partition("=")
+            if key in ("zmq_url", "web_url"):
+                urls[key] = value
         if len(urls) < 2:
+            if self.proc.poll() is None:
+                self.proc.kill()
+            self.proc.wait()
             raise RuntimeError(
-                "the meshcat server did not start"
-                + (f" (exit code {self.proc.returncode})" if self.proc.poll() is not None else " in time")
-                + f": {self._stderr.text().strip()[-2000:] or 'no message'}"
+                f"the meshcat server did not start (exit code {self.proc.returncode}): "
+                f"{self._stderr.text().strip()[-2000:] or 'no message'}"
             )
         return urls["zmq_url"], urls["web_url"]
 
@@ -173,10 +177,12 @@ class _TempLog:
             self.file.close()
 
 
-def _drain(stream) -> None:
+def _forward_lines(stream, lines) -> None:
+    """Pass the server's output lines to ``lines`` (None at the end), so that its pipe never fills."""
     with contextlib.suppress(OSError, ValueError):
-        while stream.read(4096):
-            pass
+        for raw in stream:
+            lines.put(raw.decode("utf-8", "replace").strip())
+    lines.put(None)
 
 
 class _Lowered:
@@ -427,17 +433,23 @@ def _points(positions: np.ndarray, colours: np.ndarray, size: float, name: str) 
                    kind="Points", name=name)
 
 
-def _polylines(loops: list[np.ndarray], rgb) -> dict:
-    """Closed polylines drawn as line segments."""
+def _segments(segments: np.ndarray, rgb, opacity: float = 0.6) -> dict:
+    """Line segments (M, 2, 3) [m]."""
     from meshcat.geometry import pack_numpy_array
 
-    segments = [np.stack([loop, np.roll(loop, -1, axis=0)], axis=1).reshape(-1, 3) for loop in loops]
-    vertices = np.concatenate(segments) if segments else np.zeros((0, 3))
+    vertices = np.asarray(segments, float).reshape(-1, 3)
     return _object({"type": "BufferGeometry",
                     "data": {"attributes": {"position": pack_numpy_array(vertices.astype(np.float32).T)}}},
-                   {"type": "LineBasicMaterial", "color": _hex(rgb), "linewidth": 1.0, "transparent": True,
-                    "opacity": 0.6},
+                   {"type": "LineBasicMaterial", "color": _hex(rgb), "linewidth": 1.0, "transparent": opacity < 1,
+                    "opacity": opacity},
                    kind="LineSegments")
+
+
+def _loops(loops: list[np.ndarray]) -> np.ndarray:
+    """Closed polylines (each (M, 3)) as segments (K, 2, 3); a two-point polyline is one segment."""
+    out = [np.stack([p[:-1], p[1:]], axis=1) if len(p) == 2 else np.stack([p, np.roll(p, -1, axis=0)], axis=1)
+           for p in loops]
+    return np.concatenate(out) if out else np.zeros((0, 2, 3))
 
 
 def _image_panel(png: bytes, width: float, height: float, matrix: np.ndarray) -> dict:
@@ -805,22 +817,38 @@ def _draw_platform_frame(scene: Scene, T_world_platform: np.ndarray, length: flo
     scene.set_transform(base, T_world_platform)
 
 
+def _floor_height(placements: dict[str, np.ndarray]) -> float:
+    """Just below the lowest visual origin [m]."""
+    return float(min(T[2, 3] for T in placements.values())) - 0.006
+
+
 def _mechanism_box(placements: dict[str, np.ndarray], length_scale: float) -> np.ndarray:
     p = np.array([T[:3, 3] for T in placements.values()]).reshape(-1, 3)
     pad = 0.15 * length_scale
     return np.array([p.min(axis=0) - pad, p.max(axis=0) + pad])
 
 
-def _frame_camera(scene: Scene, box: np.ndarray) -> None:
-    """Centre the scene on the orbit target (the origin) and place the camera to see ``box``."""
+def _frame_camera(scene: Scene, box: np.ndarray, ground: float) -> None:
+    """Centre the scene on the orbit target (the origin), draw a floor grid and aim the camera at ``box``.
+
+    Meshcat's own grid and axes (at the orbit target) are hidden.
+    """
     centre = box.mean(axis=0)
     radius = 0.5 * float(np.linalg.norm(box[1] - box[0]))
     shift = np.eye(4)
     shift[:3, 3] = -centre
     scene.set_transform(ROOT, shift)
-    scene.set_transform("/Grid", shift)
+    scene.send("set_property", "/Grid", property="visible", value=False)
+    scene.send("set_property", "/Axes", property="visible", value=False)
+    step = 10 ** math.floor(math.log10(max(radius, 1e-3) / 2))  # 0.1 m for a mechanism of about 1 m
+    lo = np.floor(box[0, :2] / step - 1) * step
+    hi = np.ceil(box[1, :2] / step + 1) * step
+    xs, ys = np.arange(lo[0], hi[0] + step / 2, step), np.arange(lo[1], hi[1] + step / 2, step)
+    lines = [[[x, ys[0], ground], [x, ys[-1], ground]] for x in xs] + [[[xs[0], y, ground], [xs[-1], y, ground]]
+                                                                       for y in ys]
+    scene.set_object(f"{PKM}/floor", _segments(np.array(lines), (0.55, 0.57, 0.6), opacity=0.5))
     direction = np.array([1.0, -0.45, 0.42])
-    eye = direction / np.linalg.norm(direction) * (1.45 * radius / math.sin(math.radians(37.5)))
+    eye = direction / np.linalg.norm(direction) * (1.3 * radius / math.sin(math.radians(37.5)))
     # meshcat's camera lives in a frame rotated by +90 deg about x (three.js y up): local = (x, z, -y)
     scene.send("set_property", CAMERA, property="position", value=[float(eye[0]), float(eye[2]), float(-eye[1])])
 
@@ -928,7 +956,8 @@ def show_pose(mech, conf=None, scene: Scene | None = None, *, legend: bool = Tru
                               "platform frame O': x red, y green, z blue")
         if legend:
             _draw_legend(scene, _legend_png(scene.legend_lines[0], scene.legend_lines[2:], big=big))
-        _frame_camera(scene, _mechanism_box(placements, mech.length_scale))
+        box = _mechanism_box(placements, mech.length_scale)
+        _frame_camera(scene, box, _floor_height(placements))
     except BaseException:
         scene.close()
         raise
@@ -1044,7 +1073,7 @@ def _build_sweep(scene, mech, ds, conf, layout, cmap, scale, vmin, vmax, legend,
         scene.set_object(f"{base}/failed",
                          _points(lay.positions[~ok], np.tile(FAILED_RGB, ((~ok).sum(), 1)), lay.point_size, "failed"))
     if lay.guides:
-        scene.set_object(f"{base}/guides", _polylines(list(lay.guides), (0.35, 0.35, 0.4)))
+        scene.set_object(f"{base}/guides", _segments(_loops(list(lay.guides)), (0.35, 0.35, 0.4)))
     marker = f"{base}/current"
     marker_rgb = scales.rgb([shown_kappa])[0] if math.isfinite(shown_kappa) else FAILED_RGB
     scene.set_object(f"{marker}/ball", _sphere(0.75 * lay.point_size, marker_rgb))
@@ -1078,7 +1107,8 @@ def _build_sweep(scene, mech, ds, conf, layout, cmap, scale, vmin, vmax, legend,
         _draw_legend(scene, _legend_png(title, lines, scale=scales, failed=failed_text))
 
     points_box = np.array([lay.positions.min(axis=0) - lay.point_size, lay.positions.max(axis=0) + lay.point_size])
-    _frame_camera(scene, np.array([np.minimum(box[0], points_box[0]), np.maximum(box[1], points_box[1])]))
+    whole = np.array([np.minimum(box[0], points_box[0]), np.maximum(box[1], points_box[1])])
+    _frame_camera(scene, whole, min(_floor_height(placements), float(points_box[0, 2])))
 
     if frames.size:
         _animate(scene, robot, mech, frames, cell_q, rotation, orientation, pose, colours, lay, platform, fps)

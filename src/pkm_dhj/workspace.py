@@ -91,7 +91,6 @@ class _Sweeper:
         self.sys = system(mech, "inverse")
         self.chunk_size = chunk_size
         self.progress = progress
-        self.order = [mech.task.index(a.name) for a in axes]
         shape = tuple(len(a.values) for a in axes)
         self.shape = shape
         n = int(np.prod(shape))
@@ -347,15 +346,15 @@ def sweep_poses(mech, poses: np.ndarray, spec: DhjSpec | None = None, chunk_size
                 progress: bool | None = None):
     """kappa(J_pa) at an explicit list of task poses (P, f) [SI], in ``mech.task`` order.
 
-    Each pose is warm-started from the previous one's solution when they are
-    processed in the given order within a chunk... poses are solved in batches
-    from the reference configuration, with continuation for those that fail.
+    The poses need not be neighbours, so each is solved by continuation from
+    the reference configuration (batched).  The dataset's dimension is
+    ``sample``, with the task coordinates as coordinates along it.
     """
     poses = np.atleast_2d(np.asarray(poses, float))
     if poses.shape[1] != mech.f:
         raise CoordinateError(f"{mech.name}: poses need {mech.f} columns ({' '.join(mech.task)}), got {poses.shape[1]}")
     spec = spec or make_spec(mech)
-    axes = [Axis("pose", np.arange(len(poses), dtype=float))]
+    axes = [Axis("sample", np.arange(len(poses), dtype=float))]
     sweeper = _Sweeper(mech, spec, axes, chunk_size, _progress_bar(len(poses), progress, f"poses {mech.name}"))
     sweeper.task_values = lambda cells: poses[cells]
     sweeper.solve_cells(np.arange(len(poses)), None)
@@ -365,14 +364,14 @@ def sweep_poses(mech, poses: np.ndarray, spec: DhjSpec | None = None, chunk_size
     arrays = (sweeper.kappa, sweeper.sv, sweeper.status, sweeper.residual, sweeper.joints, sweeper.pose)
     ds = _dataset(mech, spec, axes, (len(poses),), arrays)
     for k, name in enumerate(mech.task):
-        ds = ds.assign_coords({name: ("pose", poses[:, k], _coord_attrs(name))})
+        ds = ds.assign_coords({name: ("sample", poses[:, k], _coord_attrs(name))})
     return ds
 
 
 def _coord_attrs(name: str) -> dict:
-    angle = name not in ("x", "y", "z", "pose")
-    return {"units": "rad" if angle else ("1" if name == "pose" else "m"),
-            "long_name": f"task coordinate {name}" if name != "pose" else "pose index"}
+    if name == "sample":
+        return {"units": "1", "long_name": "pose index"}
+    return {"units": "m" if name in ("x", "y", "z") else "rad", "long_name": f"task coordinate {name}"}
 
 
 def _dataset(mech, spec: DhjSpec, axes, shape, arrays):

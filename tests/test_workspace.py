@@ -1,0 +1,148 @@
+"""Sweeps: labelled results, agreement with the closed form and the single-pose API, failures, files, workers."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import pkm_dhj
+from pkm_dhj import paper
+from pkm_dhj.analysis import STATUS
+from pkm_dhj.rotations import rotation
+from pkm_dhj.solve import PoseState, system
+from pkm_dhj.workspace import figures_of_merit, open_sweep, parse_axis, save, sweep, sweep_poses
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
+RPS_GRID = ["z=536.4mm:736.4mm:5", "theta=0:40deg:9", "psi=0:360deg:25"]
+TRICEPT_GRID = ["x=-500mm:500mm:9", "y=-500mm:500mm:9", "z=1000mm:1200mm:3"]
+
+
+@pytest.fixture(scope="module")
+def rps():
+    return pkm_dhj.load(MODELS / "3rps.urdf")
+
+
+@pytest.fixture(scope="module")
+def tricept():
+    return pkm_dhj.load(MODELS / "tricept.urdf")
+
+
+@pytest.fixture(scope="module")
+def rps_sweep(rps):
+    return sweep(rps, RPS_GRID)
+
+
+@pytest.fixture(scope="module")
+def tricept_sweep(tricept):
+    return sweep(tricept, TRICEPT_GRID)
+
+
+def test_parse_axis_units_and_counts():
+    axis = parse_axis("z=536.4mm:736.4mm:21")
+    assert axis.name == "z" and len(axis.values) == 21
+    assert axis.values[0] == pytest.approx(0.5364) and axis.values[-1] == pytest.approx(0.7364)
+    theta = parse_axis("theta=0:40deg:41")  # the unit of STOP applies to a bare START
+    assert theta.values[-1] == pytest.approx(np.radians(40)) and theta.values[1] == pytest.approx(np.radians(1))
+    assert np.allclose(parse_axis("psi=0,90deg,180deg").values, np.radians([0, 90, 180]))
+    with pytest.raises(pkm_dhj.CoordinateError, match="START:STOP:COUNT"):
+        parse_axis("z=1:2")
+
+
+def test_grid_must_cover_the_task_coordinates(rps):
+    with pytest.raises(pkm_dhj.CoordinateError, match="z theta psi"):
+        sweep(rps, ["z=0.6:0.7:2", "theta=0:0.1:2"])
+
+
+def test_dataset_is_labelled_in_si(rps_sweep):
+    ds = rps_sweep
+    assert ds["kappa"].dims == ("z", "theta", "psi")
+    assert ds["z"].attrs["units"] == "m" and ds["theta"].attrs["units"] == "rad"
+    assert ds["theta"].values[-1] == pytest.approx(np.radians(40))
+    assert ds.attrs["rows"] == "$1,20 $2,20 $3,20" and ds.attrs["method"] == "eq12"
+    assert ds["status"].attrs["flag_meanings"].split() == list(STATUS)
+    assert (ds["status"].values == 0).all()
+
+
+def test_rps_sweep_matches_the_closed_form(rps_sweep):
+    """Every cell against the paper's eq. 12 with eqs. 17-19 (pkm_dhj.paper)."""
+    Z, T, P = np.meshgrid(rps_sweep["z"].values, rps_sweep["theta"].values, rps_sweep["psi"].values, indexing="ij")
+    _, kappa = paper.rps_dhj(Z.ravel(), T.ravel(), P.ravel())
+    np.testing.assert_allclose(rps_sweep["kappa"].values.ravel(), kappa, rtol=1e-9)
+    np.testing.assert_allclose(rps_sweep["pose"].sel(pose_coordinate="phi").values, -P, atol=1e-9)
+
+
+def test_tricept_sweep_matches_single_poses(tricept, tricept_sweep):
+    rng = np.random.default_rng(3)
+    ds = tricept_sweep
+    for _ in range(6):
+        i, j, k = rng.integers(0, 9), rng.integers(0, 9), rng.integers(0, 3)
+        x, y, z = (float(ds[c].values[n]) for c, n in zip("xyz", (i, j, k)))
+        conf = pkm_dhj.solve_pose(tricept, x=x, y=y, z=z, check_limits=False)
+        assert ds["kappa"].values[i, j, k] == pytest.approx(conf.dexterity().kappa, rel=1e-8)
+        np.testing.assert_allclose(ds["joints"].values[i, j, k], conf.theta, atol=1e-8)
+
+
+@pytest.mark.parametrize("name", ["rps", "tricept"])
+def test_stored_joints_and_poses_close_the_loops(name, request, rps, tricept):
+    """Recompute the closure residuals from what the file stores: the cells are self-consistent."""
+    mech = {"rps": rps, "tricept": tricept}[name]
+    ds = request.getfixturevalue(f"{name}_sweep")
+    ok = ds["status"].values == 0
+    theta, pose = ds["joints"].values[ok], ds["pose"].values[ok]
+    state = PoseState(theta, rotation(mech.orientation, pose[:, 3:]), pose[:, :3].copy(), pose[:, 3:].copy())
+    residual, _ = system(mech, "inverse").residuals(state)
+    assert np.abs(residual).max() < 1e-9
+
+
+def test_failed_cells_are_nan_and_flagged(rps):
+    """Cells outside the leg strokes are flagged joint-limit; their kappa is NaN, never a number."""
+    ds = sweep(rps, ["z=0.3:1.2:4", "theta=0:0.3:2", "psi=0:1:2"])
+    status = ds["status"].values
+    assert (status == STATUS.index("joint-limit")).any() and (status == 0).any()
+    assert np.isnan(ds["kappa"].values[status != 0]).all()
+    assert np.isfinite(ds["kappa"].values[status == 0]).all()
+
+
+def test_unreachable_cells(tricept):
+    """The Tricept's passive leg is a slider: O' far above the base cannot be reached with the legs' strokes."""
+    ds = sweep(tricept, ["x=0:0:1", "y=0:0:1", "z=1.1:3.0:3"])
+    assert ds["status"].values[0, 0, 0] == 0
+    assert (ds["status"].values[0, 0, 1:] != 0).all()
+    assert np.isnan(ds["kappa"].values[0, 0, 1:]).all()
+
+
+def test_netcdf_round_trip(tmp_path, rps_sweep):
+    path = tmp_path / "s.nc"
+    save(rps_sweep, path)
+    with xr.open_dataset(path) as ds:  # a standard reader opens it
+        np.testing.assert_array_equal(ds["kappa"].values, rps_sweep["kappa"].values)
+        assert ds["kappa"].dims == ("z", "theta", "psi")
+    back = open_sweep(path)
+    assert back.attrs["model_name"] == "3rps"
+    assert list(back["joint"].values) == list(rps_sweep["joint"].values)
+
+
+def test_two_workers_give_the_same_result(rps):
+    grid = ["z=536.4mm:736.4mm:3", "theta=0:40deg:5", "psi=0:360deg:8"]
+    one = sweep(rps, grid)
+    two = sweep(rps, grid, workers=2)
+    np.testing.assert_allclose(two["kappa"].values, one["kappa"].values, rtol=1e-9)
+    np.testing.assert_array_equal(two["status"].values, one["status"].values)
+
+
+def test_sweep_poses_list(rps):
+    poses = np.array([[0.6364, 0.0, 0.0], [0.6364, 0.3, 2.0], [0.7, 0.6, 4.0]])
+    ds = sweep_poses(rps, poses)
+    assert ds["kappa"].dims == ("sample",)
+    for row, kappa in zip(poses, ds["kappa"].values):
+        conf = pkm_dhj.solve_pose(rps, z=row[0], theta=row[1], psi=row[2])
+        assert kappa == pytest.approx(conf.dexterity().kappa, rel=1e-9)
+
+
+def test_figures_of_merit(rps_sweep):
+    merit = figures_of_merit(rps_sweep)
+    kappa = rps_sweep["kappa"].values
+    assert merit["gci"] == pytest.approx(np.mean(1 / kappa))
+    assert merit["worst_kappa"] == pytest.approx(kappa.max()) and merit["best_kappa"] == pytest.approx(1.0)
+    assert merit["mean_kappa"] == pytest.approx(kappa.mean())
