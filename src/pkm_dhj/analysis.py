@@ -201,17 +201,24 @@ def _unit_free(J: np.ndarray, length: float) -> np.ndarray:
 def _maybe_singular(J: np.ndarray, length: float) -> np.ndarray:
     """Poses where J (N, m, 6) may have a relative singular value below SINGULAR_TOL.
 
-    With unit rows every singular value of the unit-free J is at most sqrt(m),
-    so ``sqrt(det(Jn^T Jn)) = prod(s) >= 1e3 * SINGULAR_TOL * sqrt(m)^6`` guarantees
-    ``s_min / s_max > SINGULAR_TOL``; only the other poses need an SVD.
+    Let Jn be J made unit-free (:func:`_unit_free`).  With unit rows every
+    singular value of Jn is at most sqrt(m), so ``sqrt(det(Jn^T Jn)) = prod(s)
+    >= 1e3 * SINGULAR_TOL * sqrt(m)^6`` guarantees ``s_min / s_max > SINGULAR_TOL``;
+    only the other poses need an SVD.  For square J the determinant of Jn is
+    that of J times the row and column scale factors.
     """
-    Jn = _unit_free(J, length)
     m = J.shape[1]
-    det = np.abs(np.linalg.det(Jn)) if m == 6 else np.sqrt(np.abs(np.linalg.det(np.swapaxes(Jn, 1, 2) @ Jn)))
+    if m == 6:
+        rows = np.sqrt(length**2 * np.einsum("nij,nij->ni", J[:, :, :3], J[:, :, :3])
+                       + np.einsum("nij,nij->ni", J[:, :, 3:], J[:, :, 3:]))
+        det = np.abs(np.linalg.det(J)) * length**3 / np.prod(np.where(rows > 0, rows, 1.0), axis=1)
+    else:
+        Jn = _unit_free(J, length)
+        det = np.sqrt(np.abs(np.linalg.det(np.swapaxes(Jn, 1, 2) @ Jn)))
     candidates = det < 1e3 * SINGULAR_TOL * m**3
     out = np.zeros(J.shape[0], bool)
     if candidates.any():
-        s = np.linalg.svd(Jn[candidates], compute_uv=False)
+        s = np.linalg.svd(_unit_free(J[candidates], length), compute_uv=False)
         out[candidates] = s[:, -1] < SINGULAR_TOL * s[:, 0]
     return out
 

@@ -13,6 +13,14 @@ import numpy as np
 
 def cross(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
     """Cross product of 3-vectors along ``axis`` (broadcasting), like ``np.cross``."""
+    if axis in (-1, a.ndim - 1) and axis in (-1, b.ndim - 1):
+        a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+        b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+        out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+        out[..., 0] = a1 * b2 - a2 * b1
+        out[..., 1] = a2 * b0 - a0 * b2
+        out[..., 2] = a0 * b1 - a1 * b0
+        return out
     a = np.moveaxis(a, axis, 0)
     b = np.moveaxis(b, axis, 0)
     out = np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])

@@ -80,6 +80,8 @@ class FrameRef:
     joint: int
     R: np.ndarray  # orientation of the frame in the joint frame
     p: np.ndarray  # origin of the frame in the joint frame [m]
+    aligned: bool = field(init=False, repr=False)  # its axes are those of its joint
+    offset: bool = field(init=False, repr=False)  # its origin is off its joint's origin
 
     def world(self, R_joint: np.ndarray, p_joint: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """World placement (N, 3, 3), (N, 3) from the joint's world placement."""
@@ -87,15 +89,9 @@ class FrameRef:
         R = R_joint if self.aligned else np.einsum("nij,jk->nik", R_joint, self.R)
         return R, p
 
-    @property
-    def aligned(self) -> bool:
-        """True when the frame's axes are those of its joint."""
-        return self.__dict__.setdefault("_aligned", bool(np.array_equal(self.R, np.eye(3))))
-
-    @property
-    def offset(self) -> bool:
-        """True when the frame's origin is off its joint's origin."""
-        return self.__dict__.setdefault("_offset", bool(np.any(self.p)))
+    def __post_init__(self):
+        object.__setattr__(self, "aligned", bool(np.array_equal(self.R, np.eye(3))))
+        object.__setattr__(self, "offset", bool(np.any(self.p)))
 
 
 @dataclass(frozen=True)

@@ -47,10 +47,29 @@ def check_convention(convention: str) -> None:
 def rotation(convention: str, angles: np.ndarray) -> np.ndarray:
     """Rotation matrices R_world_platform from angles (N, 3) [rad]."""
     check_convention(convention)
-    out = None
-    for axis, k in _SEQUENCE[convention]:
-        factor = elementary(axis, angles[:, k])
-        out = factor if out is None else out @ factor
+    a, b, c = angles[:, 0], angles[:, 1], angles[:, 2]
+    ca, sa, cb, sb, cc, sc = np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(c), np.sin(c)
+    out = np.empty((angles.shape[0], 3, 3))
+    if convention == "zxz":  # paper eq. 19 with (a, b, c) = (psi, theta, phi)
+        out[:, 0, 0] = ca * cc - sa * cb * sc
+        out[:, 0, 1] = -ca * sc - sa * cb * cc
+        out[:, 0, 2] = sa * sb
+        out[:, 1, 0] = sa * cc + ca * cb * sc
+        out[:, 1, 1] = -sa * sc + ca * cb * cc
+        out[:, 1, 2] = -ca * sb
+        out[:, 2, 0] = sb * sc
+        out[:, 2, 1] = sb * cc
+        out[:, 2, 2] = cb
+    else:  # Rz(yaw) Ry(pitch) Rx(roll) with (a, b, c) = (roll, pitch, yaw)
+        out[:, 0, 0] = cc * cb
+        out[:, 0, 1] = cc * sb * sa - sc * ca
+        out[:, 0, 2] = cc * sb * ca + sc * sa
+        out[:, 1, 0] = sc * cb
+        out[:, 1, 1] = sc * sb * sa + cc * ca
+        out[:, 1, 2] = sc * sb * ca - cc * sa
+        out[:, 2, 0] = -sb
+        out[:, 2, 1] = cb * sa
+        out[:, 2, 2] = cb * ca
     return out
 
 

@@ -280,6 +280,8 @@ class PoseSystem:
         """Poses where a full orientation constraint holds only up to a half turn."""
         bad = np.zeros(state.theta.shape[0], bool)
         for c in self.mech.closures:
+            if c.rotation_kind != "full":
+                continue
             R1, _ = c.frame1.world(fk.R[:, c.frame1.joint], fk.p[:, c.frame1.joint])
             R2, _ = c.frame2.world(fk.R[:, c.frame2.joint], fk.p[:, c.frame2.joint])
             bad |= c.flipped(R1, R2)

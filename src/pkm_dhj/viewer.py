@@ -258,6 +258,8 @@ class Scene:
         kappa: kappa of the pose shown (``inf`` at a singularity), or ``None``.
         colour_scale: the :class:`ColourScale` of a sweep, or ``None``.
         layout: the :class:`SweepLayout` of a sweep, or ``None``.
+        animation_cells: the sweep cells (flat indices, C order of ``ds["kappa"]``)
+            of the animation frames, in order.
     """
 
     def __init__(self, port: int | None = None):
@@ -277,6 +279,7 @@ class Scene:
         self.kappa: float | None = None
         self.colour_scale: ColourScale | None = None
         self.layout: SweepLayout | None = None
+        self.animation_cells = np.zeros(0, int)
         self._closed = False
         atexit.register(self.close)
         self.send("set_property", "/Background", property="top_color", value=list(BACKGROUND_TOP))
@@ -619,7 +622,7 @@ def _positions_layout(mech, ds, names, values, levels, varying) -> SweepLayout:
             target[:, k] = values[c]
     positions = np.where(np.isfinite(pose), pose, target)  # failed cells: at their target position
     steps = [float(np.min(np.diff(levels[n]))) for n in varying]
-    size = 0.45 * min(steps) if steps else 0.02 * mech.length_scale
+    size = 0.25 * min(steps) if steps else 0.02 * mech.length_scale
 
     def place(task):
         p = fill.copy()
@@ -777,18 +780,20 @@ def _describe_pose(conf) -> str:
 # ---------------------------------------------------------------------------
 
 
-def _ensure_robot(scene: Scene, mech):
-    """Load the URDF visuals into the scene (once per mechanism)."""
-    if scene.robot is not None and scene.mechanism is mech:
-        return scene.robot
+def _reset(scene: Scene, mech):
+    """Clear what a previous show_* drew and (re)load the URDF visuals; returns Pinocchio's visualizer."""
     from pinocchio.visualize import MeshcatVisualizer
 
-    if scene.robot is not None:
-        scene.delete(f"{ROOT}/pinocchio")
+    for path in (f"{ROOT}/pinocchio", PKM, LEGEND, ANIMATION_NODE):
+        if any(p == path or p.startswith(path + "/") for p in scene.record):
+            scene.delete(path)
+    if scene.animation is not None and scene.animation["animations"]:  # stop it in open browsers too
+        scene.send("set_animation", ANIMATION_NODE, animations=[], options={"play": False})
     robot = MeshcatVisualizer(mech.model, None, mech.geometry_model())
     robot.initViewer(viewer=scene.vis, open=False, loadModel=False)
     robot.loadViewerModel(rootNodeName="pinocchio")
     scene.robot, scene.mechanism = robot, mech
+    scene.animation_cells = np.zeros(0, int)
     return robot
 
 
@@ -861,51 +866,51 @@ def _legend_png(title: str, lines, scale: ColourScale | None = None, failed: str
     from matplotlib.figure import Figure
     from matplotlib.patches import Rectangle
 
-    width_in, dpi, line_in = 5.6, 120, 0.24
-    rows = [("title", title)]
+    width, dpi, margin = 5.6, 100, 0.14  # [in]
+    rows = [("title", title, 0.34)]
     if big:
-        rows.append(("big", big))
+        rows.append(("big", big, 0.42))
     if scale is not None:
-        rows.append(("bar", None))
+        rows.append(("bar", None, 0.80))
     if failed:
-        rows.append(("failed", failed))
-    rows += [("text", t) for t in lines]
-    heights = {"title": 0.32, "big": 0.42, "bar": 0.78, "failed": line_in, "text": line_in}
-    height_in = 0.16 + sum(heights[k] for k, _ in rows)
-    fig = Figure(figsize=(width_in, height_in), dpi=dpi, facecolor=(1, 1, 1, 0.88))
+        rows.append(("failed", failed, 0.27))
+    rows += [("text", t, 0.25) for t in lines]
+    height = 2 * margin + sum(h for *_, h in rows)
+    fig = Figure(figsize=(width, height), dpi=dpi, facecolor=(1, 1, 1, 0.9))
     FigureCanvasAgg(fig)
-    fig.patches.append(Rectangle((0, 0), 1, 1, transform=fig.transFigure, fill=False, edgecolor="0.55", lw=1.5))
-    y = height_in - 0.08
-    left = 0.12 / width_in
-    for kind, text in rows:
-        h = heights[kind]
-        top = y / height_in
+    fig.patches.append(Rectangle((0, 0), 1, 1, transform=fig.transFigure, fill=False, edgecolor="0.5", lw=2))
+
+    def at(x_in, y_in):  # figure fraction of a point given in inches from the top left
+        return x_in / width, 1 - y_in / height
+
+    y = margin
+    for kind, text, h in rows:
         if kind == "title":
-            fig.text(left, top, text, fontsize=11.5, fontweight="bold", va="top")
+            fig.text(*at(margin, y), text, fontsize=12.5, fontweight="bold", va="top")
         elif kind == "big":
-            fig.text(left, top, text, fontsize=17, fontweight="bold", va="top")
+            fig.text(*at(margin, y), text, fontsize=18, fontweight="bold", va="top")
         elif kind == "bar":
-            ax = fig.add_axes((left, (y - 0.36) / height_in, 1 - 2 * left, 0.26 / height_in))
-            gradient = np.linspace(0, 1, 256)[None, :]
-            edges = (np.geomspace if scale.log else np.linspace)(scale.vmin, scale.vmax if scale.vmax > scale.vmin
-                                                                  else scale.vmin * (1 + 1e-9) + 1e-12, 257)
-            ax.pcolormesh(edges, [0, 1], gradient, cmap=scale.cmap, norm=Normalize(0, 1), shading="flat")
+            x0, x1 = at(0.35, y + 0.26)[0], at(width - 0.35, 0)[0]
+            ax = fig.add_axes((x0, at(0, y + 0.28)[1], x1 - x0, 0.24 / height))
+            hi = scale.vmax if scale.vmax > scale.vmin else scale.vmin * (1 + 1e-9) + 1e-12
+            edges = (np.geomspace if scale.log else np.linspace)(scale.vmin, hi, 257)
+            ax.pcolormesh(edges, [0, 1], np.linspace(0, 1, 256)[None, :], cmap=scale.cmap, norm=Normalize(0, 1),
+                          shading="flat")
             ax.set_xscale("log" if scale.log else "linear")
             ax.set_xlim(edges[0], edges[-1])
             ax.set_yticks([])
             ticks = [scale.vmin, scale.vmax] if scale.vmax > scale.vmin else [scale.vmin]
-            ax.set_xticks(ticks)
-            ax.set_xticklabels([f"{t:.4g}" for t in ticks], fontsize=10)
+            ax.set_xticks(ticks, [f"{t:.4g}" for t in ticks], fontsize=11)
             ax.minorticks_off()
-            ax.tick_params(length=3, pad=2)
-            fig.text(0.5, (y - 0.62) / height_in, scale.describe(), fontsize=9.5, ha="center", va="top")
+            ax.tick_params(length=3, pad=1)
+            fig.text(*at(width / 2, y + 0.54), scale.describe(), fontsize=11, ha="center", va="top")
         elif kind == "failed":
-            fig.patches.append(Rectangle((left, (y - 0.19) / height_in), 0.16 / width_in, 0.16 / height_in,
+            fig.patches.append(Rectangle(at(margin, y + 0.19), 0.17 / width, 0.17 / height,
                                          transform=fig.transFigure, facecolor=FAILED_RGB, edgecolor="none"))
-            fig.text(left + 0.24 / width_in, top, text, fontsize=9.5, va="top")
+            fig.text(*at(margin + 0.25, y), text, fontsize=11, va="top")
         else:
-            fig.text(left, top, text, fontsize=9.5, va="top")
-        y -= h
+            fig.text(*at(margin, y), text, fontsize=11, va="top")
+        y += h
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, facecolor=fig.get_facecolor())
     return buf.getvalue()
@@ -916,12 +921,12 @@ def _draw_legend(scene: Scene, png: bytes) -> None:
     from PIL import Image
 
     w_px, h_px = Image.open(io.BytesIO(png)).size
-    width = 0.62  # camera-local units at distance 1 (the view is 2 tan(75 deg / 2) = 1.53 high)
+    width = 0.8  # camera-local units at distance 1 (the view is 2 tan(75 deg / 2) = 1.53 high)
     height = width * h_px / w_px
     if height > 1.3:
         width, height = width * 1.3 / height, 1.3
     T = np.eye(4)
-    T[:3, 3] = [-0.99 + width / 2, 0.73 - height / 2, -1.0]
+    T[:3, 3] = [-0.99 + width / 2, 0.74 - height / 2, -1.0]
     scene.set_object(LEGEND, _image_panel(png, width, height, T))
 
 
@@ -942,9 +947,7 @@ def show_pose(mech, conf=None, scene: Scene | None = None, *, legend: bool = Tru
     scene = scene if scene is not None else Scene(port)
     try:
         conf = conf if conf is not None else _solve_reference(mech)
-        robot = _ensure_robot(scene, mech)
-        scene.delete(PKM)
-        scene.delete(ANIMATION_NODE)
+        robot = _reset(scene, mech)
         q = conf.pinocchio_q()
         robot.display(q)
         placements = _visual_placements(robot, q)
@@ -1026,9 +1029,7 @@ def _build_sweep(scene, mech, ds, conf, layout, cmap, scale, vmin, vmax, legend,
         R = rotation(orientation, pose[i, 3:][None])[0]
         return pinocchio_q(mech, joints[i], R, pose[i, :3])
 
-    robot = _ensure_robot(scene, mech)
-    scene.delete(PKM)
-    scene.delete(ANIMATION_NODE)
+    robot = _reset(scene, mech)
     # the pose shown
     middle = np.array([np.mean(v) for v in values.values()]) if values else np.zeros(0)
     spread = np.array([np.ptp(v) or 1.0 for v in values.values()]) if values else np.ones(0)
@@ -1158,6 +1159,7 @@ def _animate(scene, robot, mech, frames, cell_q, rotation, orientation, pose, co
     animations = [{"path": path, "clip": {"fps": float(fps), "name": "default", "duration": duration,
                                           "tracks": t}} for path, t in tracks.items()]
     # stored at a top-level node created last: the server replays it after the objects it animates
+    scene.animation_cells = np.asarray(frames, int)
     scene.send("set_animation", ANIMATION_NODE, animations=animations,
                options={"play": False, "repetitions": 1000, "loopMode": 2201, "clampWhenFinished": True})
 
