@@ -267,8 +267,9 @@ def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = Fal
     sv = np.full((n, f), np.nan)
     kappa = np.full(n, np.nan)
     if ok.any():
+        sel = slice(None) if ok.all() else ok  # avoid copies in the common all-ok case
         if spec.method == "eq12":
-            M = inverse_dhj_eq12(J[ok], gj.J_a[ok], spec.J_pa0, solved.state.R[ok])
+            M = inverse_dhj_eq12(J[sel], gj.J_a[sel], spec.J_pa0, solved.state.R[sel])
             s_m = np.linalg.svd(M, compute_uv=False)
             good = s_m[:, -1] > s_m[:, 0] / KAPPA_MAX
             J_ok = np.full_like(M, np.nan)
@@ -279,10 +280,10 @@ def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = Fal
             if J.shape[1] != 6:
                 raise OptionError(f"eq. 14 needs a square J; {mech.name} has {J.shape[1]} rows (use eq12)")
             cols = slice(3, 6) if spec.independent == "translation" else slice(0, 3)
-            s_w = np.linalg.svd(gj.J_c[ok][:, :, cols], compute_uv=False)
+            s_w = np.linalg.svd(gj.J_c[sel][:, :, cols], compute_uv=False)
             invertible = s_w[:, -1] > 1e-12 * s_w[:, 0]
             J_ok = np.full((int(ok.sum()), f, f), np.nan)
-            J_ok[invertible] = dhj_eq14(gj.J_a[ok][invertible], gj.J_c[ok][invertible], spec.independent)
+            J_ok[invertible] = dhj_eq14(gj.J_a[sel][invertible], gj.J_c[sel][invertible], spec.independent)
             s_ok = np.full((int(ok.sum()), f), np.nan)
             s_ok[invertible] = np.linalg.svd(J_ok[invertible], compute_uv=False)
             good = invertible & (s_ok[:, -1] > s_ok[:, 0] / KAPPA_MAX)

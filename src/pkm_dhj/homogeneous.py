@@ -150,8 +150,8 @@ def inverse_dhj_eq12(J: np.ndarray, J_a: np.ndarray, J_pa0: np.ndarray, R: np.nd
     ``R`` (N, 3, 3) the platform orientation.
     """
     G = twist_map(J, J_a)
-    Rt = np.swapaxes(R, 1, 2)
-    return J_pa0[:, :3] @ (Rt @ G[:, :3]) + J_pa0[:, 3:] @ (Rt @ G[:, 3:])
+    rows_world = np.concatenate([J_pa0[:, :3] @ np.swapaxes(R, 1, 2), J_pa0[:, 3:] @ np.swapaxes(R, 1, 2)], axis=2)
+    return rows_world @ G  # the point rows expressed in R' axes, applied to the twist map
 
 
 def dhj_eq14(J_a: np.ndarray, J_c: np.ndarray, independent: str = "translation") -> np.ndarray:

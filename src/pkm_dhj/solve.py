@@ -414,19 +414,22 @@ class PoseSystem:
         return step / limit[:, None]
 
     def solve_from_reference(self, values: np.ndarray, tol: float | None = None) -> SolveResult:
-        """Solve from the reference configuration by continuation.
+        """Solve from the reference configuration q = 0 by continuation (see :meth:`continue_from`)."""
+        n = values.shape[0]
+        return self.continue_from(self.reference_state(n), np.repeat(self.reference_values(), n, 0), values, tol)
+
+    def continue_from(self, state: PoseState, start: np.ndarray, values: np.ndarray,
+                      tol: float | None = None) -> SolveResult:
+        """Solve by continuation from solved poses ``state`` at target values ``start``.
 
         The targets ``values`` (N, f) (task coordinates in inverse mode,
         actuator values in forward mode) are approached in steps of at most
         30 deg or 10 % of the model size, so that the solution stays in the
-        assembly mode of the reference configuration.
+        assembly mode of the starting poses.
         """
-        n = values.shape[0]
-        state = self.reference_state(n)
-        start = self.reference_values()
         delta = values - start
-        steps = int(np.ceil(np.max(np.abs(delta) / self.continuation_scale, initial=0.0)))
-        steps = max(1, steps)
+        steps = max(1, int(np.ceil(np.max(np.abs(delta) / self.continuation_scale, initial=0.0))))
+        state = state.take(slice(None))
         result = None
         for k in range(1, steps + 1):
             target = start + delta * (k / steps)

@@ -263,7 +263,12 @@ class Scene:
     """
 
     def __init__(self, port: int | None = None):
-        import meshcat
+        import warnings
+
+        with warnings.catch_warnings():  # meshcat 0.3.2 imports the deprecated zmq.eventloop.ioloop
+            warnings.simplefilter("ignore", DeprecationWarning)
+            import meshcat
+            import meshcat.visualizer  # noqa: F401
 
         self._server = _Server(port)
         try:

@@ -148,11 +148,15 @@ class _Sweeper:
             if redo.any():
                 idx = np.flatnonzero(redo)
                 _replace(result, idx, sys.solve_from_reference(values[idx], tol=self.tol))
+        self._queue(cells, result)
+        return result.state, result.converged.copy()
+
+    def _queue(self, cells: np.ndarray, result) -> None:
+        """Keep solved cells until enough are waiting for a batched J_pa evaluation."""
         self._pending.append((cells, result))
         self._pending_size += len(cells)
         if self._pending_size >= EVALUATE_BATCH:
             self.flush()
-        return result.state, result.converged.copy()
 
     def flush(self) -> None:
         """Evaluate J_pa for the solved cells waiting (batched for speed)."""
@@ -197,6 +201,7 @@ class _Sweeper:
         if not collect:
             return None
         return _concatenate([st for st, _ in kept]), np.concatenate([v for _, v in kept])
+
 
 
 def _concatenate(states: list[PoseState]) -> PoseState:

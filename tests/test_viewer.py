@@ -1,0 +1,496 @@
+"""The meshcat viewer: scene contents, the loopback server, and what a real browser shows.
+
+Scenes are built for the bundled models from small sweeps.  The scene graph is
+checked twice: from what the Python side sent, and from the static HTML that
+the server exports (its replayed commands).  A real headless Chromium
+(SwiftShader WebGL) then opens the exported file and the live server page;
+the screenshots must show a drawn canvas with the sweep's colour-scale colours
+and the failed-cell colour, and a DOM probe checks that the animation steps the
+mechanism through the solved poses with the kappa colours.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import json
+import math
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+from pathlib import Path
+from urllib.parse import urlparse
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import umsgpack
+
+import pkm_dhj
+from pkm_dhj import CoordinateError, viewer
+from pkm_dhj.rotations import rotation
+from pkm_dhj.workspace import save, sweep
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import browser  # noqa: E402
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
+GRIDS = {
+    # 3 x 5 x 9; z = 1100 mm and part of z = 300 mm are beyond the joint limits (failed cells)
+    "3rps": ["z=300mm:1100mm:3", "theta=0:40deg:5", "psi=0:360deg:9"],
+    "3rps_tree": ["z=536.4mm:736.4mm:3", "theta=0:40deg:3", "psi=0:360deg:5"],
+    "tricept": ["x=-500mm:500mm:5", "y=-500mm:500mm:5", "z=300mm:1200mm:3"],
+}
+POSES = {
+    "3rps": {"z": 0.6364, "theta": 0.349, "psi": 0.524},
+    "3rps_tree": {"z": 0.6364, "theta": 0.349, "psi": 0.524},
+    "tricept": {"x": 0.1, "y": -0.2, "z": 1.1},
+}
+NO_BROWSER = "no chromium binary on PATH: install the Debian package 'chromium' (.ci/run installs it)"
+
+
+def need_chromium() -> None:
+    """Skip where no browser is installed; in CI (CI set) a missing browser is a failure."""
+    if browser.find_chromium() is None:
+        if os.environ.get("CI"):
+            pytest.fail(NO_BROWSER + "; CI must run the browser tests")
+        pytest.skip(NO_BROWSER)
+
+
+# ---------------------------------------------------------------------------
+# fixtures
+# ---------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def sweeps(mechanisms):
+    return {name: sweep(mechanisms[name], grid) for name, grid in GRIDS.items()}
+
+
+@pytest.fixture(scope="module")
+def scene_3rps(mechanisms, sweeps):
+    scene = viewer.show_sweep(mechanisms["3rps"], sweeps["3rps"])
+    yield scene
+    scene.close()
+
+
+@pytest.fixture(scope="module")
+def scene_tricept(mechanisms, sweeps):
+    scene = viewer.show_sweep(mechanisms["tricept"], sweeps["tricept"])
+    yield scene
+    scene.close()
+
+
+@pytest.fixture(scope="module")
+def html_3rps(scene_3rps, tmp_path_factory):
+    return scene_3rps.save_html(tmp_path_factory.mktemp("html") / "3rps.html")
+
+
+# ---------------------------------------------------------------------------
+# helpers
+# ---------------------------------------------------------------------------
+
+
+def floats(attribute: dict) -> np.ndarray:
+    """A packed three.js attribute (meshcat wire form) as (N, itemSize) float32."""
+    ext = attribute["array"]
+    return np.frombuffer(ext.data, np.float32).reshape(-1, attribute["itemSize"])
+
+
+def geometry(obj: dict) -> dict:
+    return obj["geometries"][0]
+
+
+def points_of(scene, path: str) -> tuple[np.ndarray, np.ndarray, dict]:
+    obj = scene.record[path]["object"]
+    assert obj["object"]["type"] == "Points", path
+    attrs = geometry(obj)["data"]["attributes"]
+    return floats(attrs["position"]), floats(attrs["color"]), obj["materials"][0]
+
+
+def html_commands(html: str) -> list[dict]:
+    """The meshcat commands a static HTML page replays."""
+    blobs = re.findall(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)", html)
+    return [umsgpack.unpackb(base64.b64decode(b)) for b in blobs]
+
+
+def ok_cells(ds) -> np.ndarray:
+    return (np.asarray(ds["status"].values).ravel() == 0) & np.isfinite(np.asarray(ds["kappa"].values).ravel())
+
+
+def listening_addresses(port: int) -> list[str]:
+    """Local addresses of the TCP sockets listening on ``port`` (IPv4 and IPv6)."""
+    out = []
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        with open(table) as f:
+            next(f)
+            for line in f:
+                fields = line.split()
+                address, hexport = fields[1].rsplit(":", 1)
+                if int(hexport, 16) == port and fields[3] == "0A":  # 0A: LISTEN
+                    if len(address) == 8:
+                        out.append(socket.inet_ntop(socket.AF_INET, bytes.fromhex(address)[::-1]))
+                    else:
+                        raw = b"".join(bytes.fromhex(address[i:i + 8])[::-1] for i in range(0, 32, 8))
+                        out.append(socket.inet_ntop(socket.AF_INET6, raw))
+    return out
+
+
+def refused(port: int) -> bool:
+    with socket.socket() as s:
+        s.settimeout(2)
+        return s.connect_ex((viewer.LOCALHOST, port)) != 0
+
+
+def assert_rendered(pixels: np.ndarray, what: str) -> None:
+    """The canvas is drawn: many colours, and a good share of pixels away from the light background."""
+    assert browser.distinct_colours(pixels) > 300, f"{what}: the page looks blank"
+    dark = (pixels.astype(int).min(axis=-1) < 180).mean()
+    assert dark > 0.02, f"{what}: only {dark:.1%} of the pixels are drawn over the background"
+
+
+def seen_colours(pixels: np.ndarray, colours: np.ndarray, tol: int = 6) -> float:
+    """Share of the distinct colours (N, 3) in [0, 1] that appear in the screenshot."""
+    distinct = np.unique(np.round(colours * 255).astype(int), axis=0) / 255.0
+    return float(np.mean([browser.count_near(pixels, c, tol) >= 4 for c in distinct]))
+
+
+# ---------------------------------------------------------------------------
+# the server
+# ---------------------------------------------------------------------------
+
+
+def test_server_listens_on_loopback_only(scene_3rps):
+    url = urlparse(scene_3rps.url)
+    assert url.hostname == "127.0.0.1" and url.path == "/static/", scene_3rps.url
+    zmq_port = int(scene_3rps._server.zmq_url.rsplit(":", 1)[1])
+    for port in (url.port, zmq_port):
+        addresses = listening_addresses(port)
+        assert addresses == ["127.0.0.1"], f"port {port} listens on {addresses}, expected 127.0.0.1 only"
+
+
+def test_close_stops_the_server_and_is_idempotent():
+    scene = viewer.Scene()
+    port = urlparse(scene.url).port
+    assert scene.server_running and not refused(port)
+    scene.close()
+    scene.close()
+    assert not scene.server_running
+    assert refused(port), f"port {port} still answers after close()"
+    with pytest.raises(RuntimeError, match="closed"):
+        scene.html()
+
+
+# ---------------------------------------------------------------------------
+# scene contents
+# ---------------------------------------------------------------------------
+
+
+def test_sweep_scene_holds_links_points_failed_cells_and_legend(scene_3rps, mechanisms, sweeps):
+    mech, ds = mechanisms["3rps"], sweeps["3rps"]
+    objects = scene_3rps.objects()
+    links = {f"{viewer.VISUALS}/{g.name}" for g in mech.geometry_model().geometryObjects}
+    assert links <= set(objects), f"missing link visuals: {sorted(links - set(objects))}"
+    for axis in "xyz":
+        assert f"{viewer.PKM}/platform_frame/{axis}" in objects
+
+    ok = ok_cells(ds)
+    kappa = np.asarray(ds["kappa"].values).ravel()
+    assert 0 < ok.sum() < ok.size, "the 3-RPS test grid should have solved and failed cells"
+    positions, colours, material = points_of(scene_3rps, f"{viewer.PKM}/sweep/points")
+    assert positions.shape == colours.shape == (ok.sum(), 3), "one point and one colour per solved pose"
+    scale = scene_3rps.colour_scale
+    assert (scale.cmap, scale.vmin, scale.vmax, scale.log) == ("viridis", kappa[ok].min(), kappa[ok].max(), False)
+    np.testing.assert_allclose(colours, scale.rgb(kappa[ok]), atol=1e-6, err_msg="point colours are not kappa's")
+    assert material["vertexColors"] is True
+
+    failed_positions, failed_colours, _ = points_of(scene_3rps, f"{viewer.PKM}/sweep/failed")
+    assert failed_positions.shape[0] == (~ok).sum()
+    np.testing.assert_allclose(failed_colours, np.tile(viewer.FAILED_RGB, ((~ok).sum(), 1)), atol=1e-6)
+    assert not np.isclose(scale.rgb(np.linspace(scale.vmin, scale.vmax, 256)), viewer.FAILED_RGB, atol=0.05).all(
+        axis=1).any(), "the failed colour must not be on the colour scale"
+
+    legend = scene_3rps.record[viewer.LEGEND]["object"]
+    assert legend["images"][0]["url"].startswith("data:image/png;base64,")
+    text = "\n".join(scene_3rps.legend_lines)
+    assert f"viridis, linear scale, κ = {scale.vmin:.4g} … {scale.vmax:.4g}" in text
+    assert f"failed: {(~ok).sum()} of {ok.size} cells" in text and "joint-limit" in text
+    assert "radius ∝ θ" in text and "angle = ψ" in text and "layers, bottom to top: z" in text
+
+
+def test_3rps_map_draws_the_task_coordinates(scene_3rps, sweeps):
+    """Radius ~ theta, angle = psi, layers stacked by z (the O' positions nearly coincide)."""
+    ds, lay = sweeps["3rps"], scene_3rps.layout
+    assert lay.kind == "map"
+    names = ds["kappa"].dims
+    cells = {n: np.asarray(ds[n].broadcast_like(ds["kappa"]).transpose(*names).values).ravel() for n in names}
+    centre = lay.positions[cells["theta"] == 0].mean(axis=0)
+    offset = lay.positions - centre
+    R = np.linalg.norm(offset[:, :2], axis=1).max()
+    np.testing.assert_allclose(np.linalg.norm(offset[:, :2], axis=1), R * cells["theta"] / cells["theta"].max(),
+                               atol=1e-9)
+    tilted = cells["theta"] > 0
+    np.testing.assert_allclose(np.cos(np.arctan2(offset[tilted, 1], offset[tilted, 0]) - cells["psi"][tilted]), 1.0,
+                               atol=1e-9)
+    heights = [offset[cells["z"] == z, 2] for z in np.unique(cells["z"])]
+    assert all(np.ptp(h) < 1e-12 for h in heights) and np.all(np.diff([h[0] for h in heights]) > 0)
+
+
+def test_tricept_points_are_at_the_platform_reference_point(scene_tricept, mechanisms, sweeps):
+    ds, lay = sweeps["tricept"], scene_tricept.layout
+    assert lay.kind == "positions"
+    ok = ok_cells(ds)
+    O_prime = np.asarray(ds["pose"].values).reshape(-1, 6)[:, :3]
+    positions, _, _ = points_of(scene_tricept, f"{viewer.PKM}/sweep/points")
+    np.testing.assert_allclose(positions, O_prime[ok], atol=1e-6)
+    failed, _, _ = points_of(scene_tricept, f"{viewer.PKM}/sweep/failed")
+    assert failed.shape[0] == (~ok).sum() > 0
+
+
+@pytest.mark.parametrize("name", ["3rps", "3rps_tree", "tricept"])
+def test_pinocchio_q_from_platform_pose_matches_configuration(mechanisms, name):
+    mech = mechanisms[name]
+    conf = pkm_dhj.solve_pose(mech, **POSES[name])
+    q = viewer.pinocchio_q(mech, conf.theta, conf.R_world_platform, conf.p_world_Oprime)
+    np.testing.assert_allclose(q, conf.pinocchio_q(), atol=1e-12, err_msg=name)
+
+
+@pytest.mark.parametrize("name", ["3rps", "3rps_tree"])
+def test_animation_frames_are_the_solved_poses(mechanisms, sweeps, scene_3rps, name):
+    """Each key of the animation places the platform at the sweep's stored pose, in kappa's colour."""
+    mech, ds = mechanisms[name], sweeps[name]
+    scene = scene_3rps if name == "3rps" else viewer.show_sweep(mech, ds, legend=False)
+    try:
+        tracks = {a["path"]: {t["name"]: t for t in a["clip"]["tracks"]} for a in scene.animation["animations"]}
+        cells = scene.animation_cells
+        ok = ok_cells(ds)
+        assert cells.size == ok.sum() and ok[cells].all(), "one frame per solved pose"
+        pose = np.asarray(ds["pose"].transpose(*ds["kappa"].dims, "pose_coordinate").values).reshape(-1, 6)
+        joints = np.asarray(ds["joints"].transpose(*ds["kappa"].dims, "joint").values).reshape(-1, mech.kinematics.ndof)
+        kappa = np.asarray(ds["kappa"].values).ravel()
+        frame_track = tracks[f"{viewer.PKM}/platform_frame"]
+        data = mech.model.createData()
+        M_joint_platform = pin.SE3(mech.platform.R, mech.platform.p)
+        for k in range(0, cells.size, 7):
+            i = cells[k]
+            R = rotation(ds.attrs["orientation"], pose[i, 3:][None])[0]
+            np.testing.assert_allclose(frame_track[".position"]["keys"][k]["value"], pose[i, :3], atol=1e-9)
+            q = viewer.pinocchio_q(mech, joints[i], R, pose[i, :3])
+            pin.forwardKinematics(mech.model, data, q)
+            placement = data.oMi[mech.platform.joint] * M_joint_platform
+            np.testing.assert_allclose(placement.translation, pose[i, :3], atol=1e-7, err_msg=f"{name} frame {k}")
+            np.testing.assert_allclose(placement.rotation, R, atol=1e-7, err_msg=f"{name} frame {k}")
+            colour = tracks[f"{viewer.VISUALS}/platform_0/<object>"][".material.color"]["keys"][k]["value"]
+            np.testing.assert_allclose(colour, scene.colour_scale.rgb([kappa[i]])[0], atol=1e-9)
+        for path, t in tracks.items():
+            assert all(track["interpolation"] == 2300 for track in t.values()), f"{path}: frames must be discrete"
+    finally:
+        if scene is not scene_3rps:
+            scene.close()
+
+
+@pytest.mark.parametrize("name", ["3rps", "3rps_tree", "tricept"])
+def test_pose_scene_shows_links_platform_frame_and_kappa(mechanisms, name):
+    mech = mechanisms[name]
+    conf = pkm_dhj.solve_pose(mech, **POSES[name])
+    kappa = conf.dexterity().kappa
+    with viewer.show_pose(mech, conf) as scene:
+        objects = scene.objects()
+        for g in mech.geometry_model().geometryObjects:
+            assert objects.get(f"{viewer.VISUALS}/{g.name}") == "Mesh", g.name
+        assert viewer.LEGEND in objects
+        T = np.array(scene.record[f"{viewer.PKM}/platform_frame"]["transform"]).reshape(4, 4).T
+        np.testing.assert_allclose(T, conf.T_world_platform.homogeneous, atol=1e-12)
+        assert scene.kappa == pytest.approx(kappa, rel=1e-12)
+        assert f"κ(J_pa) = {kappa:.5g}" in scene.legend_lines
+
+
+def test_sweep_of_another_model_is_refused(mechanisms, sweeps):
+    with pytest.raises(CoordinateError, match="made with model '3rps'"):
+        viewer.show_sweep(mechanisms["tricept"], sweeps["3rps"])
+
+
+def test_colour_scale_and_pose_parsing(mechanisms):
+    assert not viewer.colour_scale([1.0, 2.0, np.nan]).log
+    wide = viewer.colour_scale([1.0, 500.0])
+    assert wide.log and "log scale" in wide.describe()
+    np.testing.assert_allclose(wide.rgb([np.nan])[0], viewer.FAILED_RGB)
+    pose = viewer.parse_pose(mechanisms["3rps"], ["z=636.4mm", "theta=20deg", "psi=0.5"])
+    assert pose == pytest.approx({"z": 0.6364, "theta": math.radians(20), "psi": 0.5})
+    with pytest.raises(CoordinateError, match="missing"):
+        viewer.parse_pose(mechanisms["3rps"], {"z": 0.6})
+
+
+# ---------------------------------------------------------------------------
+# the static HTML
+# ---------------------------------------------------------------------------
+
+
+def test_static_html_is_self_contained_and_holds_the_scene(html_3rps, mechanisms):
+    html = html_3rps.read_text()
+    assert re.search(r"<script[^>]+src=|<link[^>]+href=", html) is None, "the page loads external files"
+    assert "MeshCat.Viewer" in html and "viewer.connect" not in html
+    commands = html_commands(html)
+    objects = {c["path"]: c["object"] for c in commands if c["type"] == "set_object"}
+    for g in mechanisms["3rps"].geometry_model().geometryObjects:
+        assert f"{viewer.VISUALS}/{g.name}" in objects, g.name
+    for path in (f"{viewer.PKM}/sweep/points", f"{viewer.PKM}/sweep/failed", viewer.LEGEND):
+        assert path in objects, path
+    kinds = [c["type"] for c in commands]
+    assert kinds[-1] == "set_animation", "the animation must be replayed after the objects it animates"
+
+
+# ---------------------------------------------------------------------------
+# a real browser
+# ---------------------------------------------------------------------------
+
+
+def test_exported_html_renders_the_map_in_chromium(html_3rps, scene_3rps, sweeps, mechanisms, tmp_path):
+    need_chromium()
+    ds = sweeps["3rps"]
+    ok = ok_cells(ds)
+    scale = scene_3rps.colour_scale
+    point_colours = scale.rgb(np.asarray(ds["kappa"].values).ravel()[ok])
+
+    pixels = browser.screenshot(html_3rps.as_uri(), tmp_path / "3rps.png")
+    assert_rendered(pixels, "exported 3-RPS sweep")
+    top_left = pixels[: pixels.shape[0] // 2, : pixels.shape[1] // 2]
+    for end in (0.0, 1.0):  # the legend's colour bar runs from vmin to vmax
+        assert browser.count_near(top_left, scale.rgb([scale.vmin + end * (scale.vmax - scale.vmin)])[0]) > 20
+    assert browser.count_near(pixels, viewer.FAILED_RGB) > 50, "failed cells are not visible"
+
+    # without the legend, the colours on screen are the points' own
+    with viewer.show_sweep(mechanisms["3rps"], ds, legend=False, animate=False) as bare:
+        path = bare.save_html(tmp_path / "bare.html")
+    pixels = browser.screenshot(path.as_uri(), tmp_path / "bare.png")
+    assert_rendered(pixels, "3-RPS sweep without legend")
+    share = seen_colours(pixels, point_colours)
+    assert share >= 0.6, f"only {share:.0%} of the sweep's kappa colours are visible"
+    assert browser.count_near(pixels, viewer.FAILED_RGB) > 50
+
+
+def test_exported_tricept_and_pose_pages_render(scene_tricept, sweeps, mechanisms, tmp_path):
+    need_chromium()
+    ds = sweeps["tricept"]
+    path = scene_tricept.save_html(tmp_path / "tricept.html")
+    pixels = browser.screenshot(path.as_uri(), tmp_path / "tricept.png")
+    assert_rendered(pixels, "exported tricept sweep")
+    colours = scene_tricept.colour_scale.rgb(np.asarray(ds["kappa"].values).ravel()[ok_cells(ds)])
+    assert seen_colours(pixels, colours) >= 0.5
+
+    mech = mechanisms["3rps"]
+    with viewer.show_pose(mech, pkm_dhj.solve_pose(mech, **POSES["3rps"])) as scene:
+        path = scene.save_html(tmp_path / "pose.html")
+    pixels = browser.screenshot(path.as_uri(), tmp_path / "pose.png")
+    assert_rendered(pixels, "exported 3-RPS pose")
+    assert browser.count_near(pixels, viewer.AXIS_RGB[2], tol=60) > 30, "the platform frame's z axis is not drawn"
+
+
+PROBE = """
+<pre id="probe">waiting</pre>
+<script>
+function probe_read() {
+  const find = (p) => viewer.scene_tree.find(p).object;
+  return {platform_rgb: find(%(platform)s).material.color.toArray(),
+          marker: find(["meshcat", "pkm", "sweep", "current"]).position.toArray(),
+          frame: find(["meshcat", "pkm", "platform_frame"]).position.toArray()};
+}
+const probe_timer = setInterval(() => {
+  const a = viewer.animator;
+  if (!a || a.actions.length == 0) return;
+  clearInterval(probe_timer);
+  const out = [];
+  a.play();
+  for (const k of %(frames)s) { a.seek((k + 0.5) / %(fps)s); out.push(probe_read()); }
+  a.pause();
+  document.getElementById("probe").textContent = JSON.stringify(out);
+}, 50);
+</script>
+"""
+
+
+def test_animation_steps_through_poses_in_chromium(html_3rps, scene_3rps, sweeps, tmp_path):
+    need_chromium()
+    ds = sweeps["3rps"]
+    cells = scene_3rps.animation_cells
+    frames = [0, cells.size // 2, cells.size - 1]
+    probe = PROBE % {"platform": json.dumps(["meshcat", "pinocchio", "visuals", "platform_0", "<object>"]),
+                     "frames": json.dumps(frames), "fps": 4.0}
+    page = tmp_path / "probe.html"
+    page.write_text(html_3rps.read_text().replace("</body>", probe + "</body>"))
+    dom = browser.dump_dom(page.as_uri(), budget_ms=6000)
+    found = re.search(r'<pre id="probe">(.*?)</pre>', dom, re.S)
+    assert found and found.group(1) != "waiting", "the animation did not load in the page"
+    readings = json.loads(found.group(1))
+    kappa = np.asarray(ds["kappa"].values).ravel()
+    pose = np.asarray(ds["pose"].values).reshape(-1, 6)
+    for k, reading in zip(frames, readings, strict=True):
+        i = cells[k]
+        np.testing.assert_allclose(reading["platform_rgb"], scene_3rps.colour_scale.rgb([kappa[i]])[0], atol=1e-6,
+                                   err_msg=f"platform colour at frame {k}")
+        np.testing.assert_allclose(reading["marker"], scene_3rps.layout.positions[i], atol=1e-5)
+        np.testing.assert_allclose(reading["frame"], pose[i, :3], atol=1e-5)
+    assert not np.allclose(readings[0]["frame"], readings[-1]["frame"]), "the mechanism did not move"
+
+
+def test_view_serves_the_live_page_until_interrupted(mechanisms, sweeps, tmp_path):
+    """``view(model, sweep_path=...)`` as the CLI runs it: URL printed, page renders, Ctrl-C stops everything."""
+    need_chromium()
+    nc = tmp_path / "sweep.nc"
+    save(sweeps["3rps"], nc)
+    code = (f"import sys; from pkm_dhj.viewer import view; "
+            f"sys.exit(view({str(MODELS / '3rps.urdf')!r}, sweep_path={str(nc)!r}))")
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        url = None
+        for line in proc.stdout:
+            found = re.search(r"http://127\.0\.0\.1:\d+/static/", line)
+            if found:
+                url = found.group(0)
+                break
+        assert url, f"no URL printed: {proc.stderr.read() if proc.poll() is not None else ''}"
+        port = urlparse(url).port
+        assert listening_addresses(port) == ["127.0.0.1"]
+        pixels = browser.screenshot(url, tmp_path / "live.png", budget_ms=8000)
+        assert_rendered(pixels, "live server page")
+        scale = viewer.colour_scale(sweeps["3rps"]["kappa"].values)
+        assert browser.count_near(pixels, viewer.FAILED_RGB) > 50, "failed cells are not visible"
+        assert browser.count_near(pixels, scale.rgb([scale.vmin])[0]) > 20, "the colour scale is not visible"
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=20) == 0, proc.stderr.read()
+        assert refused(port), f"the server on port {port} outlived view()"
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
+def test_view_html_writes_the_file_and_leaves_no_server(sweeps, tmp_path):
+    nc, out = tmp_path / "sweep.nc", tmp_path / "view.html"
+    save(sweeps["tricept"], nc)
+    printed = io.StringIO()
+    before = _server_children()
+    assert viewer.view(None, sweep_path=nc, html=out, out=printed) == 0  # the model comes from the sweep
+    assert out.exists() and out.stat().st_size > 500_000
+    assert f"wrote {out}" in printed.getvalue()
+    assert _server_children() == before, "a meshcat server is still running after --html"
+
+
+def _server_children() -> set[int]:
+    """Live child processes of this one that run the viewer's server."""
+    pids = set()
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            stat = (entry / "stat").read_text()
+            cmdline = (entry / "cmdline").read_bytes()
+        except OSError:
+            continue
+        fields = stat.rsplit(")", 1)[1].split()
+        if int(fields[1]) == os.getpid() and fields[0] != "Z" and b"pkm_dhj.viewer" in cmdline:
+            pids.add(int(entry.name))
+    return pids
