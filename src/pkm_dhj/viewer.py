@@ -843,10 +843,15 @@ def _frame_camera(scene: Scene, box: np.ndarray, ground: float) -> None:
 
     Meshcat's own grid and axes (at the orbit target) are hidden.
     """
-    centre = box.mean(axis=0)
     radius = 0.5 * float(np.linalg.norm(box[1] - box[0]))
+    direction = np.array([1.0, -0.45, 0.42])
+    direction /= np.linalg.norm(direction)
+    right = np.cross(-direction, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    # the orbit target, a little above and left of the centre: the scene sits below and right of the legend
+    target = box.mean(axis=0) + radius * (0.15 * np.array([0.0, 0.0, 1.0]) - 0.12 * right)
     shift = np.eye(4)
-    shift[:3, 3] = -centre
+    shift[:3, 3] = -target
     scene.set_transform(ROOT, shift)
     scene.send("set_property", "/Grid", property="visible", value=False)
     scene.send("set_property", "/Axes", property="visible", value=False)
@@ -857,8 +862,7 @@ def _frame_camera(scene: Scene, box: np.ndarray, ground: float) -> None:
     lines = [[[x, ys[0], ground], [x, ys[-1], ground]] for x in xs] + [[[xs[0], y, ground], [xs[-1], y, ground]]
                                                                        for y in ys]
     scene.set_object(f"{PKM}/floor", _segments(np.array(lines), (0.55, 0.57, 0.6), opacity=0.5))
-    direction = np.array([1.0, -0.45, 0.42])
-    eye = direction / np.linalg.norm(direction) * (1.3 * radius / math.sin(math.radians(37.5)))
+    eye = direction * (1.3 * radius / math.sin(math.radians(37.5)))
     # meshcat's camera lives in a frame rotated by +90 deg about x (three.js y up): local = (x, z, -y)
     scene.send("set_property", CAMERA, property="position", value=[float(eye[0]), float(eye[2]), float(-eye[1])])
 

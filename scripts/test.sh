@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Install pkm_dhj with its test tools, the browser the viewer tests drive, and run the test suite.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if ! command -v chromium >/dev/null 2>&1; then
+    if command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
+        apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+    else
+        echo "note: chromium is not installed; the browser tests will be skipped" >&2
+    fi
+fi
+python -m pip install -q -e '.[test]'
+python -m pytest -q "$@"

@@ -1,0 +1,110 @@
+"""The command line, run in-process (``pkm_dhj.cli.main``) and once as the installed ``pkm-dhj``."""
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import pkm_dhj
+from pkm_dhj import paper
+from pkm_dhj.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+RPS = str(ROOT / "models" / "3rps.urdf")
+TRICEPT = str(ROOT / "models" / "tricept.urdf")
+
+
+def run_json(capsys, argv):
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_solve_json_exact_form(capsys):
+    out = run_json(capsys, ["solve", RPS, "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--json"])
+    r, R = paper.rps_pose(0.6364, np.radians(20), np.radians(30))
+    np.testing.assert_allclose(out["position"], r[0], atol=1e-10)
+    np.testing.assert_allclose(out["rotation"], R[0], atol=1e-10)
+    assert out["coordinates"] == pytest.approx({"z": 0.6364, "theta": np.radians(20), "psi": np.radians(30)})
+    assert set(out["actuators"]) == {"leg1_P", "leg2_P", "leg3_P"}
+    assert set(out["joints"]) >= set(out["actuators"]) | {"leg1_R"}
+    assert out["residual"] < 1e-10
+
+
+def test_solve_forward_round_trip(capsys):
+    pose = run_json(capsys, ["solve", RPS, "--pose", "z=600mm", "theta=10deg", "psi=200deg", "--json"])
+    args = [f"{k}={v}" for k, v in pose["actuators"].items()]
+    back = run_json(capsys, ["solve", RPS, "--actuators", *args, "--json"])
+    np.testing.assert_allclose(back["position"], pose["position"], atol=1e-9)
+    np.testing.assert_allclose(back["rotation"], pose["rotation"], atol=1e-9)
+
+
+def test_kappa_json_3rps(capsys):
+    out = run_json(capsys, ["kappa", RPS, "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--json"])
+    J_pa, kappa = paper.rps_dhj(0.6364, np.radians(20), np.radians(30))
+    assert out["kappa"] == pytest.approx(float(kappa[0]), rel=1e-9)
+    np.testing.assert_allclose(out["J_pa"], J_pa[0], rtol=1e-9, atol=1e-12)
+    assert out["rows"] == ["$1,20", "$2,20", "$3,20"] and out["method"] == "eq12" and out["dimensionless"] is True
+    assert len(out["singular_values"]) == 3 and "position" in out and "actuators" in out
+
+
+def test_kappa_json_tricept(capsys):
+    out = run_json(capsys, ["kappa", TRICEPT, "--pose", "x=200mm", "y=-100mm", "z=1100mm", "--json"])
+    _, kappa = paper.tricept_dhj(0.2, -0.1, 1.1)
+    assert out["kappa"] == pytest.approx(float(kappa[0]), rel=1e-9)
+    assert out["method"] == "eq14" and out["rows"] == [] and out["dimensionless"] is True
+
+
+def test_kappa_options(capsys):
+    out = run_json(capsys, ["kappa", TRICEPT, "--pose", "x=200mm", "y=-100mm", "z=1100mm", "--method", "eq12",
+                            "--rows", "$0,10 $0,20 $0,30", "--json"])
+    _, kappa = paper.tricept_dhj(0.2, -0.1, 1.1)
+    assert out["kappa"] == pytest.approx(float(kappa[0]), rel=1e-9)
+    out = run_json(capsys, ["kappa", RPS, "--pose", "z=636.4mm", "theta=0", "psi=0", "--systematic", "--json"])
+    assert out["rows"] == ["$1,20", "$2,20", "$3,20"] and out["rows_chosen_by"] == "systematic rule"
+    out = run_json(capsys, ["kappa", RPS, "--pose", "z=636.4mm", "theta=5deg", "psi=0", "--p", "1", "--json"])
+    assert out["p"] == 1.0
+
+
+def test_human_table(capsys):
+    assert main(["kappa", RPS, "--pose", "z=636.4mm", "theta=20deg", "psi=30deg"]) == 0
+    text = capsys.readouterr().out
+    assert "kappa(J_pa)" in text and "phi (parasitic)" in text and "J_pa =" in text
+
+
+def test_errors_are_one_line_with_exit_code_2(capsys):
+    assert main(["solve", RPS, "--pose", "z=636.4mm", "theta=20deg", "yaw=1deg"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("pkm-dhj: error:") and "z theta psi" in err and "yaw" in err
+    assert main(["solve", str(ROOT / "models" / "missing.urdf"), "--pose", "z=1"]) == 2
+    assert "missing.urdf" in capsys.readouterr().err
+    with pytest.raises(SystemExit, match="is a length"):
+        main(["solve", RPS, "--pose", "z=20deg", "theta=0", "psi=0"])
+
+
+def test_sweep_and_plot(tmp_path, capsys):
+    out = tmp_path / "sweep.nc"
+    assert main(["sweep", RPS, "--grid", "z=536.4mm:736.4mm:3", "--grid", "theta=0:40deg:5",
+                 "--grid", "psi=0:360deg:9", "-o", str(out), "--no-progress", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["cells"] == 135 and summary["status"] == {"ok": 135}
+    with xr.open_dataset(out) as ds:
+        assert ds["kappa"].dims == ("z", "theta", "psi")
+        assert ds["theta"].values[-1] == pytest.approx(np.radians(40))
+        Z, T, P = np.meshgrid(ds["z"].values, ds["theta"].values, ds["psi"].values, indexing="ij")
+        np.testing.assert_allclose(ds["kappa"].values.ravel(), paper.rps_dhj(Z.ravel(), T.ravel(), P.ravel())[1],
+                                   rtol=1e-9)
+    png = tmp_path / "map.png"
+    assert main(["plot", str(out), "-o", str(png)]) == 0
+    assert png.stat().st_size > 10_000
+
+
+@pytest.mark.skipif(shutil.which("pkm-dhj") is None, reason="the pkm-dhj entry point is not installed")
+def test_installed_entry_point():
+    done = subprocess.run(["pkm-dhj", "kappa", RPS, "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--json"],
+                          capture_output=True, text=True, check=True)
+    assert json.loads(done.stdout)["kappa"] == pytest.approx(
+        pkm_dhj.solve_pose(pkm_dhj.load(RPS), z=0.6364, theta=np.radians(20), psi=np.radians(30)).dexterity().kappa)
