@@ -862,7 +862,7 @@ def _frame_camera(scene: Scene, box: np.ndarray, ground: float) -> None:
     lines = [[[x, ys[0], ground], [x, ys[-1], ground]] for x in xs] + [[[xs[0], y, ground], [xs[-1], y, ground]]
                                                                        for y in ys]
     scene.set_object(f"{PKM}/floor", _segments(np.array(lines), (0.55, 0.57, 0.6), opacity=0.5))
-    eye = direction * (1.3 * radius / math.sin(math.radians(37.5)))
+    eye = direction * (1.15 * radius / math.sin(math.radians(37.5)))
     # meshcat's camera lives in a frame rotated by +90 deg about x (three.js y up): local = (x, z, -y)
     scene.send("set_property", CAMERA, property="position", value=[float(eye[0]), float(eye[2]), float(-eye[1])])
 
