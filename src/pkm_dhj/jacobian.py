@@ -14,7 +14,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .kinematics import PRISMATIC, Placements
-from .batched import diagonal_ratio
 from .screws import prismatic_screw, reciprocal_bases, revolute_screw
 
 LIMB_TOL = 1e-9  # relative singular value below which a limb's screws are dependent
@@ -31,8 +30,8 @@ class LimbBases:
             ``Wc^T Tc = I`` and every J_c row is normalised to unit work.
         Wa: normalised actuation wrench (N, 6) or None for a passive limb;
             ``Wa . Ta[:, :, g] = 1`` and ``Wa . Ta[:, :, j] = 0`` for j != g.
-        conditioning: smallest / largest |R_kk| of the QR factor of Ta (N,),
-            zero where the limb's joint screws are dependent.
+        conditioning: a rank measure in [0, 1] of the limb's screw system (N,),
+            zero where its joint screws are dependent.
     """
 
     name: str
@@ -110,8 +109,7 @@ def limb_bases(mech, limb, fk: Placements, origin: np.ndarray, with_twists: bool
     m = 6 if W_closure is None else W_closure.shape[-1]
     if S_tree.shape[-1] > m:
         raise ValueError(f"limb '{limb.name}' has {S_tree.shape[-1] + 6 - m} joints; at most 6 are supported")
-    Wc, Wa, R = reciprocal_bases(W_closure, S_tree, limb.actuated)
-    conditioning = diagonal_ratio(R) if S_tree.shape[-1] else np.ones(origin.shape[0])
+    Wc, Wa, conditioning = reciprocal_bases(W_closure, S_tree, limb.actuated)
     Ta = Tc = None
     if with_twists:
         Ta = limb_screws(mech, limb, fk, origin)

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .batched import apply_q, cross, householder_reflectors, row_of_inverse_upper
+from .batched import apply_q, cross, diagonal_ratio, householder_reflectors, row_of_inverse_upper
 
 
 def revolute_screw(axis_world: np.ndarray, point_world: np.ndarray, origin_world: np.ndarray) -> np.ndarray:
@@ -79,11 +79,17 @@ def reciprocal_bases(closure_wrenches: np.ndarray, tree_screws: np.ndarray, actu
         actuated: index of the actuated joint among the tree joints, or None.
 
     Returns:
-        ``Wc`` (N, 6, m - n_t), ``Wa`` (N, 6) or None, and ``R`` (N, n_t, n_t).
+        ``Wc`` (N, 6, m - n_t), ``Wa`` (N, 6) or None, and a rank measure (N,) of
+        M in [0, 1], zero where the limb's joint screws are dependent.
     """
     N, _, n = tree_screws.shape
     M = tree_screws if closure_wrenches is None else np.einsum("nim,nij->nmj", closure_wrenches, tree_screws)
     m = M.shape[1]
+    if m == 3 and n in (2, 3):  # a spherical closure: closed forms of the 3 x n problem
+        Y, Wa_y, conditioning = _three_row_bases(M, actuated)
+        Wc = closure_wrenches @ Y
+        Wa = None if Wa_y is None else np.einsum("nij,nj->ni", closure_wrenches, Wa_y)
+        return Wc, Wa, conditioning
     V, beta, R = householder_reflectors(M)
     X = np.zeros((N, m, m - n + (actuated is not None)))
     X[:, n:, : m - n] = np.eye(m - n)
@@ -92,4 +98,35 @@ def reciprocal_bases(closure_wrenches: np.ndarray, tree_screws: np.ndarray, actu
     Y = apply_q(V, beta, X)
     WY = Y if closure_wrenches is None else closure_wrenches @ Y
     Wa = WY[:, :, -1] if actuated is not None else None
-    return WY[:, :, : m - n], Wa, R
+    return WY[:, :, : m - n], Wa, diagonal_ratio(R) if n else np.ones(N)
+
+
+def _three_row_bases(M: np.ndarray, actuated: int | None):
+    """Left null space, pseudo-inverse row and a rank measure of 3 x n matrices (n = 2, 3).
+
+    For n = 2 the null space is spanned by ``M_0 x M_1``; for n = 3 it is empty and
+    the pseudo-inverse is the inverse, whose rows are cross products of columns
+    over the determinant.  The rank measure is ``|M_0 x M_1| / (|M_0| |M_1|)``
+    (n = 2) or ``|det M| / prod |M_j|`` (n = 3), in [0, 1], zero when the
+    columns are dependent.
+    """
+    cols = [M[:, :, j] for j in range(M.shape[2])]
+    norms = [np.linalg.norm(c, axis=1) for c in cols]
+    if len(cols) == 2:
+        c01 = cross(cols[0], cols[1])
+        area = np.linalg.norm(c01, axis=1)
+        conditioning = area / (norms[0] * norms[1])
+        Y = (c01 / np.where(area > 0, area, 1.0)[:, None])[:, :, None]
+        Wa_y = None
+        if actuated is not None:  # row of (M^T M)^-1 M^T
+            g00, g11 = norms[0] ** 2, norms[1] ** 2
+            g01 = np.einsum("ni,ni->n", cols[0], cols[1])
+            det = g00 * g11 - g01 * g01
+            a, b = (g11, -g01) if actuated == 0 else (-g01, g00)
+            Wa_y = (a[:, None] * cols[0] + b[:, None] * cols[1]) / det[:, None]
+        return Y, Wa_y, conditioning
+    c12, c20, c01 = cross(cols[1], cols[2]), cross(cols[2], cols[0]), cross(cols[0], cols[1])
+    det = np.einsum("ni,ni->n", cols[0], c12)
+    conditioning = np.abs(det) / (norms[0] * norms[1] * norms[2])
+    Wa_y = None if actuated is None else (c12, c20, c01)[actuated] / det[:, None]
+    return np.zeros((M.shape[0], 3, 0)), Wa_y, conditioning

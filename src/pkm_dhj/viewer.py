@@ -1112,9 +1112,13 @@ def _build_sweep(scene, mech, ds, conf, layout, cmap, scale, vmin, vmax, legend,
         lines.append(f"Open Controls ▸ Animations ▸ play / time: {frames.size} poses")
     dims = " × ".join(f"{n} {s}" for n, s in zip(ds["kappa"].dims, ds["kappa"].shape, strict=True))
     title = f"κ(J_pa) of {mech.name}: {ds.attrs.get('method', '')} sweep {dims}"
-    scene.legend_lines = (title, scales.describe(), *([failed_text] if failed_text else []), *lines)
+    if ok.any():
+        scene.legend_lines = (title, scales.describe(), *([failed_text] if failed_text else []), *lines)
+    else:
+        lines.insert(0, "no solved pose in this sweep: no kappa to colour")
+        scene.legend_lines = (title, *([failed_text] if failed_text else []), *lines)
     if legend:
-        _draw_legend(scene, _legend_png(title, lines, scale=scales, failed=failed_text))
+        _draw_legend(scene, _legend_png(title, lines, scale=scales if ok.any() else None, failed=failed_text))
 
     points_box = np.array([lay.positions.min(axis=0) - lay.point_size, lay.positions.max(axis=0) + lay.point_size])
     whole = np.array([np.minimum(box[0], points_box[0]), np.maximum(box[1], points_box[1])])
