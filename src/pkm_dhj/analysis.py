@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -59,7 +60,7 @@ class DhjSpec:
     chosen_by: str
     units: Units
 
-    @property
+    @cached_property
     def J_pa0(self) -> np.ndarray:
         """The chosen rows in R0, (f, 6)."""
         return candidate_wrenches(self.p, self.beta)[row_indices(self.rows)]
@@ -187,6 +188,21 @@ class DhjBatch:
         return out
 
 
+def singular_values(M: np.ndarray) -> np.ndarray:
+    """Singular values (N, k) of square matrices M (N, k, k), descending.
+
+    From the eigenvalues of M^T M where the condition number is below 100 (the
+    error of s_min^2 is about eps s_max^2, so s_min keeps a relative accuracy of
+    ~1e-12), by SVD elsewhere.
+    """
+    eig = np.linalg.eigvalsh(np.swapaxes(M, 1, 2) @ M)[:, ::-1]
+    s = np.sqrt(np.maximum(eig, 0.0))
+    rough = ~(s[:, -1] * 100.0 > s[:, 0])
+    if rough.any():
+        s[rough] = np.linalg.svd(M[rough], compute_uv=False)
+    return s
+
+
 def _unit_free(J: np.ndarray, length: float) -> np.ndarray:
     """J with its linear-velocity columns scaled by a model length and unit rows.
 
@@ -270,7 +286,7 @@ def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = Fal
         sel = slice(None) if ok.all() else ok  # avoid copies in the common all-ok case
         if spec.method == "eq12":
             M = inverse_dhj_eq12(J[sel], gj.J_a[sel], spec.J_pa0, solved.state.R[sel])
-            s_m = np.linalg.svd(M, compute_uv=False)
+            s_m = singular_values(M)
             good = s_m[:, -1] > s_m[:, 0] / KAPPA_MAX
             J_ok = np.full_like(M, np.nan)
             if want_J_pa:
@@ -285,7 +301,7 @@ def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = Fal
             J_ok = np.full((int(ok.sum()), f, f), np.nan)
             J_ok[invertible] = dhj_eq14(gj.J_a[sel][invertible], gj.J_c[sel][invertible], spec.independent)
             s_ok = np.full((int(ok.sum()), f), np.nan)
-            s_ok[invertible] = np.linalg.svd(J_ok[invertible], compute_uv=False)
+            s_ok[invertible] = singular_values(J_ok[invertible])
             good = invertible & (s_ok[:, -1] > s_ok[:, 0] / KAPPA_MAX)
         idx = np.flatnonzero(ok)
         J_pa[idx[good]] = J_ok[good]

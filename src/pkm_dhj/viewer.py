@@ -1039,21 +1039,13 @@ def _build_sweep(scene, mech, ds, conf, layout, cmap, scale, vmin, vmax, legend,
         return pinocchio_q(mech, joints[i], R, pose[i, :3])
 
     robot = _reset(scene, mech)
-    # the pose shown
-    middle = np.array([np.mean(v) for v in values.values()]) if values else np.zeros(0)
-    spread = np.array([np.ptp(v) or 1.0 for v in values.values()]) if values else np.ones(0)
-    shown_cell = None
     if conf is None and ok.any():
-        cells = np.stack([values[n] for n in values], axis=1) if values else np.zeros((len(kappa), 0))
-        distance = np.where(ok, np.linalg.norm((cells - middle) / spread, axis=1), np.inf)
-        shown_cell = int(np.argmin(distance))
-        q = cell_q(shown_cell)
-        shown_kappa = float(kappa[shown_cell])
-        shown_task = {n: float(values[n][shown_cell]) for n in values}
+        i = _middle_cell(values, ok)
+        q, shown_kappa = cell_q(i), float(kappa[i])
+        shown_task = {n: float(v[i]) for n, v in values.items()}
         shown_text = ", ".join(f"{_SYMBOLS.get(n, n)} = {_format_value(n, v)}" for n, v in shown_task.items())
-        R = rotation(orientation, pose[shown_cell, 3:][None])[0]
         T_platform = np.eye(4)
-        T_platform[:3, :3], T_platform[:3, 3] = R, pose[shown_cell, :3]
+        T_platform[:3, :3], T_platform[:3, 3] = rotation(orientation, pose[i, 3:][None])[0], pose[i, :3]
     else:
         conf = conf if conf is not None else _solve_reference(mech)
         q = conf.pinocchio_q()
@@ -1096,15 +1088,7 @@ def _build_sweep(scene, mech, ds, conf, layout, cmap, scale, vmin, vmax, legend,
         for path in platform:
             scene.send("set_property", f"{path}/<object>", property="color", value=[*map(float, marker_rgb), 0.95])
 
-    # legend
-    n_failed = int((~ok).sum())
-    failed_text = None
-    if n_failed:
-        meanings = str(ds["status"].attrs.get("flag_meanings", "")).split()
-        codes, counts = np.unique(status[~ok], return_counts=True)
-        why = ", ".join(f"{meanings[c] if 0 <= c < len(meanings) else c} {n}"
-                        for c, n in zip(codes, counts, strict=True))
-        failed_text = f"failed: {n_failed} of {len(kappa)} cells ({why})"
+    failed_text = _failed_summary(ds, status, ok)
     frames = _frame_cells(ok, max_frames) if animate else np.zeros(0, int)
     shown_k = f"κ = {shown_kappa:.4g}" if math.isfinite(shown_kappa) else "κ = ∞"
     lines = [*lay.description, f"shown: {shown_text}, {shown_k}"]
@@ -1126,6 +1110,27 @@ def _build_sweep(scene, mech, ds, conf, layout, cmap, scale, vmin, vmax, legend,
 
     if frames.size:
         _animate(scene, robot, mech, frames, cell_q, rotation, orientation, pose, colours, lay, platform, fps)
+
+
+def _middle_cell(values: dict[str, np.ndarray], ok: np.ndarray) -> int:
+    """The solved cell nearest the middle of the grid (task coordinates scaled by their spread)."""
+    if not values:
+        return int(np.flatnonzero(ok)[0])
+    cells = np.stack(list(values.values()), axis=1)
+    spread = np.where(np.ptp(cells, axis=0) > 0, np.ptp(cells, axis=0), 1.0)
+    distance = np.linalg.norm((cells - cells.mean(axis=0)) / spread, axis=1)
+    return int(np.argmin(np.where(ok, distance, np.inf)))
+
+
+def _failed_summary(ds, status: np.ndarray, ok: np.ndarray) -> str | None:
+    """``"failed: 62 of 135 cells (joint-limit 62)"``, or None when every cell was solved."""
+    if ok.all():
+        return None
+    meanings = str(ds["status"].attrs.get("flag_meanings", "")).split()
+    codes, counts = np.unique(status[~ok], return_counts=True)
+    why = ", ".join(f"{meanings[c] if 0 <= c < len(meanings) else f'status {c}'} {n}"
+                    for c, n in zip(codes, counts, strict=True))
+    return f"failed: {int((~ok).sum())} of {ok.size} cells ({why})"
 
 
 def _frame_cells(ok: np.ndarray, max_frames: int) -> np.ndarray:
