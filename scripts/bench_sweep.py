@@ -48,20 +48,31 @@ def best_time(fn, repeat: int):
     return min(times), times, out
 
 
+def peak_rss_mib() -> float:
+    """Peak resident memory of this process [MiB] (VmHWM; unlike ru_maxrss it restarts at exec)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
 def million(args) -> None:
     """Child process: sweep 10^6 poses and report the peak resident memory."""
     import pkm_dhj
     from pkm_dhj.workspace import sweep
 
     mech = pkm_dhj.load(ROOT / "models" / "3rps.urdf")
-    base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    base = peak_rss_mib()
     t0 = time.perf_counter()
     ds = sweep(mech, MILLION, progress=False)
     elapsed = time.perf_counter() - t0
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    peak = peak_rss_mib()
     ok = int((ds["status"].values == 0).sum())
-    print(f"{ds['kappa'].size} poses in {elapsed:.1f} s ({ok} ok); peak RSS {peak / 1024:.0f} MiB "
-          f"(after imports and model loading: {base / 1024:.0f} MiB; result dataset "
+    print(f"{ds['kappa'].size} poses in {elapsed:.1f} s ({ok} ok); peak RSS {peak:.0f} MiB "
+          f"(after imports and model loading: {base:.0f} MiB; the result dataset itself: "
           f"{ds.nbytes / 2**20:.0f} MiB)")
 
 

@@ -28,16 +28,27 @@ def test_zxz_matches_paper_eq19():
     psi, theta, phi = RNG.uniform(-3, 3, (3, 10))
     c, s = np.cos, np.sin
     R = rotation("zxz", np.stack([psi, theta, phi], axis=1))
-    eq19 = np.array([
-        [c(psi) * c(phi) - s(psi) * c(theta) * s(phi), -c(psi) * s(phi) - s(psi) * c(theta) * c(phi), s(psi) * s(theta)],
-        [s(psi) * c(phi) + c(psi) * c(theta) * s(phi), -s(psi) * s(phi) + c(psi) * c(theta) * c(phi), -c(psi) * s(theta)],
-        [s(theta) * s(phi), s(theta) * c(phi), c(theta)],
-    ]).transpose(2, 0, 1)
+    eq19 = np.array(
+        [
+            [
+                c(psi) * c(phi) - s(psi) * c(theta) * s(phi),
+                -c(psi) * s(phi) - s(psi) * c(theta) * c(phi),
+                s(psi) * s(theta),
+            ],
+            [
+                s(psi) * c(phi) + c(psi) * c(theta) * s(phi),
+                -s(psi) * s(phi) + c(psi) * c(theta) * c(phi),
+                -c(psi) * s(theta),
+            ],
+            [s(theta) * s(phi), s(theta) * c(phi), c(theta)],
+        ]
+    ).transpose(2, 0, 1)
     np.testing.assert_allclose(R, eq19, atol=1e-14)
 
 
-@pytest.mark.parametrize("convention, limits", [("zxz", [(-3, 3), (0.05, 3.0), (-3, 3)]),
-                                                ("rpy", [(-3, 3), (-1.5, 1.5), (-3, 3)])])
+@pytest.mark.parametrize(
+    "convention, limits", [("zxz", [(-3, 3), (0.05, 3.0), (-3, 3)]), ("rpy", [(-3, 3), (-1.5, 1.5), (-3, 3)])]
+)
 def test_angles_round_trip(convention, limits):
     angles = np.stack([RNG.uniform(lo, hi, 50) for lo, hi in limits], axis=1)
     back = angles_from_rotation(convention, rotation(convention, angles))

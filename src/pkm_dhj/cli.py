@@ -74,11 +74,11 @@ def get_argument_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("view", help="show the mechanism (and a sweep) in the browser with meshcat")
     model_arg(p)
-    g = p.add_mutually_exclusive_group()
-    g.add_argument("--pose", nargs="+", metavar="NAME=VALUE", help="task coordinates of the pose to show")
-    g.add_argument("--sweep", help="sweep file whose poses to colour by kappa")
+    p.add_argument("--pose", nargs="+", metavar="NAME=VALUE", help="task coordinates of the pose to show")
+    p.add_argument("--sweep", help="sweep file whose poses to colour by kappa")
     p.add_argument("--html", help="write a self-contained HTML file of the scene and exit")
     p.add_argument("--open", action="store_true", help="open the page in the default browser")
+    p.add_argument("--port", type=int, default=None, help="web port of the meshcat server (on 127.0.0.1)")
     return parser
 
 
@@ -294,7 +294,7 @@ def cmd_view(args) -> int:
     from . import viewer
 
     return viewer.view(args.model, pose=parse_pose(args.pose) if args.pose else None, sweep_path=args.sweep,
-                       html=args.html, open_browser=args.open) or 0
+                       html=args.html, open_browser=args.open, port=args.port) or 0
 
 
 COMMANDS = {"solve": cmd_solve, "kappa": cmd_kappa, "sweep": cmd_sweep, "plot": cmd_plot, "view": cmd_view}

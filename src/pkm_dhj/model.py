@@ -266,7 +266,9 @@ class _Builder:
         fid = (bodies or ids)[0]
         frame = model.frames[fid]
         return FrameRef(
-            name, int(frame.parentJoint), np.asarray(frame.placement.rotation).copy(),
+            name,
+            int(frame.parentJoint),
+            np.asarray(frame.placement.rotation).copy(),
             np.asarray(frame.placement.translation).copy(),
         )
 
@@ -278,8 +280,9 @@ class _Builder:
         platform_el = self.one("platform")
         link = self.attr(platform_el, "link")
         if link not in [el.get("name") for el in self.root.findall("link")]:
-            raise NameNotFound("link", link, [el.get("name") for el in self.root.findall("link")], self.source,
-                               describe(platform_el))
+            raise NameNotFound(
+                "link", link, [el.get("name") for el in self.root.findall("link")], self.source, describe(platform_el)
+            )
         platform = self.frame(platform_el.get("reference", link), platform_el)
         floating = self.kin.freeflyer is not None
         self.check_platform_joint(platform, platform_el)
@@ -330,7 +333,9 @@ class _Builder:
         name = self.attr(el, "name")
         kind = self.attr(el, "type")
         if kind not in CLOSURE_TYPES:
-            raise self.error(ClosureError, f"unknown closure type '{kind}'; expected one of {sorted(CLOSURE_TYPES)}", el)
+            raise self.error(
+                ClosureError, f"unknown closure type '{kind}'; expected one of {sorted(CLOSURE_TYPES)}", el
+            )
         f1 = self.frame(self.attr(el, "frame1"), el)
         f2 = self.frame(self.attr(el, "frame2"), el)
         if f1.joint == f2.joint:
@@ -393,7 +398,9 @@ class _Builder:
         if tree_chain:
             last = tree_chain[-1]
             att = FrameRef(model.names[last], last, np.eye(3), np.zeros(3))
-            limbs.append((f"{model.names[tree_chain[0]]}..{model.names[last]}", tree_chain, [1] * len(tree_chain), None, att))
+            limbs.append(
+                (f"{model.names[tree_chain[0]]}..{model.names[last]}", tree_chain, [1] * len(tree_chain), None, att)
+            )
         for c in closures:
             in1, in2 = jP in supports[c.frame1.joint], jP in supports[c.frame2.joint]
             if in1 == in2:
@@ -401,7 +408,8 @@ class _Builder:
                 raise ClosureError(
                     f"closure '{c.name}': frames '{c.frame1.name}' and '{c.frame2.name}' are {where} the "
                     "platform side; a closure must join a limb to the platform",
-                    self.source, c.element,
+                    self.source,
+                    c.element,
                 )
             ground, plat = (c.frame2, c.frame1) if in1 else (c.frame1, c.frame2)
             ground_chain = supports[ground.joint]
@@ -410,7 +418,8 @@ class _Builder:
                 raise TopologyError(
                     f"closure '{c.name}': the limb through '{ground.name}' shares joint "
                     f"'{model.names[shared[-1]]}' with the limb carrying the platform; limbs must be serial chains",
-                    self.source, c.element,
+                    self.source,
+                    c.element,
                 )
             down = [j for j in supports[plat.joint] if j not in supports[jP]]
             joints = movable(ground_chain) + movable(reversed(down))
@@ -444,7 +453,8 @@ class _Builder:
             if limb.connectivity > 6:
                 raise TopologyError(
                     f"limb '{name}' has {limb.connectivity} one-DOF joints (closure included); a limb of a "
-                    "parallel mechanism has at most 6", self.source,
+                    "parallel mechanism has at most 6",
+                    self.source,
                 )
             out.append(limb)
         return out

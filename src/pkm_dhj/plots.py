@@ -13,8 +13,6 @@ Failed cells (status other than ok) are drawn in grey and counted in the title.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 FAILED_COLOUR = "#b0b0b0"
@@ -63,8 +61,9 @@ def plot_tilt_disc(ds, path=None, z_panels: int = 3, figsize=None):
     X, Y = T * np.cos(P), T * np.sin(P)
     idx = _panel_indices(kappa.shape[0], z_panels)
     vmin, vmax = _colour_limits(kappa[idx])
-    fig, axes = plt.subplots(1, len(idx), figsize=figsize or (4.2 * len(idx) + 1.2, 4.4), squeeze=False,
-                             constrained_layout=True)
+    fig, axes = plt.subplots(
+        1, len(idx), figsize=figsize or (4.2 * len(idx) + 1.2, 4.4), squeeze=False, constrained_layout=True
+    )
     mesh = None
     for ax, k in zip(axes[0], idx):
         failed = status[k] != 0
@@ -78,7 +77,11 @@ def plot_tilt_disc(ds, path=None, z_panels: int = 3, figsize=None):
         z_mm = 1000 * float(d["z"].values[k])
         ax.set_title(f"z = {z_mm:.1f} mm" + (f", {int(failed.sum())} failed" if failed.any() else ""))
     cbar = fig.colorbar(mesh, ax=axes[0].tolist(), shrink=0.85)
-    cbar.set_label("kappa(J_pa) [-]" if ds.attrs.get("dimensionless", 1) else f"kappa(J_pa) [-] (J_pa in {ds.attrs.get('J_pa_units')})")
+    cbar.set_label(
+        "kappa(J_pa) [-]"
+        if ds.attrs.get("dimensionless", 1)
+        else f"kappa(J_pa) [-] (J_pa in {ds.attrs.get('J_pa_units')})"
+    )
     fig.suptitle(_title(ds))
     if path is not None:
         fig.savefig(path, dpi=130)
@@ -99,8 +102,9 @@ def plot_xy_maps(ds, path=None, z_panels: int = 3, radius: float | None = None, 
     kappa[:, ~near] = np.nan  # cells just outside the cylinder are kept to draw up to its edge
     idx = _panel_indices(kappa.shape[0], z_panels)
     vmin, vmax = _colour_limits(np.where(inside, kappa, np.nan)[idx])
-    fig, axes = plt.subplots(1, len(idx), figsize=figsize or (4.2 * len(idx) + 1.2, 4.4), squeeze=False,
-                             constrained_layout=True)
+    fig, axes = plt.subplots(
+        1, len(idx), figsize=figsize or (4.2 * len(idx) + 1.2, 4.4), squeeze=False, constrained_layout=True
+    )
     mesh = None
     for ax, k in zip(axes[0], idx):
         failed = (status[k] != 0) & inside
@@ -118,7 +122,9 @@ def plot_xy_maps(ds, path=None, z_panels: int = 3, radius: float | None = None, 
         ax.set_aspect("equal")
         ax.set_xlabel("x of O' [mm]")
         ax.set_ylabel("y of O' [mm]")
-        ax.set_title(f"z = {1000 * float(d['z'].values[k]):.1f} mm" + (f", {int(failed.sum())} failed" if failed.any() else ""))
+        ax.set_title(
+            f"z = {1000 * float(d['z'].values[k]):.1f} mm" + (f", {int(failed.sum())} failed" if failed.any() else "")
+        )
     cbar = fig.colorbar(mesh, ax=axes[0].tolist(), shrink=0.85)
     cbar.set_label("kappa(J_pa) [-]")
     fig.suptitle(_title(ds))
@@ -150,8 +156,15 @@ def plot_slices(ds, path=None, panels: int = 3):
     fig, axes = plt.subplots(1, len(idx), figsize=(4.2 * len(idx) + 1.2, 4.2), squeeze=False, constrained_layout=True)
     mesh = None
     for ax, k in zip(axes[0], idx):
-        mesh = ax.pcolormesh(ds[b].values, ds[a].values, np.ma.masked_invalid(kappa[k]), cmap=CMAP, vmin=vmin,
-                             vmax=vmax, shading="nearest")
+        mesh = ax.pcolormesh(
+            ds[b].values,
+            ds[a].values,
+            np.ma.masked_invalid(kappa[k]),
+            cmap=CMAP,
+            vmin=vmin,
+            vmax=vmax,
+            shading="nearest",
+        )
         ax.set_xlabel(f"{b} [{ds[b].attrs.get('units', '')}]")
         ax.set_ylabel(f"{a} [{ds[a].attrs.get('units', '')}]")
         if rest:

@@ -134,8 +134,9 @@ class PoseSystem:
         self._pose_closure = None
         if self.pose_equation:
             target = FrameRef("target", -1, np.eye(3), np.zeros(3))
-            self._pose_closure = Closure("platform pose", "fixed", target, mech.platform, np.array([0, 0, 1.0]),
-                                         np.array([0, 0, 1.0]), np.eye(3))
+            self._pose_closure = Closure(
+                "platform pose", "fixed", target, mech.platform, np.array([0, 0, 1.0]), np.array([0, 0, 1.0]), np.eye(3)
+            )
         self.tol = 1e-12 * max(1.0, mech.length_scale)
         self._frame_cols = {}
 
@@ -158,15 +159,22 @@ class PoseSystem:
             self._frame_cols[joint] = (rev, rev_cols, pri, pri_cols, moves_with_platform)
         return self._frame_cols[joint]
 
-    def frame_twists(self, joint: int, point: np.ndarray, fk: Placements, pose_axes) -> np.ndarray:
-        """World twists (N, 6, n_unknowns) of a point fixed to the body of ``joint``."""
+    def frame_twists(
+        self, joint: int, point: np.ndarray, fk: Placements, pose_axes, linear_only: bool = False
+    ) -> np.ndarray:
+        """World twists (N, 6, n_unknowns) of a point fixed to the body of ``joint``.
+
+        With ``linear_only`` the angular rows are left zero (point constraints need
+        only the point's velocity).
+        """
         n = point.shape[0]
         out = np.zeros((n, 6, self.n_unknowns))
         if joint >= 0:
             rev, rev_cols, pri, pri_cols, with_platform = self._support_columns(joint)
             if rev:
                 a = fk.axis[:, rev]
-                out[:, 3:, rev_cols] = np.swapaxes(a, 1, 2)
+                if not linear_only:
+                    out[:, 3:, rev_cols] = np.swapaxes(a, 1, 2)
                 out[:, :3, rev_cols] = np.swapaxes(cross(a, point[:, None, :] - fk.p[:, rev]), 1, 2)
             if pri:
                 out[:, :3, pri_cols] = np.swapaxes(fk.axis[:, pri], 1, 2)
@@ -178,7 +186,8 @@ class PoseSystem:
                 out[:, k, col] = 1.0
             if self.rot_cols:
                 w = w_axes  # (N, n_rot, 3)
-                out[:, 3:, self.rot_cols] = np.swapaxes(w, 1, 2)
+                if not linear_only:
+                    out[:, 3:, self.rot_cols] = np.swapaxes(w, 1, 2)
                 out[:, :3, self.rot_cols] = np.swapaxes(cross(w, (point - p_platform)[:, None, :]), 1, 2)
         return out
 
@@ -245,8 +254,9 @@ class PoseSystem:
             else:
                 R1, p1 = self._frame(closure.frame1, virtual, state, fk)
                 R2, p2 = self._frame(closure.frame2, virtual, state, fk)
-            t1 = self.frame_twists(closure.frame1.joint, p1, fk, pose_axes)
-            t2 = self.frame_twists(closure.frame2.joint, p2, fk, pose_axes)
+            linear = closure.rotation_kind is None and closure.position_kind == "point"
+            t1 = self.frame_twists(closure.frame1.joint, p1, fk, pose_axes, linear)
+            t2 = self.frame_twists(closure.frame2.joint, p2, fk, pose_axes, linear)
             jac.append(closure.residual_and_jacobian(R1, p1, t1, R2, p2, t2)[1])
         n = state.theta.shape[0]
         return np.concatenate(jac, axis=1) if jac else np.zeros((n, 0, self.n_unknowns))
@@ -343,8 +353,11 @@ class PoseSystem:
                 state.put(active, sub)
                 out_R[active], out_p[active], out_a[active] = fk.R, fk.p, fk.axis
                 break
-            quadratic = previous is not None and bool(np.all(err < 1e-3 * previous)) and err.max() < 1e-6 * max(
-                1.0, self.mech.length_scale)
+            quadratic = (
+                previous is not None
+                and bool(np.all(err < 1e-3 * previous))
+                and err.max() < 1e-6 * max(1.0, self.mech.length_scale)
+            )
             if factor is None or not quadratic:
                 factor = self._factor(self.jacobian(sub, fk))
             previous = err
@@ -357,7 +370,9 @@ class PoseSystem:
             done[idx] = False
         violation = self.limit_violations(state.theta)
         names = np.array(self.equation_names + ["-"], dtype=object)
-        worst_names = names[np.where(np.isfinite(residual), worst, len(names) - 1)] if self.n_equations else names[[-1] * n]
+        worst_names = (
+            names[np.where(np.isfinite(residual), worst, len(names) - 1)] if self.n_equations else names[[-1] * n]
+        )
         return SolveResult(state, residual, worst_names, done, iterations, placements, violation)
 
     def limit_violations(self, theta: np.ndarray) -> np.ndarray:
@@ -403,8 +418,12 @@ class PoseSystem:
             except np.linalg.LinAlgError:
                 J = factor[1]
                 A = np.swapaxes(J, 1, 2) @ J
-                factor = ("normal", J, A + (1e-13 * np.trace(A, axis1=1, axis2=2) / A.shape[1] + 1e-300)[
-                    :, None, None] * np.eye(A.shape[1]))
+                factor = (
+                    "normal",
+                    J,
+                    A
+                    + (1e-13 * np.trace(A, axis1=1, axis2=2) / A.shape[1] + 1e-300)[:, None, None] * np.eye(A.shape[1]),
+                )
         if factor[0] == "normal":
             _, J, A = factor
             g = np.einsum("nki,nk->ni", J, r)
@@ -418,8 +437,9 @@ class PoseSystem:
         n = values.shape[0]
         return self.continue_from(self.reference_state(n), np.repeat(self.reference_values(), n, 0), values, tol)
 
-    def continue_from(self, state: PoseState, start: np.ndarray, values: np.ndarray,
-                      tol: float | None = None) -> SolveResult:
+    def continue_from(
+        self, state: PoseState, start: np.ndarray, values: np.ndarray, tol: float | None = None
+    ) -> SolveResult:
         """Solve by continuation from solved poses ``state`` at target values ``start``.
 
         The targets ``values`` (N, f) (task coordinates in inverse mode,
@@ -438,8 +458,9 @@ class PoseSystem:
             else:
                 self.set_actuators(state, target)
             final = k == steps
-            result = self.solve(state, tol=tol if final else 1e-6 * max(1.0, self.mech.length_scale),
-                                max_iter=40 if final else 12)
+            result = self.solve(
+                state, tol=tol if final else 1e-6 * max(1.0, self.mech.length_scale), max_iter=40 if final else 12
+            )
             state = result.state
         return result
 

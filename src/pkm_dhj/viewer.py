@@ -652,7 +652,7 @@ def _map_layout(ds, names, values, levels, varying, anchor, R) -> SweepLayout:
     rest = [n for n in varying if n not in planar]
     sizes = [levels[n].size for n in rest]
     n_layers = int(np.prod(sizes)) if rest else 1
-    H = 1.6 * R if n_layers > 1 else 0.0
+    H = min(3.0, max(1.4, 0.7 * (n_layers - 1))) * R if n_layers > 1 else 0.0  # layers 0.7 R apart or more
     theta_max = float(np.max(np.abs(levels["theta"]))) if polar else 0.0
 
     def unit(name, v):  # [-1, 1] over the name's range

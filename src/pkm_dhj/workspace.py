@@ -23,9 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .analysis import STATUS, DhjSpec, evaluate, make_spec
+from .closure import vee_antisym
 from .errors import CoordinateError
 from .rotations import rotation
-from .closure import vee_antisym
 from .solve import PoseState, rodrigues, system
 from .units import ANGLE_UNITS, parse_quantity, unit_of
 
