@@ -6,6 +6,7 @@
   <material name="rod"><color rgba="0.9 0.6 0.2 1"/></material>
   <material name="joint"><color rgba="0.2 0.2 0.25 1"/></material>
   <material name="platform"><color rgba="0.25 0.45 0.8 0.9"/></material>
+  <material name="passive"><color rgba="0.3 0.7 0.4 1"/></material>
   <link name="base">
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="0.155" length="0.01"/></geometry><material name="base"/></visual>
   </link>

@@ -99,6 +99,21 @@ class Urdf:
         print(f"wrote {path}")
 
 
+MATERIALS = {
+    "base": (0.35, 0.35, 0.4, 1),
+    "leg": (0.75, 0.75, 0.78, 1),
+    "rod": (0.9, 0.6, 0.2, 1),
+    "joint": (0.2, 0.2, 0.25, 1),
+    "platform": (0.25, 0.45, 0.8, 0.9),
+    "passive": (0.3, 0.7, 0.4, 1),
+}
+
+
+def add_materials(u: Urdf) -> None:
+    for name, rgba in MATERIALS.items():
+        u.material(name, rgba)
+
+
 def cylinder_between(start, end, radius, material):
     """Visual tuple of a cylinder from ``start`` to ``end`` (link-frame points)."""
     start, end = np.asarray(start, float), np.asarray(end, float)
@@ -151,11 +166,7 @@ def write_3rps(path: Path, layout: str) -> None:
             else "Layout: platform at the end of leg 1 (its S joint as three revolutes); legs 2, 3 close on it."
         ),
     )
-    u.material("base", (0.35, 0.35, 0.4, 1))
-    u.material("leg", (0.75, 0.75, 0.78, 1))
-    u.material("rod", (0.9, 0.6, 0.2, 1))
-    u.material("joint", (0.2, 0.2, 0.25, 1))
-    u.material("platform", (0.25, 0.45, 0.8, 0.9))
+    add_materials(u)
     u.link("base", [disc(b + 0.03, 0.01, "base")])
     for i in (1, 2, 3):
         tip_offset, _ = rps_leg(u, i, a, b, z0)
@@ -199,12 +210,7 @@ def write_tricept(path: Path) -> None:
         "a = 225 mm, base joint circle b = 500 mm; reference pose O' = (0, 0, 1100 mm); "
         "task workspace: cylinder of radius 500 mm, z = 1000..1200 mm. Units: m, rad.",
     )
-    u.material("base", (0.35, 0.35, 0.4, 1))
-    u.material("leg", (0.75, 0.75, 0.78, 1))
-    u.material("rod", (0.9, 0.6, 0.2, 1))
-    u.material("joint", (0.2, 0.2, 0.25, 1))
-    u.material("platform", (0.25, 0.45, 0.8, 0.9))
-    u.material("passive", (0.3, 0.7, 0.4, 1))
+    add_materials(u)
     u.link("base", [disc(b + 0.04, 0.012, "base")])
     for i in (1, 2, 3):
         bi = beta(i)

@@ -27,35 +27,6 @@ def cross(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
     return np.moveaxis(out, 0, axis)
 
 
-def householder_qr(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Full QR of a stack of matrices: ``A = Q R`` with ``Q`` (N, m, m) orthogonal.
-
-    Args:
-        A: (N, m, n) with n <= m.
-
-    Returns:
-        ``Q`` (N, m, m) and ``R`` (N, n, n), the upper triangle of ``Q^T A``.
-        The columns ``Q[:, :, n:]`` are an orthonormal basis of the left null
-        space of A when A has full column rank.
-    """
-    N, m, n = A.shape
-    R = np.array(A, dtype=float, copy=True)
-    Q = np.broadcast_to(np.eye(m), (N, m, m)).copy()
-    for k in range(min(n, m - 1)):
-        x = R[:, k:, k]
-        norm = np.sqrt(np.einsum("ni,ni->n", x, x))
-        alpha = -np.where(x[:, 0] >= 0.0, 1.0, -1.0) * norm
-        v = x.copy()
-        v[:, 0] -= alpha
-        vv = np.einsum("ni,ni->n", v, v)
-        beta = np.divide(2.0, vv, out=np.zeros_like(vv), where=vv > 0.0)
-        vR = np.einsum("ni,nij->nj", v, R[:, k:, k:])
-        R[:, k:, k:] -= (beta[:, None] * v)[:, :, None] * vR[:, None, :]
-        Qv = np.einsum("nij,nj->ni", Q[:, :, k:], v)
-        Q[:, :, k:] -= (beta[:, None] * Qv)[:, :, None] * v[:, None, :]
-    return Q, np.triu(R[:, :n, :n])
-
-
 def row_of_inverse_upper(R: np.ndarray, row: int) -> np.ndarray:
     """Row ``row`` of the inverse of upper-triangular matrices R (N, n, n) -> (N, n).
 

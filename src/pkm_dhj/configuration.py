@@ -13,7 +13,7 @@ import numpy as np
 import pinocchio as pin
 
 from .analysis import DhjSpec, evaluate, make_spec
-from .errors import JointLimitError, SingularityError, UnreachablePoseError
+from .errors import CoordinateError, JointLimitError, SingularityError, UnreachablePoseError
 from .solve import PoseState, SolveResult, system, task_array
 
 
@@ -176,16 +176,8 @@ def solve_pose(mech, start: Configuration | None = None, check_limits: bool = Tr
         UnreachablePoseError: no configuration closes the loops (names the closure).
         JointLimitError: one does, but a joint leaves its URDF limits.
     """
-    sys = system(mech, "inverse")
-    values = task_array(mech, task)
-    if start is None:
-        result = sys.solve_from_reference(values)
-    else:
-        state = _state_of(start)
-        sys.set_task(state, values)
-        result = sys.solve(state)
-    _raise_unreachable(mech, result, ", ".join(f"{k}={v:.6g}" for k, v in task.items()), check_limits)
-    return Configuration(mech, result)
+    text = ", ".join(f"{k}={v:.6g}" for k, v in task.items())
+    return _solve_one(mech, "inverse", task_array(mech, task), start, text, check_limits)
 
 
 def solve_forward(mech, start: Configuration | None = None, check_limits: bool = True, **actuators) -> Configuration:
@@ -197,19 +189,22 @@ def solve_forward(mech, start: Configuration | None = None, check_limits: bool =
     missing = [n for n in names if n not in actuators]
     extra = [n for n in actuators if n not in names]
     if missing or extra:
-        from .errors import CoordinateError
-
         raise CoordinateError(f"{mech.name}: actuators are {' '.join(names)}; missing {missing}, unknown {extra}")
-    sys = system(mech, "forward")
     values = np.array([[float(actuators[n]) for n in names]])
+    text = "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items())
+    return _solve_one(mech, "forward", values, start, text, check_limits)
+
+
+def _solve_one(mech, mode: str, values: np.ndarray, start, what: str, check_limits: bool) -> Configuration:
+    """Solve one pose from ``start`` (Newton) or from q = 0 (continuation), or raise."""
+    sys = system(mech, mode)
     if start is None:
         result = sys.solve_from_reference(values)
     else:
         state = _state_of(start)
-        sys.set_actuators(state, values)
+        sys.set_targets(state, values)
         result = sys.solve(state)
-    _raise_unreachable(mech, result, "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items()),
-                       check_limits)
+    _raise_unreachable(mech, result, what, check_limits)
     return Configuration(mech, result)
 
 

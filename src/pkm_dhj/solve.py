@@ -452,11 +452,7 @@ class PoseSystem:
         state = state.take(slice(None))
         result = None
         for k in range(1, steps + 1):
-            target = start + delta * (k / steps)
-            if self.mode == "inverse":
-                self.set_task(state, target)
-            else:
-                self.set_actuators(state, target)
+            self.set_targets(state, start + delta * (k / steps))
             final = k == steps
             result = self.solve(
                 state, tol=tol if final else 1e-6 * max(1.0, self.mech.length_scale), max_iter=40 if final else 12
@@ -516,7 +512,15 @@ class PoseSystem:
         state.R = rotation(self.mech.orientation, state.angles)
 
     def set_actuators(self, state: PoseState, values: np.ndarray) -> None:
+        """Write actuator values (N, f) [m or rad] into a state."""
         state.theta[:, list(self.mech.actuators)] = values
+
+    def set_targets(self, state: PoseState, values: np.ndarray) -> None:
+        """Task coordinates (inverse mode) or actuator values (forward mode) (N, f)."""
+        if self.mode == "inverse":
+            self.set_task(state, values)
+        else:
+            self.set_actuators(state, values)
 
 
 def _subset(fk: Placements, keep: np.ndarray) -> Placements:
