@@ -6,11 +6,10 @@ poses, form the generalized Jacobian J = [J_a; J_c] (eq. 8) and the f x f
 dimensionally homogeneous Jacobian J_pa (eqs. 12, 14), and map its condition
 number over a workspace.
 
-    >>> import pkm_dhj
-    >>> mech = pkm_dhj.load("models/3rps.urdf")
-    >>> pose = pkm_dhj.solve_pose(mech, z=0.6364, theta=0.349, psi=0.524)
-    >>> round(pose.dexterity().kappa, 6)
-    1.203...
+    import pkm_dhj
+    mech = pkm_dhj.load("models/3rps.urdf")
+    pose = pkm_dhj.solve_pose(mech, z=0.6364, theta=0.349, psi=0.524)   # [m, rad]
+    pose.dexterity().kappa                                                 # 1.2036...
 """
 
 from .analysis import DhjSpec, make_spec

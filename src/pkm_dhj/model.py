@@ -239,6 +239,29 @@ class _Builder:
                 source,
             ) from exc
 
+    def check_kinematics(self) -> None:
+        """The batched forward kinematics must reproduce Pinocchio's (a self-check of the joint models)."""
+        kin, model = self.kin, self.model
+        rng = np.random.default_rng(0)
+        theta = rng.uniform(-0.5, 0.5, (1, kin.ndof))
+        ff_q, R_ff, p_ff = None, None, None
+        if kin.freeflyer is not None:
+            M = pin.SE3(pin.exp3(np.array([0.1, -0.2, 0.3])), np.array([0.01, 0.02, 0.03]))
+            placed = pin.SE3(kin.R_place[kin.freeflyer], kin.p_place[kin.freeflyer]) * M
+            ff_q, R_ff, p_ff = pin.SE3ToXYZQUAT(M), placed.rotation[None], placed.translation[None]
+        fk = kin.forward(theta, R_ff, p_ff)
+        data = model.createData()
+        pin.forwardKinematics(model, data, kin.pin_configuration(theta[0], ff_q))
+        for j in range(1, model.njoints):
+            gap = max(float(np.abs(fk.R[0, j] - data.oMi[j].rotation).max()),
+                      float(np.abs(fk.p[0, j] - data.oMi[j].translation).max()))
+            if gap > 1e-9 * max(1.0, float(np.linalg.norm(data.oMi[j].translation))):
+                raise ModelError(
+                    f"joint '{model.names[j]}' ({model.joints[j].shortname()}) is not modelled as Pinocchio "
+                    f"models it (placement differs by {gap:.3g}); use revolute, continuous or prismatic joints",
+                    self.source,
+                )
+
     def error(self, cls, message, element=None):
         return cls(message, self.source, describe(element) if element is not None else None)
 
@@ -277,6 +300,7 @@ class _Builder:
 
     # ----- elements --------------------------------------------------------
     def build(self) -> Mechanism:
+        self.check_kinematics()
         platform_el = self.one("platform")
         link = self.attr(platform_el, "link")
         if link not in [el.get("name") for el in self.root.findall("link")]:
@@ -392,7 +416,10 @@ class _Builder:
         supports = [list(model.supports[j]) for j in range(model.njoints)]
         jP = platform.joint
         platform_chain = set(supports[jP]) - {0}
-        movable = lambda js: [j for j in js if j != 0 and kin.kind[j] != FREEFLYER]  # noqa: E731
+
+        def movable(joints):
+            return [j for j in joints if j != 0 and kin.kind[j] != FREEFLYER]
+
         limbs: list[tuple[str, list[int], list[int], Closure | None, FrameRef | None]] = []
         tree_chain = movable(supports[jP])
         if tree_chain:
