@@ -254,11 +254,60 @@ def write_tricept(path: Path) -> None:
     u.write(path)
 
 
+def write_3rrr(path: Path) -> None:
+    """Planar 3-RRR: base joints actuated, every axis along z; an overconstrained 2T1R mechanism.
+
+    Each limb R-R-R closes on the platform through a revolute closure, so each
+    limb leaves 3 constraint wrenches (9 rows of J_c, rank 3). Base joint circle
+    0.5 m, platform joint circle 0.15 m, links 0.25 m; at q = 0 the platform
+    centre is at (0, 0, 0.05) m with no rotation, each elbow turned the same way.
+    """
+    rb, rp, link, z0 = 0.5, 0.15, 0.25, 0.05
+    u = Urdf(
+        "3rrr",
+        "Planar 3-RRR parallel mechanism (actuated base joints, all axes along z): base joint circle 0.5 m, "
+        "platform joint circle 0.15 m, links 0.25 m; reference pose O' = (0, 0, 50 mm), yaw 0. "
+        "An overconstrained 2T1R mechanism with revolute actuators. Units: m, rad.",
+    )
+    add_materials(u)
+    u.link("base", [disc(rb + 0.04, 0.01, "base")])
+    full_turn = (-math.pi, math.pi)
+    for i in (1, 2, 3):
+        angle = math.pi / 2 + (i - 1) * 2 * math.pi / 3
+        radial = np.array([math.cos(angle), math.sin(angle), 0.0])
+        A = rb * radial + np.array([0, 0, z0])
+        C = rp * radial + np.array([0, 0, z0])
+        half = (rb - rp) / 2
+        normal = np.array([-radial[1], radial[0], 0.0])
+        B = (A + C) / 2 + math.sqrt(link**2 - half**2) * normal
+        u.joint(f"leg{i}_R1", "revolute", "base", f"leg{i}_crank", A, (0, 0, 1), full_turn)
+        u.link(f"leg{i}_crank", [sphere((0, 0, 0), 0.02, "joint"), cylinder_between((0, 0, 0), B - A, 0.012, "leg")])
+        u.joint(f"leg{i}_R2", "revolute", f"leg{i}_crank", f"leg{i}_rod", B - A, (0, 0, 1), full_turn)
+        u.link(f"leg{i}_rod", [sphere((0, 0, 0), 0.018, "joint"), cylinder_between((0, 0, 0), C - B, 0.01, "rod")])
+        u.joint(f"leg{i}_tip", "fixed", f"leg{i}_rod", f"leg{i}_tip", C - B)
+        u.link(f"leg{i}_tip", [sphere((0, 0, 0), 0.016, "joint")])
+    u.joint("platform_joint", "floating", "base", "platform", (0, 0, z0))
+    u.link("platform", [disc(rp + 0.02, 0.008, "platform")])
+    for i in (1, 2, 3):
+        angle = math.pi / 2 + (i - 1) * 2 * math.pi / 3
+        u.joint(f"platform_C{i}", "fixed", "platform", f"platform_C{i}", (rp * math.cos(angle), rp * math.sin(angle), 0))
+        u.link(f"platform_C{i}")
+    for i in (1, 2, 3):
+        u.raw(f'<pkm:closure name="leg{i}_R3" type="revolute" frame1="leg{i}_tip" frame2="platform_C{i}" axis="0 0 1"/>')
+    for i in (1, 2, 3):
+        u.raw(f'<pkm:actuated joint="leg{i}_R1"/>')
+    u.raw('<pkm:platform link="platform"/>')
+    u.raw('<pkm:task coordinates="x y yaw" orientation="rpy"/>')
+    u.raw('<pkm:jacobian method="eq12" motion="2T1R"/>')
+    u.write(path)
+
+
 def main() -> None:
     MODELS.mkdir(exist_ok=True)
     write_3rps(MODELS / "3rps.urdf", "floating")
     write_3rps(MODELS / "3rps_tree.urdf", "tree")
     write_tricept(MODELS / "tricept.urdf")
+    write_3rrr(MODELS / "3rrr.urdf")
 
 
 if __name__ == "__main__":

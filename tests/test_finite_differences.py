@@ -24,7 +24,7 @@ import pytest
 
 import pkm_dhj
 
-H = 1e-6  # actuator step [m]
+H = 1e-6  # actuator step [m or rad]
 RTOL = 1e-6  # relative to the largest entry of the matrix compared
 N_POSES = 4
 
@@ -34,7 +34,9 @@ def _poses(model: str, seed: int) -> list[dict[str, float]]:
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(N_POSES):
-        if model == "tricept":  # cylinder r 500 mm, z 1000..1200 mm
+        if model == "3rrr":  # planar: x, y within 40 mm, yaw within 0.3 rad
+            out.append({"x": rng.uniform(-0.04, 0.04), "y": rng.uniform(-0.04, 0.04), "yaw": rng.uniform(-0.3, 0.3)})
+        elif model == "tricept":  # cylinder r 500 mm, z 1000..1200 mm
             r, a = 0.5 * math.sqrt(rng.uniform()), rng.uniform(0.0, 2 * math.pi)
             out.append({"x": r * math.cos(a), "y": r * math.sin(a), "z": rng.uniform(1.0, 1.2)})
         else:  # theta 0..40 deg, psi 0..360 deg, z 536.4..736.4 mm
@@ -55,8 +57,9 @@ CASES = [
     ("tricept", {}),  # eq. 14: J_pa maps the velocity of O' to the actuator rates
     ("tricept", {"method": "eq12", "rows": ("$0,30", "$4,10", "$4,20")}),
     ("3rps", {"rows": ("$1,20", "$2,20", "$4,10"), "p": 0.1, "beta": (0.0, 2 * math.pi / 3, 4 * math.pi / 3)}),
+    ("3rrr", {}),  # revolute actuators (h in rad), revolute closures, overconstrained J
 ]
-POSES = {name: _poses(name, seed) for name, seed in (("3rps", 11), ("3rps_tree", 12), ("tricept", 13))}
+POSES = {name: _poses(name, seed) for name, seed in (("3rps", 11), ("3rps_tree", 12), ("tricept", 13), ("3rrr", 14))}
 PARAMS = [
     pytest.param(model, options, k, id=f"{model}-{'-'.join(options.get('rows', [options.get('method', 'model')]))}-{k}")
     for model, options in CASES
