@@ -84,9 +84,7 @@ class Urdf:
         if axis is not None:
             body.append(f'    <axis xyz="{vec(axis)}"/>')
         if limit is not None:
-            body.append(
-                f'    <limit lower="{limit[0]:.12g}" upper="{limit[1]:.12g}" effort="1000" velocity="1"/>'
-            )
+            body.append(f'    <limit lower="{limit[0]:.12g}" upper="{limit[1]:.12g}" effort="1000" velocity="1"/>')
         self.parts.append(f'  <joint name="{name}" type="{kind}">')
         self.parts.extend(body)
         self.parts.append("  </joint>")
@@ -290,10 +288,14 @@ def write_3rrr(path: Path) -> None:
     u.link("platform", [disc(rp + 0.02, 0.008, "platform")])
     for i in (1, 2, 3):
         angle = math.pi / 2 + (i - 1) * 2 * math.pi / 3
-        u.joint(f"platform_C{i}", "fixed", "platform", f"platform_C{i}", (rp * math.cos(angle), rp * math.sin(angle), 0))
+        u.joint(
+            f"platform_C{i}", "fixed", "platform", f"platform_C{i}", (rp * math.cos(angle), rp * math.sin(angle), 0)
+        )
         u.link(f"platform_C{i}")
     for i in (1, 2, 3):
-        u.raw(f'<pkm:closure name="leg{i}_R3" type="revolute" frame1="leg{i}_tip" frame2="platform_C{i}" axis="0 0 1"/>')
+        u.raw(
+            f'<pkm:closure name="leg{i}_R3" type="revolute" frame1="leg{i}_tip" frame2="platform_C{i}" axis="0 0 1"/>'
+        )
     for i in (1, 2, 3):
         u.raw(f'<pkm:actuated joint="leg{i}_R1"/>')
     u.raw('<pkm:platform link="platform"/>')
