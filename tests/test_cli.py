@@ -81,8 +81,29 @@ def test_errors_are_one_line_with_exit_code_2(capsys):
     assert err.startswith("pkm-dhj: error:") and "z theta psi" in err and "yaw" in err
     assert main(["solve", str(ROOT / "models" / "missing.urdf"), "--pose", "z=1"]) == 2
     assert "missing.urdf" in capsys.readouterr().err
-    with pytest.raises(SystemExit, match="is a length"):
-        main(["solve", RPS, "--pose", "z=20deg", "theta=0", "psi=0"])
+    assert main(["solve", RPS, "--pose", "z=20deg", "theta=0", "psi=0"]) == 2
+    assert "is a length" in capsys.readouterr().err
+    assert main(["solve", RPS, "--actuators", "leg1_P=1deg", "leg2_P=0", "leg3_P=0"]) == 2
+    assert "leg1_P" in capsys.readouterr().err
+    assert main(["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--p", "abc"]) == 2
+    assert main(["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--p=-250mm"]) == 2
+    assert "positive" in capsys.readouterr().err
+    assert main(["kappa", TRICEPT, "--pose", "x=0", "y=0", "z=1.1", "--rows", "$1,20 $2,20 $3,20",
+                 "--method", "eq14"]) == 2
+    assert main(["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--systematic", "--motion", "1T2R"]) == 2
+    assert main(["sweep", RPS, "--grid", "z=0.6:700mm:3", "--grid", "theta=0:0:1", "--grid", "psi=0:0:1",
+                 "-o", "unused.nc"]) == 2
+    assert "has no unit" in capsys.readouterr().err
+    assert main(["sweep", RPS, "--grid", "z=0.6:0.7:2", "--grid", "theta=0:40mm:3", "--grid", "psi=0:0:1",
+                 "-o", "unused.nc"]) == 2
+    assert "angle" in capsys.readouterr().err
+
+
+def test_rows_imply_eq12(capsys):
+    """Choosing rows on a model whose default is eq. 14 switches to eq. 12 (not silently ignored)."""
+    out = run_json(capsys, ["kappa", TRICEPT, "--pose", "x=200mm", "y=-100mm", "z=1100mm",
+                            "--rows", "$0,10 $0,20 $0,30", "--json"])
+    assert out["method"] == "eq12" and out["rows"] == ["$0,10", "$0,20", "$0,30"]
 
 
 def test_sweep_and_plot(tmp_path, capsys):

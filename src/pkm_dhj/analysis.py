@@ -119,35 +119,50 @@ def permitted_twists_at_reference(mech) -> np.ndarray:
     return np.concatenate([R.T @ N[:3], R.T @ N[3:]])
 
 
-def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, independent=None) -> DhjSpec:
+def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, independent=None,
+              systematic: bool = False) -> DhjSpec:
     """Resolve how J_pa is formed: arguments first, then ``<pkm:jacobian>``, then defaults.
 
     Rows come from an explicit list, else a motion type (:data:`MOTION_ROWS`),
-    else the systematic rule at q = 0 (p = 1 in units of the point set).
+    else the systematic rule at q = 0 (p = 1 in units of the point set);
+    ``systematic=True`` asks for the rule whatever the model says.  Choosing
+    rows, a motion type or the rule implies eq. 12.
+
+    Raises:
+        OptionError: unknown method, rows or motion type, contradicting choices, p <= 0.
     """
     settings = mech.jacobian
-    method = method or settings.method
+    chooses_rows = rows is not None or motion is not None or systematic
+    if sum((rows is not None, motion is not None, bool(systematic))) > 1:
+        raise OptionError("give at most one of: rows, a motion type, the systematic rule")
+    if chooses_rows and method == "eq14":
+        raise OptionError("rows, motion types and the systematic rule choose the point rows of eq. 12, not eq. 14")
+    method = method or ("eq12" if chooses_rows else settings.method)
     independent = independent or settings.independent
     if method not in ("eq12", "eq14"):
         raise OptionError(f"method must be 'eq12' or 'eq14', not '{method}'")
+    if independent not in ("translation", "rotation"):
+        raise OptionError(f"independent must be 'translation' or 'rotation', not '{independent}'")
     units = units_verdict(mech.actuator_kinds, method, independent, mech.actuator_names, f"{mech.name} ({mech.source})")
     p_default, beta_default = default_points(mech) if (p is None and settings.radius is None) or (
         beta is None and settings.angles is None) else (None, None)
     p = p if p is not None else settings.radius if settings.radius is not None else p_default
+    if not (np.isfinite(p) and p > 0):
+        raise OptionError(f"the size p of the point set must be a positive length, got {p}")
     beta = tuple(beta) if beta is not None else settings.angles if settings.angles is not None else beta_default
-    if len(beta) != 3:
-        raise OptionError(f"beta needs three angles, got {len(beta)}")
+    if len(beta) != 3 or not np.all(np.isfinite(beta)):
+        raise OptionError(f"beta needs three finite angles, got {beta}")
     if method == "eq14":
         if mech.f != 3:
             raise OptionError(f"eq. 14 needs a 3-DOF mechanism; {mech.name} has f = {mech.f}")
         return DhjSpec("eq14", (), float(p), beta, independent, "partitioned form", units)
     if rows is not None:
         rows, chosen = tuple(rows), "user"
-    elif motion is None and settings.rows is not None:
-        rows, chosen = settings.rows, "model file"
-    elif motion is not None or settings.motion is not None:
+    elif motion is not None or (not systematic and settings.rows is None and settings.motion is not None):
         name = canonical_motion(motion or settings.motion)
         rows, chosen = MOTION_ROWS[name], f"motion type {name}"
+    elif not systematic and settings.rows is not None:
+        rows, chosen = settings.rows, "model file"
     else:
         B = permitted_twists_at_reference(mech)
         B = np.concatenate([B[:3] / p, B[3:]])

@@ -12,9 +12,10 @@ import sys
 
 import numpy as np
 
-from .units import parse_quantity, unit_of
+from .errors import CoordinateError, OptionError
+from .units import coordinate_kind, parse_kind
 
-LENGTH_COORDINATES = ("x", "y", "z")
+LENGTH_COORDINATES = ("x", "y", "z")  # the others are angles
 
 
 def get_argument_parser() -> argparse.ArgumentParser:
@@ -59,8 +60,8 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--grid", action="append", required=True, metavar="NAME=START:STOP:COUNT",
                    help="one axis per task coordinate (inclusive range), e.g. z=536.4mm:736.4mm:21")
     p.add_argument("-o", "--output", required=True, help="output file (.nc)")
-    p.add_argument("--workers", type=int, default=1, help="processes to use (default 1)")
-    p.add_argument("--chunk", type=int, default=None, help="poses solved per batch")
+    p.add_argument("--workers", type=positive_int, default=1, help="processes to use (default 1)")
+    p.add_argument("--chunk", type=positive_int, default=None, help="poses solved per batch")
     p.add_argument("--progress", dest="progress", action="store_true", default=None, help="show a progress bar")
     p.add_argument("--no-progress", dest="progress", action="store_false", help="hide the progress bar")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -69,7 +70,7 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("plot", help="plot a saved sweep (PNG, PDF or SVG)")
     p.add_argument("sweep", help="sweep file written by 'pkm-dhj sweep'")
     p.add_argument("-o", "--output", required=True, help="image file")
-    p.add_argument("--panels", type=int, default=3, help="number of panels (slices)")
+    p.add_argument("--panels", type=positive_int, default=3, help="number of panels (slices)")
     p.add_argument("--radius", help="clip x-y maps to a cylinder of this radius, e.g. 500mm")
 
     p = sub.add_parser("view", help="show the mechanism (and a sweep) in the browser with meshcat")
@@ -89,7 +90,7 @@ def parse_assignments(items, what: str) -> dict[str, str]:
     out = {}
     for item in items or ():
         if "=" not in item:
-            raise SystemExit(f"pkm-dhj: error: {what} '{item}' must look like NAME=VALUE")
+            raise CoordinateError(f"{what} '{item}' must look like NAME=VALUE, e.g. z=636.4mm")
         name, value = item.split("=", 1)
         out[name.strip()] = value.strip()
     return out
@@ -99,26 +100,39 @@ def parse_pose(items) -> dict[str, float]:
     """``["z=636.4mm", "theta=20deg"]`` -> {"z": 0.6364, "theta": 0.349...}, checking units."""
     out = {}
     for name, text in parse_assignments(items, "pose value").items():
-        unit = unit_of(text)
-        if name in LENGTH_COORDINATES and unit in ("deg", "rad"):
-            raise SystemExit(f"pkm-dhj: error: {name}={text}: {name} is a length (use m or mm)")
-        if name not in LENGTH_COORDINATES and unit in ("m", "mm", "cm"):
-            raise SystemExit(f"pkm-dhj: error: {name}={text}: {name} is an angle (use rad or deg)")
         try:
-            out[name] = parse_quantity(text)
+            out[name] = parse_kind(text, coordinate_kind(name), name)
         except ValueError as exc:
-            raise SystemExit(f"pkm-dhj: error: {name}: {exc}") from exc
+            raise CoordinateError(str(exc)) from None
     return out
 
 
-def parse_values(items) -> dict[str, float]:
+def parse_values(mech, items) -> dict[str, float]:
+    """Actuator values, in m for prismatic and rad for revolute actuators."""
+    kinds = dict(zip(mech.actuator_names, mech.actuator_kinds))
     out = {}
     for name, text in parse_assignments(items, "actuator value").items():
         try:
-            out[name] = parse_quantity(text)
+            out[name] = parse_kind(text, "length" if kinds.get(name) == "prismatic" else "angle", name)
         except ValueError as exc:
-            raise SystemExit(f"pkm-dhj: error: {name}: {exc}") from exc
+            raise CoordinateError(str(exc)) from None
     return out
+
+
+def parse_length(text: str | None, what: str) -> float | None:
+    if text is None:
+        return None
+    try:
+        return parse_kind(text, "length", what)
+    except ValueError as exc:
+        raise OptionError(str(exc)) from None
+
+
+def positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text}")
+    return value
 
 
 def _solve(mech, args):
@@ -127,7 +141,7 @@ def _solve(mech, args):
     check = not args.no_limits
     if args.pose:
         return solve_pose(mech, check_limits=check, **parse_pose(args.pose))
-    return solve_forward(mech, check_limits=check, **parse_values(args.actuators))
+    return solve_forward(mech, check_limits=check, **parse_values(mech, args.actuators))
 
 
 def _spec_options(args) -> dict:
@@ -139,7 +153,7 @@ def _spec_options(args) -> dict:
     if args.motion:
         options["motion"] = args.motion
     if args.p:
-        options["p"] = parse_quantity(args.p)
+        options["p"] = parse_length(args.p, "p")
     if args.independent:
         options["independent"] = args.independent
     return options
@@ -153,13 +167,7 @@ def _split_rows(text: str) -> list[str]:
 def _spec(mech, args):
     from .analysis import make_spec
 
-    options = _spec_options(args)
-    if getattr(args, "systematic", False):
-        from dataclasses import replace
-
-        mech.jacobian = replace(mech.jacobian, method="eq12", motion=None, rows=None)
-        options.setdefault("method", "eq12")
-    return make_spec(mech, **options)
+    return make_spec(mech, systematic=getattr(args, "systematic", False), **_spec_options(args))
 
 
 def solution_fields(conf) -> dict:
@@ -285,7 +293,7 @@ def cmd_plot(args) -> int:
     from .workspace import open_sweep
 
     ds = open_sweep(args.sweep)
-    plot_sweep(ds, args.output, panels=args.panels, radius=parse_quantity(args.radius) if args.radius else None)
+    plot_sweep(ds, args.output, panels=args.panels, radius=parse_length(args.radius, "radius"))
     print(f"wrote {args.output}")
     return 0
 

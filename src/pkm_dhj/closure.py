@@ -179,11 +179,17 @@ class Closure:
         return np.concatenate(res, axis=1), np.concatenate(jac, axis=1)
 
     def flipped(self, R1, R2) -> np.ndarray:
-        """True where a full orientation constraint converged to a half-turn (spurious) solution."""
-        if self.rotation_kind != "full":
+        """True where an orientation constraint holds only up to a half turn (a spurious solution).
+
+        A full constraint is flipped when the relative rotation from q = 0 turns
+        by more than 90 deg; an axis constraint when the held axis points backwards.
+        """
+        if self.rotation_kind not in ("full", "axis"):
             return np.zeros(R1.shape[0], bool)
         E = np.swapaxes(R1, -1, -2) @ R2 @ self.R12_ref.T
-        return np.trace(E, axis1=1, axis2=2) < 1.0
+        if self.rotation_kind == "full":
+            return np.trace(E, axis1=1, axis2=2) < 1.0
+        return (E @ self.axis) @ self.axis < 0.0
 
     def _direction(self, name: str, R1, R2) -> np.ndarray:
         """World direction (N, 3) named in the permission and wrench tables."""

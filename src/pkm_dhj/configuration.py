@@ -107,6 +107,7 @@ class Configuration:
             r.residual[k : k + 1], r.worst[k : k + 1], r.converged[k : k + 1], r.iterations,
             Placements(r.placements.R[k : k + 1], r.placements.p[k : k + 1], r.placements.axis[k : k + 1]),
             None if r.limit_violation is None else r.limit_violation[k : k + 1],
+            None if r.flipped is None else r.flipped[k : k + 1],
         )
 
     @cached_property
@@ -154,6 +155,12 @@ def _raise_unreachable(mech, result: SolveResult, what: str, check_limits: bool 
             f"[{lower[d]:.6g}, {upper[d]:.6g}]; pass check_limits=False to ignore the limits",
             name, value, float(lower[d]), float(upper[d]),
         )
+    if result.flipped is not None and result.flipped[0]:
+        raise UnreachablePoseError(
+            f"{mech.name}: at {what} the closure equations only hold with a closure turned half a turn from its "
+            "reference orientation (a spurious solution); start from a configuration nearer to the pose",
+            str(result.worst[0]), float(result.residual[0]),
+        )
     if not result.converged[0]:
         closure, residual = str(result.worst[0]), float(result.residual[0])
         raise UnreachablePoseError(
@@ -191,6 +198,8 @@ def solve_forward(mech, start: Configuration | None = None, check_limits: bool =
     if missing or extra:
         raise CoordinateError(f"{mech.name}: actuators are {' '.join(names)}; missing {missing}, unknown {extra}")
     values = np.array([[float(actuators[n]) for n in names]])
+    if not np.all(np.isfinite(values)):
+        raise CoordinateError(f"{mech.name}: actuator values must be finite, got {actuators}")
     text = "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items())
     return _solve_one(mech, "forward", values, start, text, check_limits)
 

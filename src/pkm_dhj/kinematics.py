@@ -21,34 +21,29 @@ import pinocchio as pin
 
 REVOLUTE, PRISMATIC, FREEFLYER = "revolute", "prismatic", "freeflyer"
 
-_AXES = {"X": np.array([1.0, 0.0, 0.0]), "Y": np.array([0.0, 1.0, 0.0]), "Z": np.array([0.0, 0.0, 1.0])}
-
-
 def skew(v: np.ndarray) -> np.ndarray:
     """Cross-product matrix of a 3-vector."""
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
-def joint_kind_and_axis(joint) -> tuple[str, np.ndarray | None]:
-    """Classify a Pinocchio joint model; returns (kind, unit axis in the joint frame)."""
-    name = joint.shortname()
-    if name == "JointModelFreeFlyer":
+def joint_kind_and_axis(model: pin.Model, data: pin.Data, j: int) -> tuple[str, np.ndarray | None]:
+    """Classify Pinocchio joint ``j``: (kind, unit axis in the joint frame).
+
+    One-DOF joints are read from their motion subspace (``data`` after forward
+    kinematics), so any axis of revolute, continuous and prismatic joints works.
+    """
+    joint = model.joints[j]
+    if joint.shortname() == "JointModelFreeFlyer":
         return FREEFLYER, None
-    for prefix, kind in (("JointModelR", REVOLUTE), ("JointModelP", PRISMATIC)):
-        if not name.startswith(prefix):
-            continue
-        rest = name[len(prefix) :]
-        if rest in _AXES:
-            return kind, _AXES[rest].copy()
-        if rest.startswith("UB") and rest[2:] in _AXES:  # continuous joint (cos, sin)
-            return kind, _AXES[rest[2:]].copy()
-        if kind == REVOLUTE and rest == "evoluteUnaligned" or kind == PRISMATIC and rest == "rismaticUnaligned":
-            axis = np.asarray(joint.extract().axis, float).copy()
-            return kind, axis / np.linalg.norm(axis)
-        if rest == "evoluteUnboundedUnaligned":
-            axis = np.asarray(joint.extract().axis, float).copy()
-            return kind, axis / np.linalg.norm(axis)
-    raise ValueError(name)
+    if joint.nv != 1:
+        raise ValueError(f"joint '{model.names[j]}' ({joint.shortname()}) has {joint.nv} degrees of freedom")
+    S = np.asarray(data.joints[j].S, float).reshape(6)
+    linear, angular = S[:3], S[3:]
+    if np.linalg.norm(angular) > 1e-12 and np.linalg.norm(linear) < 1e-12:
+        return REVOLUTE, angular / np.linalg.norm(angular)
+    if np.linalg.norm(linear) > 1e-12 and np.linalg.norm(angular) < 1e-12:
+        return PRISMATIC, linear / np.linalg.norm(linear)
+    raise ValueError(f"joint '{model.names[j]}' ({joint.shortname()}) is neither revolute nor prismatic")
 
 
 @dataclass
@@ -76,8 +71,10 @@ class TreeKinematics:
         self.dof_of_joint: list[int] = [-1]
         self.joint_of_dof: list[int] = []
         self.freeflyer: int | None = None
+        data = model.createData()
+        pin.forwardKinematics(model, data, pin.neutral(model))
         for j in range(1, model.njoints):
-            kind, axis = joint_kind_and_axis(model.joints[j])
+            kind, axis = joint_kind_and_axis(model, data, j)
             self.kind.append(kind)
             self.local_axis.append(axis)
             if kind == FREEFLYER:

@@ -451,7 +451,11 @@ class _Builder:
             down = [j for j in supports[plat.joint] if j not in supports[jP]]
             joints = movable(ground_chain) + movable(reversed(down))
             signs = [1] * len(movable(ground_chain)) + [-1] * len(movable(down))
-            limbs.append((c.name, joints, signs, c, plat))
+            # the limb meets the platform at the closure frame, or at the first joint below the platform
+            first_below = next(iter(movable(down)), None)
+            att = plat if first_below is None else FrameRef(model.names[first_below], first_below, np.eye(3),
+                                                            np.zeros(3))
+            limbs.append((c.name, joints, signs, c, att))
         owner: dict[int, str] = {}
         for name, joints, *_ in limbs:
             for j in joints:

@@ -177,10 +177,21 @@ def plot_slices(ds, path=None, panels: int = 3):
 
 
 def plot_sweep(ds, path=None, panels: int = 3, radius: float | None = None):
-    """The natural figure of a sweep, chosen from its dimensions."""
-    dims = set(ds["kappa"].dims)
-    if dims == {"z", "theta", "psi"}:
+    """The natural figure of a sweep, chosen from its dimensions.
+
+    Raises:
+        OptionError: the sweep has a single pose (nothing to map).
+    """
+    from .errors import OptionError
+
+    sizes = dict(ds["kappa"].sizes)
+    if set(sizes) == {"z", "theta", "psi"} and sizes["theta"] > 1 and sizes["psi"] > 1:
         return plot_tilt_disc(ds, path, panels)
-    if dims == {"x", "y", "z"}:
+    if set(sizes) == {"x", "y", "z"} and sizes["x"] > 1 and sizes["y"] > 1:
         return plot_xy_maps(ds, path, panels, radius)
-    return plot_slices(ds, path, panels)
+    varying = ds.squeeze(drop=True) if any(n == 1 for n in sizes.values()) else ds
+    if varying["kappa"].ndim == 0:
+        raise OptionError("the sweep holds a single pose: there is nothing to map (use 'pkm-dhj kappa' for one pose)")
+    if varying["kappa"].ndim >= 2 and min(varying["kappa"].shape[:2]) < 2:
+        raise OptionError("a map needs at least two values along each of its first two axes")
+    return plot_slices(varying, path, panels)

@@ -83,6 +83,7 @@ class SolveResult:
     iterations: int
     placements: Placements
     limit_violation: np.ndarray | None = None  # (N,) index of a joint outside its URDF limits, or -1
+    flipped: np.ndarray | None = None  # (N,) converged only to a half-turn of an orientation constraint
 
 
 class PoseSystem:
@@ -279,18 +280,17 @@ class PoseSystem:
 
     def finish(self, state: PoseState, fk: Placements) -> None:
         """Pose outputs consistent with the solved joints."""
-        if not self.mech.floating:
-            R, p = self.platform_from_tree(fk)
-            if self.mode == "forward":
-                state.R, state.p = R, p
-        if self.local_rotation:
+        tree_pose = not self.mech.floating and self.mode == "forward"
+        if tree_pose:
+            state.R, state.p = self.platform_from_tree(fk)
+        if self.local_rotation or tree_pose:
             state.angles = angles_from_rotation(self.mech.orientation, state.R)
 
     def flipped(self, state: PoseState, fk: Placements) -> np.ndarray:
         """Poses where a full orientation constraint holds only up to a half turn."""
         bad = np.zeros(state.theta.shape[0], bool)
         for c in self.mech.closures:
-            if c.rotation_kind != "full":
+            if c.rotation_kind not in ("full", "axis"):
                 continue
             R1, _ = c.frame1.world(fk.R[:, c.frame1.joint], fk.p[:, c.frame1.joint])
             R2, _ = c.frame2.world(fk.R[:, c.frame2.joint], fk.p[:, c.frame2.joint])
@@ -364,16 +364,18 @@ class PoseSystem:
             self.update(sub, self._step(r, factor))
             r, fk = self.residuals(sub)
         placements = Placements(out_R, out_p, out_a)
+        flipped = np.zeros(n, bool)
         if done.any():
             flips = self.flipped(state.take(done), Placements(out_R[done], out_p[done], out_a[done]))
             idx = np.flatnonzero(done)[flips]
             done[idx] = False
+            flipped[idx] = True
         violation = self.limit_violations(state.theta)
         names = np.array(self.equation_names + ["-"], dtype=object)
         worst_names = (
             names[np.where(np.isfinite(residual), worst, len(names) - 1)] if self.n_equations else names[[-1] * n]
         )
-        return SolveResult(state, residual, worst_names, done, iterations, placements, violation)
+        return SolveResult(state, residual, worst_names, done, iterations, placements, violation, flipped)
 
     def limit_violations(self, theta: np.ndarray) -> np.ndarray:
         """Index of the first joint outside its URDF position limits (N,), -1 where none is."""
@@ -550,4 +552,7 @@ def task_array(mech, coordinates: dict[str, float]) -> np.ndarray:
             + (f"; missing {' '.join(missing)}" if missing else "")
             + (f"; not task coordinates: {' '.join(extra)}" if extra else "")
         )
-    return np.array([[float(coordinates[c]) for c in mech.task]])
+    values = np.array([[float(coordinates[c]) for c in mech.task]])
+    if not np.all(np.isfinite(values)):
+        raise CoordinateError(f"{mech.name}: task coordinates must be finite, got {coordinates}")
+    return values

@@ -31,3 +31,25 @@ def unit_of(text: str) -> str:
     """The unit suffix of ``text`` ('' when none)."""
     match = _QUANTITY.match(text)
     return "" if match is None else match.group(2)
+
+
+def parse_kind(text: str, kind: str, what: str) -> float:
+    """Value in SI of ``text``, checking that its unit suits ``kind`` ("length" or "angle").
+
+    Raises:
+        ValueError: unreadable, or a length unit on an angle (or the reverse).
+    """
+    unit = unit_of(text)
+    wrong = ANGLE_UNITS if kind == "length" else LENGTH_UNITS
+    if unit in wrong:
+        expected = "a length (m, mm, cm)" if kind == "length" else "an angle (rad, deg)"
+        raise ValueError(f"{what}={text}: {what} is {expected}")
+    try:
+        return parse_quantity(text)
+    except ValueError as exc:
+        raise ValueError(f"{what}: {exc}") from None
+
+
+def coordinate_kind(name: str) -> str:
+    """``"length"`` for the position coordinates x, y, z, ``"angle"`` for the others."""
+    return "length" if name in ("x", "y", "z") else "angle"

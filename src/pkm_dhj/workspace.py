@@ -27,7 +27,7 @@ from .closure import vee_antisym
 from .errors import CoordinateError
 from .rotations import rotation
 from .solve import PoseState, rodrigues, system
-from .units import ANGLE_UNITS, parse_quantity, unit_of
+from .units import ANGLE_UNITS, coordinate_kind, parse_kind, parse_quantity, unit_of
 
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
 EVALUATE_BATCH = 1024  # solved poses gathered before J_pa is evaluated
@@ -44,7 +44,12 @@ class Axis:
 
 
 def parse_axis(text: str) -> Axis:
-    """``"z=536.4mm:736.4mm:21"`` (START:STOP:COUNT, inclusive) or ``"psi=0,90deg,180deg"``."""
+    """``"z=536.4mm:736.4mm:21"`` (START:STOP:COUNT, inclusive) or ``"psi=0,90deg,180deg"``.
+
+    Values are SI unless they carry a unit; a bare ``0`` takes the unit of the
+    others (``theta=0:40deg:41``).  Units must suit the coordinate: lengths for
+    x, y, z, angles for the others.
+    """
     if "=" not in text:
         raise CoordinateError(f"grid '{text}' must look like NAME=START:STOP:COUNT, e.g. z=536.4mm:736.4mm:21")
     name, spec = text.split("=", 1)
@@ -54,27 +59,39 @@ def parse_axis(text: str) -> Axis:
             parts = spec.split(":")
             if len(parts) != 3:
                 raise ValueError("expected START:STOP:COUNT")
-            start, stop = _with_shared_unit(parts[0], parts[1])
+            start, stop = _values(name, parts[:2])
             count = int(parts[2])
             if count < 1:
                 raise ValueError("COUNT must be at least 1")
             values = np.linspace(start, stop, count)
         else:
-            items = spec.split(",")
-            values = np.array(_with_shared_unit(*items))
+            values = np.array(_values(name, spec.split(",")))
     except ValueError as exc:
-        raise CoordinateError(f"grid '{text}': {exc}") from exc
+        raise CoordinateError(f"grid '{text}': {exc}") from None
     return Axis(name, values)
 
 
-def _with_shared_unit(*items: str) -> list[float]:
-    """Values where a unit written on the last item also applies to bare numbers (``0:40deg``)."""
-    unit = unit_of(items[-1])
-    return [parse_quantity(t + unit if unit and unit_of(t) == "" else t) for t in items]
+def _values(name: str, items: list[str]) -> list[float]:
+    """Values of one axis; a bare zero takes the unit written on the other items."""
+    units = {unit_of(t) for t in items} - {""}
+    if len(units) > 1:
+        raise ValueError(f"mixed units {sorted(units)}")
+    unit = units.pop() if units else ""
+    out = []
+    for t in items:
+        if unit and unit_of(t) == "":
+            if parse_quantity(t) != 0.0:
+                raise ValueError(f"'{t}' has no unit while the other values are in {unit}: write {t}{unit}")
+            t = t + unit
+        out.append(parse_kind(t, coordinate_kind(name), name))
+    return out
 
 
 def check_axes(mech, axes: list[Axis]) -> None:
     names = [a.name for a in axes]
+    for a in axes:
+        if a.values.ndim != 1 or a.values.size == 0 or not np.all(np.isfinite(a.values)):
+            raise CoordinateError(f"{mech.name}: grid axis '{a.name}' needs at least one finite value")
     if sorted(names) != sorted(mech.task):
         raise CoordinateError(
             f"{mech.name}: a sweep grid needs one axis for each task coordinate ({' '.join(mech.task)}); "
@@ -255,12 +272,13 @@ def _concatenate_results(results):
         Placements(cat([r.placements.R for r in results]), cat([r.placements.p for r in results]),
                    cat([r.placements.axis for r in results])),
         cat([r.limit_violation for r in results]),
+        cat([r.flipped for r in results]),
     )
 
 
 def _replace(result, idx: np.ndarray, other) -> None:
     """Overwrite poses ``idx`` of a solve result with those of another."""
-    for name in ("residual", "worst", "converged", "limit_violation"):
+    for name in ("residual", "worst", "converged", "limit_violation", "flipped"):
         getattr(result, name)[idx] = getattr(other, name)
     result.state.put(idx, other.state)
     result.placements.R[idx] = other.placements.R
@@ -296,6 +314,8 @@ def sweep(mech, axes, spec: DhjSpec | None = None, chunk_size: int = CHUNK_SIZE,
     axes = [parse_axis(a) if isinstance(a, str) else a if isinstance(a, Axis) else Axis(a[0], np.asarray(a[1], float))
             for a in axes]
     check_axes(mech, axes)
+    if int(chunk_size) < 1 or int(workers) < 1:
+        raise CoordinateError(f"chunk_size and workers must be positive, got {chunk_size} and {workers}")
     spec = spec or make_spec(mech)
     shape = tuple(len(a.values) for a in axes)
     n = int(np.prod(shape))
@@ -356,6 +376,8 @@ def sweep_poses(mech, poses: np.ndarray, spec: DhjSpec | None = None, chunk_size
     ``sample``, with the task coordinates as coordinates along it.
     """
     poses = np.atleast_2d(np.asarray(poses, float))
+    if poses.size == 0 or not np.all(np.isfinite(poses)):
+        raise CoordinateError(f"{mech.name}: give at least one pose, with finite values")
     if poses.shape[1] != mech.f:
         raise CoordinateError(f"{mech.name}: poses need {mech.f} columns ({' '.join(mech.task)}), got {poses.shape[1]}")
     spec = spec or make_spec(mech)
@@ -413,12 +435,11 @@ def _dataset(mech, spec: DhjSpec, axes, shape, arrays):
         "method": spec.method,
         "rows": " ".join(spec.rows),
         "rows_chosen_by": spec.chosen_by,
-        "p": spec.p,
-        "p_units": "m",
-        "beta": np.array(spec.beta),
+        "independent": spec.independent if spec.method == "eq14" else "",
         "dimensionless": int(spec.units.dimensionless),
         "J_pa_units": unit,
         "units_note": spec.units.note,
+        **({"p": spec.p, "p_units": "m", "beta": np.array(spec.beta)} if spec.method == "eq12" else {}),
         "pkm_dhj_version": __version__,
         "Conventions": "CF-1.8",
     }
