@@ -83,7 +83,7 @@ def reciprocal_bases(closure_wrenches: np.ndarray, tree_screws: np.ndarray, actu
         M in [0, 1], zero where the limb's joint screws are dependent.
     """
     N, _, n = tree_screws.shape
-    M = tree_screws if closure_wrenches is None else np.einsum("nim,nij->nmj", closure_wrenches, tree_screws)
+    M = tree_screws if closure_wrenches is None else np.swapaxes(closure_wrenches, 1, 2) @ tree_screws
     m = M.shape[1]
     if m == 3 and n in (2, 3):  # a spherical closure: closed forms of the 3 x n problem
         Y, Wa_y, conditioning = _three_row_bases(M, actuated)
