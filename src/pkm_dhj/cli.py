@@ -13,7 +13,7 @@ import sys
 import numpy as np
 
 from .errors import CoordinateError, OptionError
-from .units import coordinate_kind, parse_kind
+from .units import parse_assignments, parse_kind, parse_pose
 
 LENGTH_COORDINATES = ("x", "y", "z")  # the others are angles
 
@@ -84,27 +84,6 @@ def get_argument_parser() -> argparse.ArgumentParser:
 
 
 # ----- helpers --------------------------------------------------------------
-
-
-def parse_assignments(items, what: str) -> dict[str, str]:
-    out = {}
-    for item in items or ():
-        if "=" not in item:
-            raise CoordinateError(f"{what} '{item}' must look like NAME=VALUE, e.g. z=636.4mm")
-        name, value = item.split("=", 1)
-        out[name.strip()] = value.strip()
-    return out
-
-
-def parse_pose(items) -> dict[str, float]:
-    """``["z=636.4mm", "theta=20deg"]`` -> {"z": 0.6364, "theta": 0.349...}, checking units."""
-    out = {}
-    for name, text in parse_assignments(items, "pose value").items():
-        try:
-            out[name] = parse_kind(text, coordinate_kind(name), name)
-        except ValueError as exc:
-            raise CoordinateError(str(exc)) from None
-    return out
 
 
 def parse_values(mech, items) -> dict[str, float]:

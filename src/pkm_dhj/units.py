@@ -53,3 +53,35 @@ def parse_kind(text: str, kind: str, what: str) -> float:
 def coordinate_kind(name: str) -> str:
     """``"length"`` for the position coordinates x, y, z, ``"angle"`` for the others."""
     return "length" if name in ("x", "y", "z") else "angle"
+
+
+def parse_assignments(items, what: str) -> dict[str, str]:
+    """``["z=636.4mm", ...]`` (or one string of them) -> {"z": "636.4mm", ...}."""
+    from .errors import CoordinateError
+
+    if isinstance(items, str):
+        items = items.replace(",", " ").split()
+    out = {}
+    for item in items or ():
+        name, sep, value = str(item).partition("=")
+        if not sep:
+            raise CoordinateError(f"{what} '{item}' must look like NAME=VALUE, e.g. z=636.4mm or theta=20deg")
+        out[name.strip()] = value.strip()
+    return out
+
+
+def parse_pose(items) -> dict[str, float]:
+    """Task coordinates in SI from ``["z=636.4mm", "theta=20deg", ...]``, checking each unit's kind.
+
+    A mapping of names to numbers (SI) or texts is accepted as well.
+    """
+    from .errors import CoordinateError
+
+    texts = items if hasattr(items, "items") else parse_assignments(items, "pose value")
+    out = {}
+    for name, text in texts.items():
+        try:
+            out[name] = parse_kind(text, coordinate_kind(name), name) if isinstance(text, str) else float(text)
+        except ValueError as exc:
+            raise CoordinateError(str(exc)) from None
+    return out

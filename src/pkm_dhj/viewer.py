@@ -1190,24 +1190,9 @@ def _animate(scene, robot, mech, frames, cell_q, rotation, orientation, pose, co
 def parse_pose(mech, pose) -> dict[str, float]:
     """Task coordinates [m, rad] from a mapping or from ``["z=636.4mm", "theta=20deg", ...]``."""
     from .errors import CoordinateError
-    from .units import parse_quantity
+    from .units import parse_pose as parse
 
-    if isinstance(pose, str):
-        pose = pose.replace(",", " ").split()
-    if not hasattr(pose, "items"):
-        items = {}
-        for text in pose:
-            name, sep, value = str(text).partition("=")
-            if not sep:
-                raise CoordinateError(f"pose '{text}' must look like NAME=VALUE, e.g. z=636.4mm or theta=20deg")
-            items[name.strip()] = value.strip()
-        pose = items
-    out = {}
-    for name, value in pose.items():
-        try:
-            out[name] = parse_quantity(value) if isinstance(value, str) else float(value)
-        except ValueError as exc:
-            raise CoordinateError(f"pose coordinate {name}: {exc}") from exc
+    out = parse(pose)
     unknown = sorted(set(out) - set(mech.task))
     missing = [n for n in mech.task if n not in out]
     if unknown or missing:
