@@ -11,6 +11,11 @@ components of the platform.  Parasitic positions are x, y, z of O' [m];
 parasitic angles are those of the model's orientation convention, except when
 all three angles are free: the orientation then moves by a world-axes rotation
 increment, so that no convention's gimbal lock can stall the solver.
+
+Cold solves go by continuation from the reference configuration q = 0, which
+keeps the reference assembly mode along paths that cross no singularity.
+Solutions where an orientation constraint holds only up to a half turn are
+rejected (``SolveResult.flipped``).
 """
 
 from __future__ import annotations

@@ -2,16 +2,18 @@
 
 A sweep solves every pose (warm-started from its neighbour), evaluates J_pa
 and returns an ``xarray.Dataset`` labelled by the task coordinates, in SI
-units, with a status per cell: failed cells hold NaN and say why (``status``
-codes, see :data:`pkm_dhj.analysis.STATUS`).  Saved as NetCDF.
+units, with a status per cell: cells that are not ok have NaN kappa and say
+why (``status`` codes, see :data:`pkm_dhj.analysis.STATUS`).  Saved as NetCDF.
 
-Warm start: the grid is swept along its first axis; every slice starts from
-the solution of the previous slice, extrapolated linearly from the two
-previous ones.  The first slice is itself swept the same way along its first
-axis, down to a line of poses solved from the reference configuration.
-Slices larger than ``chunk_size`` are processed in chunks, so that working
-memory is bounded by the chunk size; the result arrays take about
-``8 (f + ndof + 9)`` bytes per pose.
+Warm start: the grid is swept along its shortest axis; every slice starts
+from the solutions of the previous slices, extrapolated cell by cell (constant,
+linear or quadratic, as far as the previous solutions are valid).  The first
+slice is swept the same way along its own shortest axis, down to a line of
+poses solved by continuation from the reference configuration.  A cell whose
+Newton solve fails, or moves a joint by more than one step limit from its
+prediction, is redone by continuation from q = 0.  Poses are solved and
+evaluated in batches of ``chunk_size`` (1024), so working memory is bounded by
+the batch; the result arrays take about ``8 (f + ndof + 9)`` bytes per pose.
 """
 
 from __future__ import annotations
