@@ -129,3 +129,18 @@ def test_installed_entry_point():
                           capture_output=True, text=True, check=True)
     assert json.loads(done.stdout)["kappa"] == pytest.approx(
         pkm_dhj.solve_pose(pkm_dhj.load(RPS), z=0.6364, theta=np.radians(20), psi=np.radians(30)).dexterity().kappa)
+
+
+def test_sweep_of_a_pose_list(tmp_path, capsys):
+    poses = tmp_path / "poses.csv"
+    poses.write_text("psi,theta,z\n0.5,0.2,0.62\n2.0,0.6,0.7\n")
+    out = tmp_path / "list.nc"
+    assert main(["sweep", RPS, "--poses", str(poses), "-o", str(out), "--no-progress"]) == 0
+    with xr.open_dataset(out) as ds:
+        assert ds["kappa"].dims == ("sample",)
+        _, kappa = paper.rps_dhj(np.array([0.62, 0.7]), np.array([0.2, 0.6]), np.array([0.5, 2.0]))
+        np.testing.assert_allclose(ds["kappa"].values, kappa, rtol=1e-9)
+        np.testing.assert_allclose(ds["theta"].values, [0.2, 0.6])
+    poses.write_text("x,y\n1,2\n")
+    assert main(["sweep", RPS, "--poses", str(poses), "-o", str(out)]) == 2
+    assert "z theta psi" in capsys.readouterr().err

@@ -57,8 +57,11 @@ def get_argument_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("sweep", help="kappa(J_pa) over a grid of task coordinates, saved as NetCDF")
     model_arg(p)
-    p.add_argument("--grid", action="append", required=True, metavar="NAME=START:STOP:COUNT",
-                   help="one axis per task coordinate (inclusive range), e.g. z=536.4mm:736.4mm:21")
+    where = p.add_mutually_exclusive_group(required=True)
+    where.add_argument("--grid", action="append", metavar="NAME=START:STOP:COUNT",
+                       help="one axis per task coordinate (inclusive range), e.g. z=536.4mm:736.4mm:21")
+    where.add_argument("--poses", metavar="FILE.csv",
+                       help="an explicit list of poses: CSV with a header naming the task coordinates, SI values")
     p.add_argument("-o", "--output", required=True, help="output file (.nc)")
     p.add_argument("--workers", type=positive_int, default=1, help="processes to use (default 1)")
     p.add_argument("--chunk", type=positive_int, default=None, help="poses solved per batch")
@@ -105,6 +108,26 @@ def parse_length(text: str | None, what: str) -> float | None:
         return parse_kind(text, "length", what)
     except ValueError as exc:
         raise OptionError(str(exc)) from None
+
+
+def read_poses(mech, path: str) -> np.ndarray:
+    """Task poses (P, f) from a CSV file whose header names the task coordinates (values in SI)."""
+    import csv
+
+    with open(path, newline="") as handle:
+        rows = list(csv.reader(handle))
+    if not rows:
+        raise CoordinateError(f"{path}: empty pose file")
+    header = [h.strip() for h in rows[0]]
+    missing = [c for c in mech.task if c not in header]
+    if missing:
+        raise CoordinateError(f"{path}: the header must name the task coordinates {' '.join(mech.task)}; "
+                              f"missing {' '.join(missing)}")
+    columns = [header.index(c) for c in mech.task]
+    try:
+        return np.array([[float(row[k]) for k in columns] for row in rows[1:] if row], float)
+    except (ValueError, IndexError) as exc:
+        raise CoordinateError(f"{path}: every row needs a number for each of {' '.join(mech.task)} ({exc})") from None
 
 
 def positive_int(text: str) -> int:
@@ -241,12 +264,16 @@ def cmd_kappa(args) -> int:
 
 def cmd_sweep(args) -> int:
     from .model import load
-    from .workspace import CHUNK_SIZE, figures_of_merit, save, sweep
+    from .workspace import CHUNK_SIZE, figures_of_merit, save, sweep, sweep_poses
 
     mech = load(args.model)
     spec = _spec(mech, args)
-    ds = sweep(mech, args.grid, spec, chunk_size=args.chunk or CHUNK_SIZE, workers=args.workers,
-               progress=args.progress)
+    if args.poses:
+        ds = sweep_poses(mech, read_poses(mech, args.poses), spec, chunk_size=args.chunk or CHUNK_SIZE,
+                         progress=args.progress)
+    else:
+        ds = sweep(mech, args.grid, spec, chunk_size=args.chunk or CHUNK_SIZE, workers=args.workers,
+                   progress=args.progress)
     ds.attrs["command"] = "pkm-dhj " + " ".join(sys.argv[1:]) if sys.argv else ""
     save(ds, args.output)
     merit = figures_of_merit(ds)
