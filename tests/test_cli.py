@@ -144,3 +144,18 @@ def test_sweep_of_a_pose_list(tmp_path, capsys):
     poses.write_text("x,y\n1,2\n")
     assert main(["sweep", RPS, "--poses", str(poses), "-o", str(out)]) == 2
     assert "z theta psi" in capsys.readouterr().err
+
+
+def test_view_port_must_be_a_port_number():
+    with pytest.raises(SystemExit) as info:
+        main(["view", RPS, "--port", "70000", "--html", "unused.html"])
+    assert info.value.code == 2
+
+
+def test_sweep_records_its_command(tmp_path):
+    out = tmp_path / "s.nc"
+    argv = ["sweep", RPS, "--grid", "z=0.6:0.6:1", "--grid", "theta=0:0:1", "--grid", "psi=0:0:1", "-o", str(out)]
+    assert main(argv) == 0
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["command"] == "pkm-dhj " + " ".join(argv)
+        assert ds.attrs["model_sha256"] == pkm_dhj.load(RPS).digest

@@ -180,7 +180,7 @@ def test_close_stops_the_server_and_is_idempotent():
     scene.close()
     assert not scene.server_running
     assert refused(port), f"port {port} still answers after close()"
-    with pytest.raises(RuntimeError, match="closed"):
+    with pytest.raises(pkm_dhj.errors.ViewerError, match="closed"):
         scene.html()
 
 
@@ -309,8 +309,25 @@ def test_pose_scene_shows_links_platform_frame_and_kappa(mechanisms, name):
 
 
 def test_sweep_of_another_model_is_refused(mechanisms, sweeps):
-    with pytest.raises(CoordinateError, match="made with model '3rps'"):
+    with pytest.raises(CoordinateError, match="another model .'3rps'"):
         viewer.show_sweep(mechanisms["tricept"], sweeps["3rps"])
+    # same joint names, other geometry: refused by the model digest the sweep records
+    text = mechanisms["3rps"].xml.replace('xyz="0 0 0.6364"', 'xyz="0 0 0.7364"')
+    taller = pkm_dhj.loads(text.replace("0.6364", "0.7364"), source="3rps_tall")
+    assert taller.dof_names == mechanisms["3rps"].dof_names
+    with pytest.raises(CoordinateError, match="files differ"):
+        viewer.show_sweep(taller, sweeps["3rps"])
+
+
+def test_a_failed_redraw_keeps_the_callers_scene(mechanisms, sweeps):
+    scene = viewer.show_pose(mechanisms["3rps"])
+    try:
+        with pytest.raises(pkm_dhj.OptionError, match="colormap"):
+            viewer.show_sweep(mechanisms["3rps"], sweeps["3rps"], scene=scene, cmap="no_such_map")
+        assert scene.server_running
+        viewer.show_sweep(mechanisms["3rps"], sweeps["3rps"], scene=scene)
+    finally:
+        scene.close()
 
 
 def test_colour_scale_and_pose_parsing(mechanisms):
@@ -494,3 +511,17 @@ def _server_children() -> set[int]:
         if int(fields[1]) == os.getpid() and fields[0] != "Z" and b"pkm_dhj.viewer" in cmdline:
             pids.add(int(entry.name))
     return pids
+
+
+def test_pose_on_a_sweep_uses_the_sweeps_settings(mechanisms):
+    """The kappa shown for a pose over a sweep is computed as the sweep's (same rows and point set)."""
+    from pkm_dhj.analysis import make_spec
+
+    mech = mechanisms["3rps"]
+    ds = sweep(mech, ["z=536.4mm:736.4mm:3", "theta=0:40deg:3", "psi=0:360deg:5"], spec=make_spec(mech, p=0.1))
+    conf = pkm_dhj.solve_pose(mech, z=0.6364, theta=math.radians(20), psi=math.pi)
+    scene = viewer.show_sweep(mech, ds, conf=conf, animate=False)
+    try:
+        assert scene.legend_lines and any(f"{conf.dexterity(p=0.1).kappa:.4g}" in line for line in scene.legend_lines)
+    finally:
+        scene.close()

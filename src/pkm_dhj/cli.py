@@ -82,7 +82,7 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--sweep", help="sweep file whose poses to colour by kappa")
     p.add_argument("--html", help="write a self-contained HTML file of the scene and exit")
     p.add_argument("--open", action="store_true", help="open the page in the default browser")
-    p.add_argument("--port", type=int, default=None, help="web port of the meshcat server (on 127.0.0.1)")
+    p.add_argument("--port", type=port_number, default=None, help="web port of the meshcat server (on 127.0.0.1)")
     return parser
 
 
@@ -128,6 +128,13 @@ def read_poses(mech, path: str) -> np.ndarray:
         return np.array([[float(row[k]) for k in columns] for row in rows[1:] if row], float)
     except (ValueError, IndexError) as exc:
         raise CoordinateError(f"{path}: every row needs a number for each of {' '.join(mech.task)} ({exc})") from None
+
+
+def port_number(text: str) -> int:
+    value = int(text)
+    if not 1 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"a port is a number from 1 to 65535, got {text}")
+    return value
 
 
 def positive_int(text: str) -> int:
@@ -274,7 +281,7 @@ def cmd_sweep(args) -> int:
     else:
         ds = sweep(mech, args.grid, spec, chunk_size=args.chunk or CHUNK_SIZE, workers=args.workers,
                    progress=args.progress)
-    ds.attrs["command"] = "pkm-dhj " + " ".join(sys.argv[1:]) if sys.argv else ""
+    ds.attrs["command"] = "pkm-dhj " + " ".join(args.argv)
     save(ds, args.output)
     merit = figures_of_merit(ds)
     from .analysis import STATUS
@@ -317,7 +324,9 @@ COMMANDS = {"solve": cmd_solve, "kappa": cmd_kappa, "sweep": cmd_sweep, "plot": 
 def main(argv=None) -> int:
     from .errors import PkmError
 
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = get_argument_parser().parse_args(argv)
+    args.argv = argv
     try:
         return COMMANDS[args.command](args)
     except PkmError as exc:

@@ -87,15 +87,7 @@ class Configuration:
 
     def pinocchio_q(self) -> np.ndarray:
         """Pinocchio configuration vector of this pose (for visualisation)."""
-        mech = self.mechanism
-        kin = mech.kinematics
-        ff = None
-        if mech.floating:
-            plat = mech.platform
-            M_joint = self.T_world_platform * pin.SE3(plat.R, plat.p).inverse()
-            M_q = pin.SE3(kin.R_place[kin.freeflyer], kin.p_place[kin.freeflyer]).inverse() * M_joint
-            ff = pin.SE3ToXYZQUAT(M_q)
-        return kin.pin_configuration(self.theta, ff)
+        return pinocchio_configuration(self.mechanism, self.theta, self.R_world_platform, self.p_world_Oprime)
 
     def _one(self) -> SolveResult:
         r, k = self._result, self._index
@@ -143,6 +135,24 @@ class Configuration:
 
     def __repr__(self) -> str:
         return f"Configuration({self.mechanism.name}: {self._describe()}, residual={self.residual:.2g})"
+
+
+def pinocchio_configuration(mech, theta, R_world_platform, p_world_Oprime) -> np.ndarray:
+    """Pinocchio configuration vector from one-DOF joint values and the platform pose.
+
+    ``theta`` (ndof,) [rad or m] are displacements from q = 0; ``R_world_platform``
+    (3, 3) and ``p_world_Oprime`` (3,) [m] the pose of the platform frame O'.  In
+    the floating layout the free-flyer is placed from that pose.
+    """
+    kin = mech.kinematics
+    freeflyer = None
+    if mech.floating:
+        plat = mech.platform
+        T_world_platform = pin.SE3(np.asarray(R_world_platform, float), np.asarray(p_world_Oprime, float))
+        M_world_joint = T_world_platform * pin.SE3(plat.R, plat.p).inverse()
+        M_q = pin.SE3(kin.R_place[kin.freeflyer], kin.p_place[kin.freeflyer]).inverse() * M_world_joint
+        freeflyer = pin.SE3ToXYZQUAT(M_q)
+    return kin.pin_configuration(np.asarray(theta, float), freeflyer)
 
 
 def _raise_unreachable(mech, result: SolveResult, what: str, check_limits: bool = True) -> None:

@@ -101,5 +101,9 @@ class SingularityError(PkmError):
         super().__init__(message)
 
 
+class ViewerError(PkmError):
+    """The browser viewer could not start or draw (server, port, options)."""
+
+
 class MixedActuationError(PkmError):
     """Prismatic and revolute actuators mixed: the method of the paper does not apply."""

@@ -107,8 +107,16 @@ class Mechanism:
     orientation: str
     jacobian: JacobianSettings
     length_scale: float
+    platform_link: str = ""
     mobility: int = 0
     _cache: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def digest(self) -> str:
+        """SHA-256 of the model text: sweeps record it, so a sweep is never shown with another model."""
+        import hashlib
+
+        return hashlib.sha256(self.xml.encode("utf-8")).hexdigest()
 
     # ----- names -----------------------------------------------------------
     @property
@@ -335,6 +343,7 @@ class _Builder:
             orientation=orientation,
             jacobian=jac,
             length_scale=scale,
+            platform_link=link,
         )
         self.check_mobility(mech)
         return mech

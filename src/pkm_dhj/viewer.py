@@ -128,7 +128,9 @@ class _Server:
             if self.proc.poll() is None:
                 self.proc.kill()
             self.proc.wait()
-            raise RuntimeError(
+            from .errors import ViewerError
+
+            raise ViewerError(
                 f"the meshcat server did not start (exit code {self.proc.returncode}): "
                 f"{self._stderr.text().strip()[-2000:] or 'no message'}"
             )
@@ -371,7 +373,9 @@ class Scene:
 
     def _check_open(self) -> None:
         if self._closed:
-            raise RuntimeError("this scene is closed: its meshcat server was stopped")
+            from .errors import ViewerError
+
+            raise ViewerError("this scene is closed: its meshcat server was stopped")
 
 
 def export_html(scene: Scene, path) -> Path:
@@ -499,13 +503,24 @@ class ColourScale:
         return np.clip((k - lo) / (hi - lo), 0.0, 1.0)
 
     def rgb(self, kappa) -> np.ndarray:
-        """Colours (..., 3) in [0, 1] of kappa values; NaN (failed) gets :data:`FAILED_RGB`."""
+        """Colours (..., 3) in [0, 1] of kappa values; NaN (failed) gets :meth:`failed_rgb`."""
         import matplotlib
 
         u = self.normalise(kappa)
         out = np.asarray(matplotlib.colormaps[self.cmap](np.nan_to_num(u, nan=0.0)), float)[..., :3]
-        out[np.isnan(u)] = FAILED_RGB
+        out[np.isnan(u)] = self.failed_rgb()
         return out
+
+    def failed_rgb(self) -> tuple[float, float, float]:
+        """The colour of failed cells: of red, magenta, grey and black, the farthest from the colormap."""
+        import matplotlib
+
+        ramp = np.asarray(matplotlib.colormaps[self.cmap](np.linspace(0, 1, 256)), float)[:, :3]
+        candidates = (FAILED_RGB, (0.9, 0.0, 0.9), (0.5, 0.5, 0.5), (0.0, 0.0, 0.0))
+        distance = [np.abs(ramp - np.array(c)).max(axis=1).min() for c in candidates]
+        if distance[0] >= 0.5:  # red stands out (viridis, cividis, ...)
+            return FAILED_RGB
+        return candidates[int(np.argmax(distance))]
 
     def describe(self) -> str:
         return f"{self.cmap}, {'log' if self.log else 'linear'} scale, κ = {self.vmin:.4g} … {self.vmax:.4g}"
@@ -724,38 +739,18 @@ def _map_layout(ds, names, values, levels, varying, anchor, R) -> SweepLayout:
 
 
 def pinocchio_q(mech, theta, R_world_platform, p_world_Oprime) -> np.ndarray:
-    """Pinocchio configuration vector from joint values and the platform pose.
+    """Pinocchio configuration vector from joint values and the platform pose, as stored in a sweep.
 
-    ``theta`` (ndof,) [rad or m] are the one-DOF joint values (displacement
-    from q = 0) and ``R_world_platform`` (3, 3), ``p_world_Oprime`` (3,) [m]
-    the pose of the platform frame O', as stored in a sweep.  Mirrors
-    :meth:`pkm_dhj.Configuration.pinocchio_q` (the free-flyer of the floating
-    layout is placed from the platform pose).
+    See :func:`pkm_dhj.configuration.pinocchio_configuration`.
     """
-    import pinocchio as pin
+    from .configuration import pinocchio_configuration
 
-    kin = mech.kinematics
-    freeflyer = None
-    if mech.floating:
-        plat = mech.platform
-        T_world_platform = pin.SE3(np.asarray(R_world_platform, float), np.asarray(p_world_Oprime, float))
-        M_world_joint = T_world_platform * pin.SE3(plat.R, plat.p).inverse()
-        M_q = pin.SE3(kin.R_place[kin.freeflyer], kin.p_place[kin.freeflyer]).inverse() * M_world_joint
-        freeflyer = pin.SE3ToXYZQUAT(M_q)
-    return kin.pin_configuration(np.asarray(theta, float), freeflyer)
+    return pinocchio_configuration(mech, theta, R_world_platform, p_world_Oprime)
 
 
 def _platform_link(mech) -> str:
     """Name of the platform link (``<pkm:platform link=...>``)."""
-    from lxml import etree
-
-    parser = etree.XMLParser(resolve_entities=False, no_network=True)
-    with contextlib.suppress(etree.XMLSyntaxError, ValueError):
-        root = etree.fromstring(mech.xml.encode("utf-8"), parser)
-        for el in root.iter("{urn:pkm-dhj:1}platform"):
-            if el.get("link"):
-                return el.get("link")
-    return mech.platform.name
+    return mech.platform_link
 
 
 def _solve_reference(mech):
@@ -765,11 +760,11 @@ def _solve_reference(mech):
     return solve_forward(mech, **{name: 0.0 for name in mech.actuator_names})
 
 
-def _kappa_of(conf) -> tuple[float, str]:
+def _kappa_of(conf, spec=None) -> tuple[float, str]:
     from .errors import SingularityError
 
     try:
-        d = conf.dexterity()
+        d = conf.dexterity(spec)
     except SingularityError as exc:
         return math.inf, f"singular ({getattr(exc, 'kind', '') or exc})"
     rows = f", rows {' '.join(d.rows)}" if d.rows else ""
@@ -915,7 +910,9 @@ def _legend_png(title: str, lines, scale: ColourScale | None = None, failed: str
             fig.text(*at(width / 2, y + 0.54), scale.describe(), fontsize=11, ha="center", va="top")
         elif kind == "failed":
             fig.patches.append(Rectangle(at(margin, y + 0.19), 0.17 / width, 0.17 / height,
-                                         transform=fig.transFigure, facecolor=FAILED_RGB, edgecolor="none"))
+                                         transform=fig.transFigure,
+                                         facecolor=scale.failed_rgb() if scale is not None else FAILED_RGB,
+                                         edgecolor="none"))
             fig.text(*at(margin + 0.25, y), text, fontsize=11, va="top")
         else:
             fig.text(*at(margin, y), text, fontsize=11, va="top")
@@ -953,7 +950,12 @@ def show_pose(mech, conf=None, scene: Scene | None = None, *, legend: bool = Tru
     Returns:
         the :class:`Scene`; call ``close()`` to stop its server.
     """
-    scene = scene if scene is not None else Scene(port)
+    owned = scene is None
+    if conf is not None and conf.mechanism is not mech:
+        from .errors import CoordinateError
+
+        raise CoordinateError(f"the configuration belongs to '{conf.mechanism.name}', not to '{mech.name}'")
+    scene = Scene(port) if owned else scene
     try:
         conf = conf if conf is not None else _solve_reference(mech)
         robot = _reset(scene, mech)
@@ -971,7 +973,8 @@ def show_pose(mech, conf=None, scene: Scene | None = None, *, legend: bool = Tru
         box = _mechanism_box(placements, mech.length_scale)
         _frame_camera(scene, box, _floor_height(placements))
     except BaseException:
-        scene.close()
+        if owned:
+            scene.close()
         raise
     return scene
 
@@ -999,13 +1002,32 @@ def show_sweep(mech, ds, scene: Scene | None = None, *, conf=None, layout: str =
         the :class:`Scene`; call ``close()`` to stop its server.
     """
     _check_sweep(mech, ds)
-    scene = scene if scene is not None else Scene(port)
+    _check_options(mech, conf, cmap, layout, max_frames, fps)
+    owned = scene is None
+    scene = Scene(port) if owned else scene
     try:
         _build_sweep(scene, mech, ds, conf, layout, cmap, scale, vmin, vmax, legend, animate, max_frames, fps)
     except BaseException:
-        scene.close()
+        if owned:
+            scene.close()
         raise
     return scene
+
+
+def _check_options(mech, conf, cmap: str, layout: str, max_frames: int, fps: float) -> None:
+    """Refuse bad drawing options before a server is started."""
+    import matplotlib
+
+    from .errors import CoordinateError, OptionError
+
+    if cmap not in matplotlib.colormaps:
+        raise OptionError(f"unknown colormap '{cmap}' (matplotlib names, e.g. viridis, plasma, cividis)")
+    if layout not in ("auto", "positions", "map"):
+        raise OptionError(f"layout '{layout}': expected 'auto', 'positions' or 'map'")
+    if int(max_frames) < 1 or not float(fps) > 0:
+        raise OptionError(f"max_frames must be at least 1 and fps positive, got {max_frames} and {fps}")
+    if conf is not None and conf.mechanism is not mech:
+        raise CoordinateError(f"the configuration belongs to '{conf.mechanism.name}', not to '{mech.name}'")
 
 
 def _check_sweep(mech, ds) -> None:
@@ -1014,6 +1036,13 @@ def _check_sweep(mech, ds) -> None:
     missing = [v for v in ("kappa", "status", "joints", "pose") if v not in ds.variables]
     if missing:
         raise CoordinateError(f"this dataset is not a pkm-dhj sweep: it has no {', '.join(missing)}")
+    digest = ds.attrs.get("model_sha256")
+    if digest is not None and digest != mech.digest:
+        raise CoordinateError(
+            f"the sweep was made with another model ('{ds.attrs.get('model_name', '?')}', "
+            f"{ds.attrs.get('model', '?')}) than '{mech.name}' ({mech.source}): the files differ; "
+            "view the sweep with the model it was made with"
+        )
     joints = [str(j) for j in ds["joint"].values]
     if joints != list(mech.dof_names):
         raise CoordinateError(
@@ -1049,7 +1078,9 @@ def _build_sweep(scene, mech, ds, conf, layout, cmap, scale, vmin, vmax, legend,
     else:
         conf = conf if conf is not None else _solve_reference(mech)
         q = conf.pinocchio_q()
-        shown_kappa, _ = _kappa_of(conf)
+        from .workspace import spec_of
+
+        shown_kappa, _ = _kappa_of(conf, spec_of(mech, ds))
         shown_task = dict(conf.task_coordinates)
         for c, v in zip(POSITION_NAMES, conf.p_world_Oprime, strict=True):
             shown_task.setdefault(c, float(v))
@@ -1073,11 +1104,12 @@ def _build_sweep(scene, mech, ds, conf, layout, cmap, scale, vmin, vmax, legend,
         scene.set_object(f"{base}/points", _points(lay.positions[ok], colours[ok], lay.point_size, "kappa"))
     if (~ok).any():
         scene.set_object(f"{base}/failed",
-                         _points(lay.positions[~ok], np.tile(FAILED_RGB, ((~ok).sum(), 1)), lay.point_size, "failed"))
+                         _points(lay.positions[~ok], np.tile(scales.failed_rgb(), ((~ok).sum(), 1)), lay.point_size,
+                                 "failed"))
     if lay.guides:
         scene.set_object(f"{base}/guides", _segments(_loops(list(lay.guides)), (0.35, 0.35, 0.4)))
     marker = f"{base}/current"
-    marker_rgb = scales.rgb([shown_kappa])[0] if math.isfinite(shown_kappa) else FAILED_RGB
+    marker_rgb = scales.rgb([shown_kappa])[0] if math.isfinite(shown_kappa) else scales.failed_rgb()
     scene.set_object(f"{marker}/ball", _sphere(0.75 * lay.point_size, marker_rgb))
     scene.set_object(f"{marker}/halo", _sphere(1.0 * lay.point_size, (0.05, 0.05, 0.05), opacity=0.35))
     T_marker = np.eye(4)

@@ -432,6 +432,7 @@ def _dataset(mech, spec: DhjSpec, axes, shape, arrays):
         "title": f"kappa(J_pa) of {mech.name}",
         "model": os.path.abspath(mech.source) if os.path.exists(mech.source) else mech.source,
         "model_name": mech.name,
+        "model_sha256": mech.digest,
         "task_coordinates": " ".join(mech.task),
         "orientation": mech.orientation,
         "method": spec.method,
@@ -446,6 +447,18 @@ def _dataset(mech, spec: DhjSpec, axes, shape, arrays):
         "Conventions": "CF-1.8",
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def spec_of(mech, ds) -> DhjSpec:
+    """The J_pa settings a sweep was made with, rebuilt from its attributes."""
+    attrs = ds.attrs
+    method = str(attrs.get("method", "")) or None
+    if method == "eq14":
+        return make_spec(mech, method="eq14", independent=str(attrs.get("independent") or "translation"))
+    rows = str(attrs.get("rows", "")).split() or None
+    beta = attrs.get("beta")
+    return make_spec(mech, method=method, rows=rows, p=float(attrs["p"]) if "p" in attrs else None,
+                     beta=None if beta is None else [float(b) for b in np.atleast_1d(beta)])
 
 
 def save(ds, path) -> None:
