@@ -98,7 +98,7 @@ class _Server:
                                      env=env, start_new_session=True)
         try:
             self.zmq_url, self.web_url = self._read_urls()
-        except Exception:
+        except BaseException:  # Ctrl-C during the start too: no server is left behind
             self.stop()
             raise
 
@@ -275,10 +275,10 @@ class Scene:
         self._server = _Server(port)
         try:
             self._window = _recording_window(self._server.zmq_url)
-        except Exception:
+            self.vis = meshcat.Visualizer(window=self._window)
+        except BaseException:
             self._server.stop()
             raise
-        self.vis = meshcat.Visualizer(window=self._window)
         self.url: str = self._server.web_url
         self.robot = None
         self.mechanism = None
@@ -1269,7 +1269,7 @@ def view(model_path=None, pose=None, sweep_path=None, html=None, open_browser: b
         out: where to print (default: standard output).
 
     Returns:
-        0 (the exit status).
+        the exit status: 0, or 1 when the server stopped by itself.
     """
     out = out if out is not None else sys.stdout
     scene = build_scene(model_path, pose, sweep_path, port=port)
@@ -1286,10 +1286,10 @@ def view(model_path=None, pose=None, sweep_path=None, html=None, open_browser: b
         try:
             while scene.server_running:
                 time.sleep(0.5)
-            print("the meshcat server stopped", file=out)
+            print("pkm-dhj: error: the meshcat server stopped by itself", file=sys.stderr)
+            return 1
         except KeyboardInterrupt:
-            pass
-        return 0
+            return 0
     finally:
         scene.close()
 
