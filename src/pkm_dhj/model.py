@@ -14,7 +14,8 @@ the namespace ``urn:pkm-dhj:1`` that URDF parsers ignore::
 
 Loading validates the description (names, a single parent per link, serial
 limbs, coincident closure frames at q = 0, mobility against actuators) and
-returns a :class:`Mechanism`.
+returns a :class:`Mechanism`.  Closures declared the onshape-to-robot or the
+Gepetto way are read too (:mod:`pkm_dhj.conventions`).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ import pinocchio as pin
 from lxml import etree
 
 from .closure import CLOSURE_TYPES, Closure, FrameRef, perpendiculars
+from .conventions import adopt as adopt_conventions
 from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError
 from .kinematics import FREEFLYER, PRISMATIC, REVOLUTE, TreeKinematics
 from .rotations import ORIENTATIONS
@@ -46,6 +48,8 @@ def describe(element) -> str:
     prefix = "pkm:" if etree.QName(element).namespace == NAMESPACE else ""
     attrs = " ".join(f"{k}='{v}'" for k, v in element.attrib.items() if k in ("name", "joint", "link"))
     text = f"<{prefix}{tag}{' ' + attrs if attrs else ''}>"
+    if element.get("from"):
+        return f"{text} (from {element.get('from')})"
     return f"{text} (line {element.sourceline})" if element.sourceline else text
 
 
@@ -180,6 +184,7 @@ def loads(xml: str, source: str = "<string>") -> Mechanism:
     """Load and validate a mechanism from URDF text."""
     root = _parse_xml(xml, source)
     _check_tree(root, source)
+    adopt_conventions(root, source)
     try:
         model = pin.buildModelFromXML(xml)
     except Exception as exc:  # pinocchio raises RuntimeError/ValueError with its own text

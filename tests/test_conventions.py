@@ -1,0 +1,74 @@
+"""Closures declared the onshape-to-robot way (frame pairs) and the Gepetto way (robot.yaml)."""
+
+import re
+from pathlib import Path
+
+import pytest
+
+import pkm_dhj
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
+RPS = (MODELS / "3rps.urdf").read_text()
+TASK = {"z": 0.62, "theta": 0.3, "psi": 1.1}
+
+
+def without(text: str, tag: str) -> str:
+    return re.sub(rf"\s*<pkm:{tag} [^>]*/>", "", text)
+
+
+@pytest.fixture(scope="module")
+def reference_kappa():
+    return pkm_dhj.solve_pose(pkm_dhj.load(MODELS / "3rps.urdf"), **TASK).dexterity().kappa
+
+
+def test_onshape_closing_frames(reference_kappa):
+    text = without(RPS, "closure")
+    for i in (1, 2, 3):
+        text = text.replace(f'"leg{i}_tip"', f'"closing_leg{i}_1"').replace(f'"platform_A{i}"', f'"closing_leg{i}_2"')
+    mech = pkm_dhj.loads(text, source="3rps_onshape")
+    assert sorted(c.name for c in mech.closures) == ["leg1", "leg2", "leg3"]
+    assert all(c.type == "spherical" for c in mech.closures)
+    assert pkm_dhj.solve_pose(mech, **TASK).dexterity().kappa == pytest.approx(reference_kappa, rel=1e-12)
+
+
+def test_onshape_pair_already_declared_is_not_doubled():
+    text = RPS
+    for i in (1, 2, 3):
+        text = text.replace(f'"leg{i}_tip"', f'"closing_leg{i}_1"').replace(f'"platform_A{i}"', f'"closing_leg{i}_2"')
+    mech = pkm_dhj.loads(text, source="3rps_onshape_declared")
+    assert sorted(c.name for c in mech.closures) == ["leg1_S", "leg2_S", "leg3_S"]
+
+
+def test_gepetto_robot_yaml(tmp_path, reference_kappa):
+    folder = tmp_path / "robot"
+    folder.mkdir()
+    (folder / "3rps.urdf").write_text(without(without(RPS, "closure"), "actuated"))
+    (folder / "robot.yaml").write_text(
+        "closed_loop:\n"
+        + "".join(f"  - [leg{i}_tip, platform_A{i}]\n" for i in (1, 2, 3))
+        + "type: ['3d', '3d', '3d']\n"
+        + "name_mot: [leg1_P, leg2_P, leg3_P]\n"
+    )
+    mech = pkm_dhj.load(folder / "3rps.urdf")
+    assert [c.name for c in mech.closures] == ["loop1", "loop2", "loop3"]
+    assert mech.actuator_names == ["leg1_P", "leg2_P", "leg3_P"]
+    assert pkm_dhj.solve_pose(mech, **TASK).dexterity().kappa == pytest.approx(reference_kappa, rel=1e-12)
+
+
+def test_gepetto_errors_name_the_yaml_file(tmp_path):
+    folder = tmp_path / "bad"
+    folder.mkdir()
+    (folder / "3rps.urdf").write_text(without(RPS, "closure"))
+    (folder / "robot.yaml").write_text("closed_loop:\n  - [leg1_tip, platform_A1]\ntype: ['4d']\n")
+    with pytest.raises(pkm_dhj.ModelError, match=r"robot.yaml.*'4d'"):
+        pkm_dhj.load(folder / "3rps.urdf")
+    (folder / "robot.yaml").write_text("closed_loop:\n  - [leg1_tip, nowhere]\n")
+    with pytest.raises(pkm_dhj.NameNotFound, match=r"from robot.yaml.*no frame named 'nowhere'"):
+        pkm_dhj.load(folder / "3rps.urdf")
+
+
+def test_convention_closures_are_validated_like_the_others(tmp_path):
+    """Frames apart at q = 0 are refused whatever declared the closure."""
+    text = without(RPS, "closure").replace('"leg1_tip"', '"closing_x_1"').replace('"platform_A2"', '"closing_x_2"')
+    with pytest.raises(pkm_dhj.ClosureError, match=r"\(from onshape-to-robot frames\).*apart at the reference"):
+        pkm_dhj.loads(text, source="apart")
