@@ -159,3 +159,31 @@ def test_sweep_records_its_command(tmp_path):
     with xr.open_dataset(out) as ds:
         assert ds.attrs["command"] == "pkm-dhj " + " ".join(argv)
         assert ds.attrs["model_sha256"] == pkm_dhj.load(RPS).digest
+
+
+def test_more_user_mistakes_give_one_line(tmp_path, capsys):
+    sweep_file = tmp_path / "s.nc"
+    assert main(["sweep", RPS, "--grid", "z=0.6:0.6:1", "--grid", "theta=0:0:1", "--grid", "psi=0:0:1",
+                 "-o", str(sweep_file)]) == 0
+    capsys.readouterr()
+    cases = [
+        (["plot", str(sweep_file), "-o", str(tmp_path / "p.xyz")], "unknown image format"),
+        (["sweep", RPS, "--grid", "z=0.6:0.6:1", "--grid", "theta=0:0:1", "--grid", "psi=0:0:1",
+          "-o", str(tmp_path / "missing" / "x.nc")], "does not exist"),
+        (["sweep", RPS, "--grid", "z=0.6:0.7:2.5", "--grid", "theta=0:0:1", "--grid", "psi=0:0:1",
+          "-o", str(tmp_path / "x.nc")], "COUNT must be a whole number"),
+        (["plot", RPS, "-o", str(tmp_path / "p.png")], "cannot read it as a sweep"),
+        (["plot", str(tmp_path / "none.nc"), "-o", str(tmp_path / "p.png")], "no such sweep file"),
+        (["solve", RPS, "--pose", "z=2m", "theta=0", "psi=0"], "--no-limits"),
+        (["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--motion", "2T2R"], "motion type 2T2R"),
+        (["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--method", "eq14"], "x y z"),
+    ]
+    for argv, expected in cases:
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert err.startswith("pkm-dhj: error:") and expected in err and err.count("\n") == 1, (argv, err)
+
+
+def test_unitless_angle_beyond_a_turn_warns(capsys):
+    assert main(["kappa", RPS, "--pose", "z=0.5364", "theta=33", "psi=335deg", "--no-limits", "--json"]) in (0, 2)
+    assert "did you mean 33deg" in capsys.readouterr().err

@@ -155,12 +155,22 @@ def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, inde
     if method == "eq14":
         if mech.f != 3:
             raise OptionError(f"eq. 14 needs a 3-DOF mechanism; {mech.name} has f = {mech.f}")
+        wanted = ("x", "y", "z") if independent == "translation" else tuple(mech.pose_coordinates[3:])
+        if sorted(mech.task) != sorted(wanted):
+            raise OptionError(
+                f"eq. 14 with {independent} coordinates needs the task coordinates {' '.join(wanted)}; "
+                f"{mech.name} has {' '.join(mech.task)} (use eq. 12 with point rows)"
+            )
         return DhjSpec("eq14", (), float(p), beta, independent, "partitioned form", units)
     if rows is not None:
         rows, chosen = tuple(rows), "user"
     elif motion is not None or (not systematic and settings.rows is None and settings.motion is not None):
         name = canonical_motion(motion or settings.motion)
         rows, chosen = MOTION_ROWS[name], f"motion type {name}"
+        if len(rows) != mech.f:
+            where = "the motion option" if motion is not None else f"<pkm:jacobian motion=...> in {mech.source}"
+            raise OptionError(f"motion type {name} ({where}) has {len(rows)} degrees of freedom; "
+                              f"{mech.name} has f = {mech.f}")
     elif not systematic and settings.rows is not None:
         rows, chosen = settings.rows, "model file"
     else:
@@ -170,7 +180,7 @@ def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, inde
         chosen = "systematic rule"
     row_indices(rows)
     if len(rows) != mech.f:
-        raise OptionError(f"{len(rows)} rows given ({' '.join(rows)}) for a mechanism with f = {mech.f}")
+        raise OptionError(f"{len(rows)} rows given ({' '.join(rows)}) for {mech.name}, which has f = {mech.f}")
     return DhjSpec("eq12", tuple(rows), float(p), beta, independent, chosen, units)
 
 

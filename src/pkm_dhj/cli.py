@@ -8,12 +8,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 import numpy as np
 
 from .errors import CoordinateError, OptionError
-from .units import parse_assignments, parse_kind, parse_pose
+from .units import coordinate_kind, parse_assignments, parse_kind, parse_pose
 
 LENGTH_COORDINATES = ("x", "y", "z")  # the others are angles
 
@@ -114,8 +115,11 @@ def read_poses(mech, path: str) -> np.ndarray:
     """Task poses (P, f) from a CSV file whose header names the task coordinates (values in SI)."""
     import csv
 
-    with open(path, newline="") as handle:
-        rows = list(csv.reader(handle))
+    try:
+        with open(path, newline="") as handle:
+            rows = list(csv.reader(handle))
+    except OSError as exc:
+        raise CoordinateError(f"{path}: cannot read the pose file ({exc.strerror})") from None
     if not rows:
         raise CoordinateError(f"{path}: empty pose file")
     header = [h.strip() for h in rows[0]]
@@ -124,10 +128,53 @@ def read_poses(mech, path: str) -> np.ndarray:
         raise CoordinateError(f"{path}: the header must name the task coordinates {' '.join(mech.task)}; "
                               f"missing {' '.join(missing)}")
     columns = [header.index(c) for c in mech.task]
-    try:
-        return np.array([[float(row[k]) for k in columns] for row in rows[1:] if row], float)
-    except (ValueError, IndexError) as exc:
-        raise CoordinateError(f"{path}: every row needs a number for each of {' '.join(mech.task)} ({exc})") from None
+    out = []
+    for number, row in enumerate(rows[1:], start=2):
+        if not row:
+            continue
+        try:
+            out.append([float(row[k]) for k in columns])
+        except (ValueError, IndexError):
+            raise CoordinateError(f"{path}, line {number}: needs a number for each of {' '.join(mech.task)}, "
+                                  f"got {','.join(row)}") from None
+    return np.array(out, float)
+
+
+def check_output(path: str, formats=None) -> None:
+    """Refuse, before any work, an output file whose folder is missing or whose format is unknown."""
+    from pathlib import Path
+
+    folder = Path(path).resolve().parent
+    if not folder.is_dir():
+        raise OptionError(f"{path}: the folder {folder} does not exist")
+    suffix = Path(path).suffix.lower().lstrip(".")
+    if formats is not None and suffix not in formats:
+        raise OptionError(f"{path}: unknown image format '{suffix}'; use one of {', '.join(sorted(formats))}")
+
+
+def _image_formats() -> set[str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    return set(FigureCanvasBase.get_supported_filetypes())
+
+
+def warn_unitless(items, what: str) -> None:
+    """Warn about bare numbers that are probably missing a unit (angles beyond a turn)."""
+    for item in items or ():
+        name, _, text = str(item).partition("=")
+        if coordinate_kind(name.strip()) != "angle":
+            continue
+        for value in text.replace(",", ":").split(":")[:2]:
+            try:
+                number = float(value)
+            except ValueError:
+                continue
+            if abs(number) > 2 * math.pi:
+                print(f"pkm-dhj: warning: {what} {name.strip()}: {value} has no unit and is read as {value} rad; "
+                      f"did you mean {value}deg?", file=sys.stderr)
 
 
 def port_number(text: str) -> int:
@@ -148,6 +195,7 @@ def _solve(mech, args):
     from .configuration import solve_forward, solve_pose
 
     check = not args.no_limits
+    warn_unitless(args.pose, "pose")
     if args.pose:
         return solve_pose(mech, check_limits=check, **parse_pose(args.pose))
     return solve_forward(mech, check_limits=check, **parse_values(mech, args.actuators))
@@ -273,6 +321,8 @@ def cmd_sweep(args) -> int:
     from .model import load
     from .workspace import CHUNK_SIZE, figures_of_merit, save, sweep, sweep_poses
 
+    check_output(args.output)
+    warn_unitless(args.grid, "grid")
     mech = load(args.model)
     spec = _spec(mech, args)
     if args.poses:
@@ -305,6 +355,7 @@ def cmd_plot(args) -> int:
     from .plots import plot_sweep
     from .workspace import open_sweep
 
+    check_output(args.output, formats=_image_formats())
     ds = open_sweep(args.sweep)
     plot_sweep(ds, args.output, panels=args.panels, radius=parse_length(args.radius, "radius"))
     print(f"wrote {args.output}")
@@ -330,7 +381,8 @@ def main(argv=None) -> int:
     try:
         return COMMANDS[args.command](args)
     except PkmError as exc:
-        print(f"pkm-dhj: error: {exc}", file=sys.stderr)
+        text = str(exc).replace("pass check_limits=False to ignore the limits", "use --no-limits to ignore them")
+        print(f"pkm-dhj: error: {text}", file=sys.stderr)
         return 2
     except OSError as exc:
         print(f"pkm-dhj: error: {exc}", file=sys.stderr)

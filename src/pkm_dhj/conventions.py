@@ -67,7 +67,10 @@ def gepetto_yaml(root, source: str) -> Path | None:
     try:
         data = yaml.safe_load(path.read_text()) or {}
     except (OSError, yaml.YAMLError) as exc:
-        raise ModelError(f"cannot read it as YAML ({exc})", str(path)) from exc
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ModelError(f"cannot read it as YAML{where}: {problem}", str(path)) from None
     if not isinstance(data, dict):
         raise ModelError("expected a mapping with closed_loop, type and name_mot", str(path))
     loops = data.get("closed_loop") or []

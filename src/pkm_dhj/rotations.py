@@ -45,7 +45,7 @@ def check_convention(convention: str) -> None:
 
 
 def rotation(convention: str, angles: np.ndarray) -> np.ndarray:
-    """Rotation matrices R_world_platform from angles (N, 3) [rad]."""
+    """Rotation matrices R_world_platform from angles (N, 3) [rad]; for zxz this is paper eq. 19."""
     check_convention(convention)
     a, b, c = angles[:, 0], angles[:, 1], angles[:, 2]
     ca, sa, cb, sb, cc, sc = np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(c), np.sin(c)

@@ -62,7 +62,10 @@ def parse_axis(text: str) -> Axis:
             if len(parts) != 3:
                 raise ValueError("expected START:STOP:COUNT")
             start, stop = _values(name, parts[:2])
-            count = int(parts[2])
+            try:
+                count = int(parts[2])
+            except ValueError:
+                raise ValueError(f"COUNT must be a whole number, got '{parts[2]}'") from None
             if count < 1:
                 raise ValueError("COUNT must be at least 1")
             values = np.linspace(start, stop, count)
@@ -470,8 +473,15 @@ def open_sweep(path):
     """Open a saved sweep as an ``xarray.Dataset`` (loaded into memory)."""
     import xarray as xr
 
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        return ds.load()
+    from .errors import OptionError
+
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            return ds.load()
+    except FileNotFoundError:
+        raise OptionError(f"{path}: no such sweep file") from None
+    except (OSError, ValueError) as exc:
+        raise OptionError(f"{path}: cannot read it as a sweep (NetCDF written by 'pkm-dhj sweep'): {exc}") from None
 
 
 def figures_of_merit(ds) -> dict[str, float]:
