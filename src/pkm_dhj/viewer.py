@@ -1283,6 +1283,10 @@ def view(model_path=None, pose=None, sweep_path=None, html=None, open_browser: b
         print("(served on 127.0.0.1 only; press Ctrl-C to stop)", file=out, flush=True)
         if open_browser:
             scene.open()
+        if threading.current_thread() is threading.main_thread():  # Ctrl-C stops it even when started with '&'
+            import signal
+
+            signal.signal(signal.SIGINT, signal.default_int_handler)
         try:
             while scene.server_running:
                 time.sleep(0.5)
