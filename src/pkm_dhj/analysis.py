@@ -67,10 +67,11 @@ class DhjSpec:
 
 
 def reference_solution(mech) -> SolveResult:
-    """The reference configuration q = 0 as a one-pose solve result."""
-    sys = system(mech, "inverse")
-    state = sys.reference_state(1)
-    return sys.solve(state)
+    """The reference configuration q = 0 as a one-pose solve result (computed once per mechanism)."""
+    if "reference_solution" not in mech._cache:
+        sys = system(mech, "inverse")
+        mech._cache["reference_solution"] = sys.solve(sys.reference_state(1))
+    return mech._cache["reference_solution"]
 
 
 def attachment_points(mech) -> np.ndarray:

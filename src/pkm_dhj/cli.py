@@ -16,8 +16,6 @@ import numpy as np
 from .errors import CoordinateError, OptionError
 from .units import coordinate_kind, parse_assignments, parse_kind, parse_pose
 
-LENGTH_COORDINATES = ("x", "y", "z")  # the others are angles
-
 
 def get_argument_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
@@ -254,7 +252,7 @@ def _pose_rows(conf) -> list[tuple[str, str]]:
     rows = [("model", f"{mech.name} ({mech.source})")]
     for name, value in conf.coordinates.items():
         tag = "task" if name in mech.task else "parasitic"
-        shown = f"{1000 * value:12.6f} mm" if name in LENGTH_COORDINATES else f"{np.degrees(value):12.6f} deg"
+        shown = f"{1000 * value:12.6f} mm" if coordinate_kind(name) == "length" else f"{np.degrees(value):12.6f} deg"
         rows.append((f"{name} ({tag})", shown))
     for name, value in conf.joints.items():
         kind = mech.kinematics.dof_kind[mech.dof_names.index(name)]

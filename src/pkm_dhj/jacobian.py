@@ -138,12 +138,7 @@ def generalized_jacobian(mech, fk: Placements, origin: np.ndarray, with_twists: 
 
 def constraint_rank_at_reference(mech) -> int:
     """Rank of J_c at q = 0: the platform has ``6 - rank`` degrees of freedom."""
-    kin = mech.kinematics
-    theta = np.zeros((1, kin.ndof))
-    if mech.floating:
-        fk = kin.forward(theta, np.asarray(kin.R_place[kin.freeflyer])[None], kin.p_place[kin.freeflyer][None])
-    else:
-        fk = kin.forward(theta)
+    fk = mech.kinematics.reference()
     plat = mech.platform
     _, origin = plat.world(fk.R[:, plat.joint], fk.p[:, plat.joint])
     rows = []

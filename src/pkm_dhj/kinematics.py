@@ -148,6 +148,14 @@ class TreeKinematics:
                 p[:, j] = origin + value[:, None] * axis_world
         return Placements(R, p, axis)
 
+    def reference(self) -> Placements:
+        """Placements at q = 0 (one pose), the free-flyer at its URDF placement."""
+        theta = np.zeros((1, self.ndof))
+        if self.freeflyer is None:
+            return self.forward(theta)
+        j = self.freeflyer
+        return self.forward(theta, np.asarray(self.R_place[j])[None], self.p_place[j][None])
+
     def pin_configuration(self, theta: np.ndarray, freeflyer_q: np.ndarray | None = None) -> np.ndarray:
         """Pinocchio configuration vector ``q`` of one pose (theta (ndof,))."""
         q = pin.neutral(self.model)

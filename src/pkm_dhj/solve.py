@@ -412,6 +412,11 @@ class PoseSystem:
         """
         if J.shape[1] == J.shape[2]:
             return ("square", J)
+        return self._normal_factor(J)
+
+    @staticmethod
+    def _normal_factor(J: np.ndarray):
+        """``("normal", J, J^T J + mu I)`` with a tiny damping mu relative to the trace."""
         A = np.swapaxes(J, 1, 2) @ J
         scale = np.trace(A, axis1=1, axis2=2) / max(1, A.shape[1])
         A = A + (1e-13 * scale + 1e-300)[:, None, None] * np.eye(A.shape[1])
@@ -422,15 +427,8 @@ class PoseSystem:
         if factor[0] == "square":
             try:
                 step = -np.linalg.solve(factor[1], r[:, :, None])[:, :, 0]
-            except np.linalg.LinAlgError:
-                J = factor[1]
-                A = np.swapaxes(J, 1, 2) @ J
-                factor = (
-                    "normal",
-                    J,
-                    A
-                    + (1e-13 * np.trace(A, axis1=1, axis2=2) / A.shape[1] + 1e-300)[:, None, None] * np.eye(A.shape[1]),
-                )
+            except np.linalg.LinAlgError:  # an exactly singular J in the batch
+                factor = self._normal_factor(factor[1])
         if factor[0] == "normal":
             _, J, A = factor
             g = np.einsum("nki,nk->ni", J, r)
@@ -492,11 +490,7 @@ class PoseSystem:
         key = "reference_state"
         if key not in mech._cache:
             theta = np.zeros((1, self.kin.ndof))
-            if mech.floating:
-                kin = self.kin
-                fk = kin.forward(theta, np.asarray(kin.R_place[kin.freeflyer])[None], kin.p_place[kin.freeflyer][None])
-            else:
-                fk = self.kin.forward(theta)
+            fk = self.kin.reference()
             plat = mech.platform
             R, p = plat.world(fk.R[:, plat.joint], fk.p[:, plat.joint])
             mech._cache[key] = PoseState(theta, R, p, angles_from_rotation(mech.orientation, R))

@@ -29,7 +29,7 @@ from .closure import vee_antisym
 from .errors import CoordinateError
 from .rotations import rotation
 from .solve import PoseState, rodrigues, system
-from .units import ANGLE_UNITS, coordinate_kind, parse_kind, parse_quantity, unit_of
+from .units import coordinate_kind, parse_kind, parse_quantity, unit_of
 
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
 EVALUATE_BATCH = 1024  # solved poses gathered before J_pa is evaluated
@@ -507,8 +507,4 @@ def figures_of_merit(ds) -> dict[str, float]:
     }
 
 
-def angle_axes_in_degrees(name: str) -> bool:
-    return name not in ("x", "y", "z")
-
-
-__all__ = ["Axis", "parse_axis", "sweep", "sweep_poses", "save", "open_sweep", "figures_of_merit", "ANGLE_UNITS"]
+__all__ = ["Axis", "parse_axis", "sweep", "sweep_poses", "save", "open_sweep", "figures_of_merit", "spec_of"]
