@@ -4,7 +4,8 @@
 (b) the unit of length (sec. 5);
 (c) eq. 12 with the rows of O' against eq. 14 on the Tricept (sec. 3);
 (d) the systematic rule picks $1,20 $2,20 $3,20 for the 3-RPS at its home pose;
-(e) the motion-type table: full rank and near-best conditioning for every entry.
+(e) the motion-type table (every 2-6 DOF motion type): full rank and near-best
+    conditioning for every entry, and the spellings `canonical_motion` accepts.
 
 Eq. 12 and the systematic rule are re-implemented here from METHOD.md, with the
 point rows of the conftest oracle, as independent checks of the package.
@@ -278,30 +279,75 @@ def test_model_settings_override_the_systematic_rule(mechanisms):
 # ---------------------------------------------------------------------------
 
 
+# the sets that do not attain the best smallest singular value (p = 1, default beta), with their ratio
+BELOW_BEST = {"2T2R": 0.874}
+
+
 @pytest.mark.parametrize("motion", list(MOTION_ROWS))
 def test_motion_table_rows(oracle, motion):
     rows = MOTION_ROWS[motion]
     twists = MOTION_TWISTS[motion]
     f = len(twists)
     assert len(rows) == f and len(set(rows)) == f
+    assert set(rows) <= set(CANDIDATES)
     basis = np.eye(6)[:, list(twists)]  # ideal twist space of the motion type, in R0, p = 1
     values = subset_values(basis, PAPER_BETA, oracle, f)
     best = max(values.values())
     value = values[tuple(sorted(rows, key=CANDIDATES.index))]
     assert value > 1e-6, f"{motion}: rows {rows} do not have full rank on its twists"
     assert value >= 0.85 * best, f"{motion}: {value:.4f} against the best {best:.4f}"
+    # the documented verdict: the best, or the stated ratio
+    assert value / best == pytest.approx(BELOW_BEST.get(motion, 1.0), abs=5e-4)
     # the package's systematic rule finds the same optimum
     _, package_best = best_rows(basis, f)
     assert package_best == pytest.approx(best, rel=1e-9)
 
 
+def every_motion_type() -> set[str]:
+    """All nT mR with n, m in 0..3 and 2 <= n + m <= 6, in canonical spelling."""
+    names = set()
+    for n in range(4):
+        for m in range(4):
+            if 2 <= n + m <= 6:
+                names.add((f"{n}T" if n else "") + (f"{m}R" if m else ""))
+    return names
+
+
 def test_motion_table_covers_every_twist_space(oracle):
-    assert set(MOTION_ROWS) == set(MOTION_TWISTS)
+    assert set(MOTION_ROWS) == set(MOTION_TWISTS) == every_motion_type()
+    for name, twists in MOTION_TWISTS.items():
+        n = int(name[0]) if "T" in name else 0
+        m = int(name[-2]) if "R" in name else 0
+        assert len(twists) == n + m and len(set(twists)) == n + m
+        assert sum(k < 3 for k in twists) == n and sum(k >= 3 for k in twists) == m
     assert pkm_dhj.CANDIDATE_ROWS == CANDIDATES
     for p, beta in ((1.0, PAPER_BETA), (0.3, (0.1, 2.0, 4.0))):
         np.testing.assert_allclose(candidate_wrenches(p, beta), oracle.point_rows(CANDIDATES, p, beta), atol=1e-15)
-    for f in (3, 4, 5, 6):
+    for f in (2, 3, 4, 5, 6):
         assert any(len(t) == f for t in MOTION_TWISTS.values())
+
+
+@pytest.mark.parametrize(
+    "text, name",
+    [("2R2T", "2T2R"), ("1R1T", "1T1R"), ("1t1r", "1T1R"), ("3r", "3R"), ("2t", "2T"), ("2R", "2R"),
+     (" 3 r ", "3R"), ("1r2t", "2T1R"), ("3R3T", "3T3R")],
+)
+def test_canonical_motion_accepts_any_order_and_case(text, name):
+    assert canonical_motion(text) == name
+
+
+@pytest.mark.parametrize("text", ["", "T", "1T", "1R", "4T", "0T3R", "2T0R", "1T1T", "1R2R", "12T", "3R1", "2X"])
+def test_canonical_motion_refuses_unknown_types(text):
+    with pytest.raises(pkm_dhj.OptionError, match="unknown motion type"):
+        canonical_motion(text)
+
+
+@pytest.mark.parametrize("motion", list(MOTION_ROWS))
+def test_canonical_motion_round_trip(motion):
+    assert canonical_motion(motion) == motion
+    assert canonical_motion(motion.lower()) == motion
+    swapped = motion[2:] + motion[:2] if len(motion) == 4 else motion
+    assert canonical_motion(swapped) == motion
 
 
 def test_attested_rows():

@@ -147,36 +147,32 @@ def test_link_defined_twice(model_text, write_urdf):
 
 
 def test_two_closures_share_one_leg(model_text, write_urdf):
-    """A second closure through leg 1: its joints would belong to two limbs."""
+    """A second closure through leg 1, identical to leg1_S: it adds no constraint to those before it."""
     dup = '<pkm:closure name="leg1_bis" type="spherical" frame1="leg1_tip" frame2="platform_A1"/>\n  '
     text = edit(model_text("3rps"), "<pkm:actuated", dup + "<pkm:actuated")
-    _, message = load_broken(write_urdf, "shared_leg", text, TopologyError)
-    assert "joint 'leg1_R' belongs to limbs 'leg1_S' and 'leg1_bis'" in message
-    assert "serial chain" in message
-
+    _, message = load_broken(write_urdf, "shared_leg", text, ClosureError)
+    assert "closure 'leg1_bis' adds no constraint" in message
+    assert "<pkm:closure name='leg1_bis'>" in message
 
 def test_moving_joint_on_no_limb(model_text, write_urdf):
-    """Without leg 3's closure, leg 3's joints lie on no path to the platform."""
+    """Without leg 3's closure, leg 3 dangles: its actuator moves without moving the platform."""
     text = edit(model_text("3rps"), CLOSURE_LEG3, "")
-    _, message = load_broken(write_urdf, "no_limb", text, TopologyError)
-    assert "joint 'leg3_R' lies on no limb" in message
-
+    _, message = load_broken(write_urdf, "no_limb", text, MobilityError)
+    assert "actuated joints ['leg3_P'] can move while the platform stays still" in message
 
 def test_closure_onto_the_limb_that_carries_the_platform(model_text, write_urdf):
-    """Tree layout: a closure from leg 1 (which carries the platform) back onto the platform."""
+    """Tree layout: a closure from leg 1 (which carries the platform) back onto the platform at its S joint."""
     probe = (
         '<joint name="leg1_probe" type="fixed"><parent link="leg1_rod"/><child link="leg1_probe"/>'
         '<origin xyz="0.108253175473 -0.0625 0.6364" rpy="0 0 0"/></joint><link name="leg1_probe"/>\n  '
         '<pkm:closure name="leg1_S" type="spherical" frame1="leg1_probe" frame2="platform_A1"/>\n  '
     )
     text = edit(model_text("3rps_tree"), "<pkm:closure", probe + "<pkm:closure")
-    _, message = load_broken(write_urdf, "tree_shared", text, TopologyError)
-    assert "closure 'leg1_S'" in message and "<pkm:closure name='leg1_S'>" in message
-    assert "shares joint 'leg1_P'" in message and "'leg1_probe'" in message
-
+    _, message = load_broken(write_urdf, "tree_shared", text, ClosureError)
+    assert "closure 'leg1_S' adds no constraint" in message and "<pkm:closure name='leg1_S'>" in message
 
 def test_closure_with_both_frames_off_the_platform(model_text, write_urdf):
-    """Two coincident frames on legs 1 and 2: the closure does not reach the platform."""
+    """A loop between legs 1 and 2 (off the platform): accepted as a graph, it leaves the platform 1 DOF."""
     # A1 seen from leg 2's rod frame, whose origin is B2 = (-0.108253175473, -0.0625, 0)
     probe = (
         '<joint name="leg2_probe" type="fixed"><parent link="leg2_rod"/><child link="leg2_probe"/>'
@@ -184,21 +180,24 @@ def test_closure_with_both_frames_off_the_platform(model_text, write_urdf):
         '<pkm:closure name="legs12" type="spherical" frame1="leg1_tip" frame2="leg2_probe"/>\n  '
     )
     text = edit(model_text("3rps"), "<pkm:actuated", probe + "<pkm:actuated")
-    _, message = load_broken(write_urdf, "both_off", text, ClosureError)
-    assert "closure 'legs12'" in message and "both off the platform side" in message
-    assert "'leg1_tip'" in message and "'leg2_probe'" in message
-
+    _, message = load_broken(write_urdf, "both_off", text, MobilityError)
+    assert "the loops leave the platform 1 degrees of freedom, but 3 joints are declared actuated" in message
+    assert "declare 1; 2 would be redundant actuation" in message
 
 def test_limb_at_a_serial_singularity_at_q0(model_text, write_urdf):
-    """Leg 1's P axis along (B1 - A1) x s1: its R and P screws are dependent at q = 0."""
+    """Leg 1's P axis along (B1 - A1) x s1: its R and P screws are dependent at q = 0 but not nearby.
+
+    The mobility is judged at a generic configuration next to the reference, so
+    the model loads, and the reference is reported singular.
+    """
     s1 = np.array([0.5, 0.866025403784, 0.0])
     a_minus_b = np.array([0.108253175473, -0.0625, 0.6364])
     axis = np.cross(a_minus_b, s1)
     axis /= np.linalg.norm(axis)
     text = edit(model_text("3rps"), LEG1_P_AXIS, '<axis xyz="{:.15g} {:.15g} {:.15g}"/>'.format(*axis))
-    _, message = load_broken(write_urdf, "limb_singular", text, TopologyError)
-    assert "limb 'leg1_S'" in message and "dependent at q = 0" in message and "rank 4" in message
-
+    mech = pkm_dhj.load(write_urdf("limb_singular", text))
+    assert mech.mobility == 3 and mech.structure.reference_singular
+    assert mech.structure.idle == 0
 
 # ---------------------------------------------------------------------------
 # closures
@@ -269,15 +268,15 @@ def test_one_actuator_too_many(model_text, write_urdf):
 
 
 def test_two_actuators_in_one_limb(model_text, write_urdf):
+    """Four actuators on a 3-DOF mechanism: redundant actuation, refused with the count."""
     text = edit(
         model_text("3rps"),
         '<pkm:actuated joint="leg2_P"/>',
         '<pkm:actuated joint="leg2_P"/><pkm:actuated joint="leg2_R"/>',
     )
     _, message = load_broken(write_urdf, "limb_two_actuators", text, MobilityError)
-    assert "limb 'leg2_S' has more than one actuated joint" in message
-    assert "leg2_R" in message and "leg2_P" in message
-
+    assert "3 degrees of freedom, but 4 joints are declared actuated" in message
+    assert "leg2_R" in message and "leg2_P" in message and "1 would be redundant actuation" in message
 
 def test_actuator_declared_twice(model_text, write_urdf):
     text = edit(

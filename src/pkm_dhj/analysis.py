@@ -15,6 +15,7 @@ from functools import cached_property
 
 import numpy as np
 
+from .closure import FrameRef
 from .errors import ModelError, OptionError
 from .homogeneous import (
     DEFAULT_BETA,
@@ -28,7 +29,7 @@ from .homogeneous import (
     row_indices,
     units_verdict,
 )
-from .jacobian import LIMB_TOL, GeneralizedJacobian, generalized_jacobian
+from .jacobian import GeneralizedJacobian, jacobian_at
 from .solve import SolveResult, system
 
 SINGULAR_TOL = 1e-10  # relative singular value of the (unit-normalised) J at a singularity
@@ -75,30 +76,43 @@ def reference_solution(mech) -> SolveResult:
 
 
 def attachment_points(mech) -> np.ndarray:
-    """Platform-side joint centres of the limbs in R0 at q = 0, (l, 3) [m]."""
+    """Platform-side joint centres in R0 at q = 0, (k, 3) [m].
+
+    Serial limbs: each limb's joint centre on the platform.  Otherwise the
+    origins of the closure frames fixed to the platform body and of the joints
+    hanging from it.
+    """
     ref = reference_solution(mech)
     fk, R, p = ref.placements, ref.state.R[0], ref.state.p[0]
+    if mech.topology == "limbs":
+        frames = [limb.attachment for limb in mech.limbs]
+    else:
+        body = mech.platform.joint
+        frames = [fr for c in mech.closures for fr in (c.frame1, c.frame2) if fr.joint == body]
+        model = mech.model
+        frames += [FrameRef(model.names[j], j, np.eye(3), np.zeros(3)) for j in range(1, model.njoints)
+                   if model.parents[j] == body]
     out = []
-    for limb in mech.limbs:
-        frame = limb.attachment
+    for frame in frames:
         _, pw = frame.world(fk.R[:, frame.joint], fk.p[:, frame.joint])
         out.append(R.T @ (pw[0] - p))
-    return np.array(out)
+    return np.array(out).reshape(-1, 3)
 
 
 def default_points(mech) -> tuple[float, tuple[float, ...]]:
-    """Point-set size p (platform joint circle radius) and angles beta from the limbs.
+    """Point-set size p (platform joint circle radius) and angles beta from the attachments.
 
-    p is the mean in-plane distance from O' of the limbs' platform joint centres
-    (those off O'); beta are their position angles when there are exactly three
-    of them, else the paper's 11 pi/6 - (i - 1) 2 pi/3.
+    p is the mean in-plane distance from O' of the platform-side joint centres
+    (those off O', :func:`attachment_points`); beta are their position angles
+    when there are exactly three of them, else the paper's 11 pi/6 - (i - 1) 2 pi/3.
     """
     points = attachment_points(mech)
     radius = np.hypot(points[:, 0], points[:, 1])
     off = radius > 1e-6 * mech.length_scale
     if not off.any():
         raise ModelError(
-            "every limb meets the platform at O'; give the point-set size with <pkm:jacobian radius=...>",
+            "no platform-side joint centre lies off O' in the platform plane; give the point-set size with "
+            "<pkm:jacobian radius=...> (or the p option)",
             mech.source,
         )
     p = float(radius[off].mean())
@@ -109,15 +123,22 @@ def default_points(mech) -> tuple[float, tuple[float, ...]]:
 
 
 def permitted_twists_at_reference(mech) -> np.ndarray:
-    """Orthonormal basis (6, f) of the twists J_c allows at q = 0, at O' in R0 axes."""
-    ref = reference_solution(mech)
-    gj = generalized_jacobian(mech, ref.placements, ref.state.p)
-    J_c = gj.J_c[0]
-    _, s, Vt = np.linalg.svd(J_c) if J_c.shape[0] else (None, np.zeros(0), np.eye(6))
-    rank = int((s > 1e-9 * max(1.0, s[0] if s.size else 1.0)).sum())
-    N = Vt[rank:].T
-    R = ref.state.R[0]
-    return np.concatenate([R.T @ N[:3], R.T @ N[3:]])
+    """Orthonormal basis (6, f) of the platform twists the loops permit, at O' in R0 axes.
+
+    Taken at the reference configuration, or at the generic configuration next
+    to it when the reference is singular (METHOD.md sec. 7): the range of
+    ``T N`` (the same space as the null space of J_c for serial limbs).
+    """
+    from .graph import feasible_motions, loop_equations
+
+    st = mech.structure
+    solved = st.sample
+    eq = loop_equations(mech, solved.state, solved.placements)
+    N, _ = feasible_motions(eq.K, st.n_feasible)
+    U, _, _ = np.linalg.svd((eq.T @ N)[0])  # unit-free platform twists of the feasible motions
+    basis = U[:, : st.mobility] / eq.twist_scale[:, None]  # their span, with units back
+    R = solved.state.R[0]
+    return np.concatenate([R.T @ basis[:3], R.T @ basis[3:]])
 
 
 def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, independent=None,
@@ -266,11 +287,12 @@ def _maybe_singular(J: np.ndarray, length: float) -> np.ndarray:
 
 
 def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = False, want_J_pa: bool = True,
-             check_limits: bool = True) -> DhjBatch:
+             check_limits: bool = True, derivation: str | None = None) -> DhjBatch:
     """J_pa (eq. 12 or 14), singular values, kappa and status at solved poses.
 
     With ``want_J_pa=False`` only the singular values and kappa are computed
-    (J_pa is left NaN), which is what sweeps store.
+    (J_pa is left NaN), which is what sweeps store.  ``derivation`` chooses how
+    J is formed (:func:`pkm_dhj.jacobian.jacobian_at`).
     """
     n = solved.state.theta.shape[0]
     f = mech.f
@@ -288,11 +310,9 @@ def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = Fal
         names = mech.dof_names
         flag(np.flatnonzero((solved.limit_violation >= 0) & (code == 0)), "joint-limit",
              lambda k: f"joint '{names[solved.limit_violation[k]]}' outside its URDF limits")
-    origin = solved.state.p
-    gj = generalized_jacobian(mech, solved.placements, origin, with_twists=keep_jacobian)
-    for bases in gj.limbs:
-        flag(np.flatnonzero((bases.conditioning < LIMB_TOL) & (code == 0)), "singular-limb",
-             f"the joint screws of limb '{bases.name}' are dependent")
+    gj = jacobian_at(mech, solved, with_twists=keep_jacobian, derivation=derivation)
+    for mask, status, text in gj.flags:
+        flag(np.flatnonzero(mask & (code == 0)), status, text)
     J = gj.J
     L = mech.length_scale
     singular = np.flatnonzero(_maybe_singular(J, L) & (code == 0))

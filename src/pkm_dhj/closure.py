@@ -121,6 +121,11 @@ class Closure:
         return _POSITION_COUNT[self.position_kind] + _ROTATION_COUNT[self.rotation_kind]
 
     @property
+    def n_position_constraints(self) -> int:
+        """Number of position residuals [m]; they come first in :meth:`residual_and_jacobian`."""
+        return _POSITION_COUNT[self.position_kind]
+
+    @property
     def n_permissions(self) -> int:
         return len(CLOSURE_TYPES[self.type][2])
 

@@ -106,25 +106,31 @@ class Configuration:
     def _default_batch(self):
         return evaluate(self.mechanism, make_spec(self.mechanism), self._one(), keep_jacobian=True)
 
-    def generalized_jacobian(self):
-        """J = [J_a; J_c] (eq. 8) with the limbs' bases, at O' in world axes."""
-        from .jacobian import generalized_jacobian
+    def generalized_jacobian(self, derivation: str | None = None):
+        """J = [J_a; J_c] (eq. 8) at O' in world axes.
 
-        one = self._one()
-        return generalized_jacobian(self.mechanism, one.placements, one.state.p)
+        ``derivation``: ``"limbs"`` (the limbs' screw systems and their bases,
+        METHOD.md sec. 2), ``"graph"`` (the loop velocity equations, sec. 7), or
+        None for the mechanism's own (limbs where it has serial limbs).
+        """
+        from .jacobian import jacobian_at
 
-    def dexterity(self, spec: DhjSpec | None = None, **options) -> Dexterity:
+        return jacobian_at(self.mechanism, self._one(), derivation=derivation)
+
+    def dexterity(self, spec: DhjSpec | None = None, derivation: str | None = None, **options) -> Dexterity:
         """J_pa, its singular values and kappa (eq. 12 or 14).
 
         Keyword options (``method``, ``rows``, ``motion``, ``p``, ``beta``,
         ``independent``) override the model's ``<pkm:jacobian>`` settings.
+        ``derivation`` (``"limbs"`` or ``"graph"``) chooses how J is formed
+        (default: the mechanism's own, see :meth:`generalized_jacobian`).
 
         Raises:
             SingularityError: the pose is singular; ``kind`` says which.
         """
         mech = self.mechanism
         spec = spec or make_spec(mech, **options)
-        batch = evaluate(mech, spec, self._one(), check_limits=False)
+        batch = evaluate(mech, spec, self._one(), check_limits=False, derivation=derivation)
         status = batch.status[0]
         if status != "ok":
             raise SingularityError(f"{mech.name}: {batch.reasons[0]} at {self._describe()}", status.split("-")[-1])

@@ -19,13 +19,22 @@ $4,10    [0, 0, p]                x0
 $4,20    [0, 0, p]                y0
 =======  =======================  ==================================
 
-Motion types and their rows (:data:`MOTION_ROWS`).  The paper's Table I is
-lost; the 1T2R and 2T2R rows are attested in its text, the others are
-reconstructed by the 3-2-1 principle with as much axial symmetry as possible,
-and every one is checked against the systematic rule (tests): full rank on its
-motion type's twist space, and within 0.85 of the best smallest singular value
-(1T2R, 2T1R, 3T1R, 1T3R, 3T2R, 2T3R and 3T3R attain the best; the attested 2T2R
-set reaches 0.618 against 0.707).
+Motion types and their rows (:data:`MOTION_ROWS`): every combination of at
+most three translations and three rotations with 2 to 6 degrees of freedom
+(2T, 1T1R, 2R; 3T, 2T1R, 1T2R, 3R; 3T1R, 2T2R, 1T3R; 3T2R, 2T3R; 3T3R).  The
+paper's Table I is lost; the 1T2R and 2T2R rows are attested in its text, the
+others are reconstructed by the 3-2-1 principle with as much axial symmetry as
+possible, and every one is checked against the systematic rule (tests): full
+rank on its motion type's twist space, and within 0.85 of the best smallest
+singular value.  With p = 1 and the default beta, 2T, 1T1R, 2R, 3T, 3R, 1T2R,
+2T1R, 3T1R, 1T3R, 3T2R, 2T3R and 3T3R attain the best; the attested 2T2R set
+reaches 0.618 against 0.707 (ratio 0.874).  The 2-DOF sets use the points on
+the axis z0 wherever they can: 2T the pair at O' along x0, y0; 2R the pair at
+the apex along x0, y0 (together they are the attested 2T2R set); 1T1R the row
+at O' along z0 plus one tangential row for the rotation about z0; 3R the apex
+pair plus that tangential row (a spherical wrist has no three-fold symmetric
+set: the three tangential rows see only the rotation about z0, the three z0
+rows only those about x0 and y0).
 """
 
 from __future__ import annotations
@@ -43,7 +52,11 @@ CANDIDATE_ROWS = ("$0,10", "$0,20", "$0,30", "$1,10", "$1,20", "$2,10", "$2,20",
 
 # Translations along / rotations about the axes of R0 for each motion type.
 MOTION_TWISTS: dict[str, tuple[int, ...]] = {
+    "2T": (0, 1),
+    "1T1R": (2, 5),
+    "2R": (3, 4),
     "3T": (0, 1, 2),
+    "3R": (3, 4, 5),
     "1T2R": (2, 3, 4),
     "2T1R": (0, 1, 5),
     "2T2R": (0, 1, 3, 4),
@@ -55,7 +68,11 @@ MOTION_TWISTS: dict[str, tuple[int, ...]] = {
 }
 
 MOTION_ROWS: dict[str, tuple[str, ...]] = {
+    "2T": ("$0,10", "$0,20"),
+    "1T1R": ("$0,30", "$1,10"),
+    "2R": ("$4,10", "$4,20"),
     "3T": ("$0,10", "$0,20", "$0,30"),
+    "3R": ("$1,10", "$4,10", "$4,20"),
     "1T2R": ("$1,20", "$2,20", "$3,20"),  # attested (paper eq. 18)
     "2T1R": ("$1,10", "$2,10", "$3,10"),
     "2T2R": ("$0,10", "$0,20", "$4,10", "$4,20"),  # attested (paper sec. III)
@@ -70,16 +87,22 @@ DEFAULT_BETA = tuple(11.0 * math.pi / 6.0 - k * 2.0 * math.pi / 3.0 for k in ran
 
 
 def canonical_motion(text: str) -> str:
-    """``"2R2T"`` -> ``"2T2R"``; raises ValueError for an unknown motion type."""
+    """``"2R2T"`` -> ``"2T2R"``, ``"3r"`` -> ``"3R"``; raises ValueError for an unknown motion type.
+
+    Case, spaces and the order of the T and R parts are free; each letter may
+    appear once, with a count of 1 to 3 (``"1T1T"`` and ``"0T3R"`` are refused).
+    """
     t = text.upper().replace(" ", "")
-    counts = {"T": 0, "R": 0}
+    counts: dict[str, int] = {}
+    valid = len(t) in (2, 4)
     for number, letter in zip(t[::2], t[1::2]):
-        if not number.isdigit() or letter not in counts:
+        if number not in ("1", "2", "3") or letter not in ("T", "R") or letter in counts:
+            valid = False
             break
-        counts[letter] += int(number)
-    else:
-        name = (f"{counts['T']}T" if counts["T"] else "") + (f"{counts['R']}R" if counts["R"] else "")
-        if name in MOTION_ROWS and len(t) % 2 == 0:
+        counts[letter] = int(number)
+    if valid:
+        name = "".join(f"{counts[letter]}{letter}" for letter in "TR" if letter in counts)
+        if name in MOTION_ROWS:
             return name
     raise OptionError(f"unknown motion type '{text}'; expected one of {', '.join(MOTION_ROWS)}")
 

@@ -9,7 +9,7 @@ axes (frame R'), twists ``[v; w]`` and wrenches ``[f; tau]`` (see :mod:`screws`)
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -48,12 +48,16 @@ class GeneralizedJacobian:
 
     ``J_a`` (N, f, 6): row k maps the platform twist at O' to the rate of
     actuator k.  ``J_c`` (N, sum(6 - n_i), 6): constraint rows, zero on feasible
-    twists.  ``limbs``: the bases of every limb, for study.
+    twists.  ``limbs``: the bases of every limb, for study (empty when J comes
+    from the loop equations, ``derivation == "graph"``).  ``flags``: poses
+    where a limb or the loops are singular, ``(mask, status, message)``.
     """
 
     J_a: np.ndarray
     J_c: np.ndarray
     limbs: list[LimbBases]
+    flags: list = field(default_factory=list)  # (mask (N,), status, message) of singular poses
+    derivation: str = "limbs"
 
     @property
     def J(self) -> np.ndarray:
@@ -133,33 +137,28 @@ def generalized_jacobian(mech, fk: Placements, origin: np.ndarray, with_twists: 
             k = mech.actuators.index(limb.dofs[limb.actuated])
             J_a[:, k] = bases.Wa
     J_c = np.concatenate([np.swapaxes(b.Wc, 1, 2) for b in limbs], axis=1)
-    return GeneralizedJacobian(J_a, J_c, limbs)
+    flags = [(b.conditioning < LIMB_TOL, "singular-limb", f"the joint screws of limb '{b.name}' are dependent")
+             for b in limbs]
+    return GeneralizedJacobian(J_a, J_c, limbs, flags)
 
 
-def constraint_rank_at_reference(mech) -> int:
-    """Rank of J_c at q = 0: the platform has ``6 - rank`` degrees of freedom."""
-    fk = mech.kinematics.reference()
-    plat = mech.platform
-    _, origin = plat.world(fk.R[:, plat.joint], fk.p[:, plat.joint])
-    rows = []
-    for limb in mech.limbs:
-        S = limb_screws(mech, limb, fk, origin)[0]
-        if S.shape[1] == 0:
-            rows.append(np.eye(6))
-            continue
-        U, s, _ = np.linalg.svd(S)
-        rank = int((s > LIMB_TOL * s[0]).sum())
-        if rank < S.shape[1]:
-            from .errors import TopologyError
+def jacobian_at(mech, solved, with_twists: bool = True, derivation: str | None = None) -> GeneralizedJacobian:
+    """J = [J_a; J_c] (eq. 8) at the poses of a solve result, at O' in world axes.
 
-            raise TopologyError(
-                f"limb '{limb.name}': its {S.shape[1]} joint screws are dependent at q = 0 (rank {rank}); "
-                "a limb must not sit at a serial singularity in the reference configuration",
-                mech.source,
-            )
-        rows.append(U[:, rank:].T)
-    Jc = np.concatenate(rows, axis=0)
-    if Jc.shape[0] == 0:
-        return 0
-    s = np.linalg.svd(Jc, compute_uv=False)
-    return int((s > 1e-9 * max(1.0, s[0])).sum())
+    ``derivation``: ``"limbs"`` (the limbs' screw systems, METHOD.md sec. 2;
+    only for mechanisms of serial limbs), ``"graph"`` (the loop velocity
+    equations, sec. 7; any mechanism), or None: limbs where the mechanism has
+    them, else the graph.
+    """
+    from .errors import OptionError
+    from .graph import loop_jacobian
+
+    derivation = derivation or mech.topology
+    if derivation == "limbs":
+        if mech.topology != "limbs":
+            raise OptionError(f"{mech.name} is not made of serial limbs ({mech.topology_note}); use the graph")
+        return generalized_jacobian(mech, solved.placements, solved.state.p, with_twists)
+    if derivation != "graph":
+        raise OptionError(f"derivation must be 'limbs' or 'graph', not '{derivation}'")
+    lj = loop_jacobian(mech, solved.state, solved.placements)
+    return GeneralizedJacobian(lj.J_a, lj.J_c, [], lj.flags, "graph")

@@ -30,6 +30,7 @@ from lxml import etree
 from .closure import CLOSURE_TYPES, Closure, FrameRef, perpendiculars
 from .conventions import adopt as adopt_conventions
 from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError
+from .graph import LoopStructure
 from .kinematics import FREEFLYER, PRISMATIC, REVOLUTE, TreeKinematics
 from .rotations import ORIENTATIONS
 from .units import parse_quantity
@@ -113,6 +114,9 @@ class Mechanism:
     length_scale: float
     platform_link: str = ""
     mobility: int = 0
+    topology: str = "limbs"
+    topology_note: str = ""
+    structure: LoopStructure | None = field(default=None, repr=False)
     _cache: dict = field(default_factory=dict, repr=False)
 
     @property
@@ -158,9 +162,16 @@ class Mechanism:
             self._cache[key] = pin.buildGeomFromUrdfString(self.model, self.xml, kind, package_dirs=dirs)
         return self._cache[key]
 
+    @property
+    def idle(self) -> int:
+        """Number of internal (idle) mobilities: joint motions that move neither the platform nor an actuator."""
+        return self.structure.idle if self.structure is not None else 0
+
     def __repr__(self) -> str:
+        parts = f"limbs={len(self.limbs)}" if self.topology == "limbs" else "graph"
+        idle = f", idle={self.idle}" if self.idle else ""
         return (
-            f"Mechanism('{self.name}', f={self.f}, limbs={len(self.limbs)}, "
+            f"Mechanism('{self.name}', f={self.f}, {parts}{idle}, "
             f"task={' '.join(self.task)}, layout={'floating' if self.floating else 'tree'})"
         )
 
@@ -170,21 +181,85 @@ class Mechanism:
 # ---------------------------------------------------------------------------
 
 
-def load(path: str | Path) -> Mechanism:
-    """Load and validate a mechanism from a URDF file with ``pkm:`` elements."""
+@dataclass(frozen=True)
+class Overrides:
+    """What the caller says of a model instead of (or over) its ``pkm:`` elements.
+
+    Attributes:
+        platform: the platform link (``<pkm:platform link=...>``).
+        reference: the frame O' on it (``reference=...``).
+        task: the task coordinate names (``<pkm:task coordinates=...>``).
+        orientation: ``"zxz"`` or ``"rpy"``.
+        actuated: the actuated joints, in actuator order (``<pkm:actuated>``).
+    """
+
+    platform: str | None = None
+    reference: str | None = None
+    task: tuple[str, ...] | None = None
+    orientation: str | None = None
+    actuated: tuple[str, ...] | None = None
+
+    def apply(self, root) -> None:
+        """Write the overrides into the parsed model as ``pkm:`` elements (replacing the file's)."""
+        if self.platform is not None or self.reference is not None:
+            old = root.findall(_tag("platform"))
+            link = self.platform or (old[0].get("link") if old else None)
+            reference = self.reference or (old[0].get("reference") if old and self.platform is None else None)
+            for el in old:
+                root.remove(el)
+            el = etree.SubElement(root, _tag("platform"), link=link or "")
+            if reference:
+                el.set("reference", reference)
+            el.set("from", "the platform options")
+        if self.task is not None or self.orientation is not None:
+            old = root.findall(_tag("task"))
+            coords = " ".join(self.task) if self.task is not None else (old[0].get("coordinates", "") if old else "")
+            orientation = self.orientation or (old[0].get("orientation", "zxz") if old else "zxz")
+            for el in old:
+                root.remove(el)
+            etree.SubElement(root, _tag("task"), coordinates=coords, orientation=orientation).set(
+                "from", "the task options")
+        if self.actuated is not None:
+            for el in root.findall(_tag("actuated")):
+                root.remove(el)
+            for name in self.actuated:
+                etree.SubElement(root, _tag("actuated"), joint=name).set("from", "the actuated option")
+
+
+def load(path: str | Path, *, platform: str | None = None, reference: str | None = None, task=None,
+         orientation: str | None = None, actuated=None) -> Mechanism:
+    """Load and validate a mechanism from a URDF file with ``pkm:`` elements.
+
+    The keyword arguments stand in for (or override) the file's elements, so a
+    URDF written by someone else loads unedited: ``platform`` (link) and
+    ``reference`` (frame O'), ``task`` (coordinate names, e.g. ``"x y z"`` or a
+    sequence), ``orientation`` (``"zxz"`` or ``"rpy"``) and ``actuated`` (joint
+    names in actuator order).
+    """
     path = Path(path)
     try:
         text = path.read_text()
     except OSError as exc:
         raise ModelError(f"cannot read the file ({exc.strerror})", str(path)) from exc
-    return loads(text, source=str(path))
+    return loads(text, source=str(path), platform=platform, reference=reference, task=task,
+                 orientation=orientation, actuated=actuated)
 
 
-def loads(xml: str, source: str = "<string>") -> Mechanism:
-    """Load and validate a mechanism from URDF text."""
+def _names(value) -> tuple[str, ...] | None:
+    if value is None:
+        return None
+    if isinstance(value, str):
+        value = value.replace(",", " ").split()
+    return tuple(str(v) for v in value)
+
+
+def loads(xml: str, source: str = "<string>", *, platform: str | None = None, reference: str | None = None,
+          task=None, orientation: str | None = None, actuated=None) -> Mechanism:
+    """Load and validate a mechanism from URDF text (keyword arguments as for :func:`load`)."""
     root = _parse_xml(xml, source)
     _check_tree(root, source)
     adopt_conventions(root, source)
+    Overrides(platform, reference, _names(task), orientation, _names(actuated)).apply(root)
     try:
         model = pin.buildModelFromXML(xml)
     except Exception as exc:  # pinocchio raises RuntimeError/ValueError with its own text
@@ -233,6 +308,22 @@ def _check_tree(root, source: str) -> None:
     roots = [name for name in links if name not in parent_of]
     if len(roots) != 1:
         raise TopologyError(f"the URDF must have exactly one root link; it has {roots}", source)
+    children: dict[str, list[str]] = {}
+    for joint in root.findall("joint"):
+        children.setdefault(joint.find("parent").get("link"), []).append(joint.find("child").get("link"))
+    reached, todo = {roots[0]}, [roots[0]]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            if child not in reached:
+                reached.add(child)
+                todo.append(child)
+    detached = [name for name in links if name not in reached]
+    if detached:
+        raise TopologyError(
+            f"links {detached} are not connected to the base link '{roots[0]}' (their joints form a cycle "
+            "of their own); a URDF must be one tree",
+            source,
+        )
 
 
 class _Builder:
@@ -328,7 +419,10 @@ class _Builder:
         if len(set(names)) != len(names):
             raise ModelError(f"closure names must be unique; got {names}", self.source)
         actuated = self.actuated()
-        limbs = self.limbs(platform, closures, actuated)
+        try:
+            limbs, topology, note = self.limbs(platform, closures, actuated), "limbs", ""
+        except _NotSerial as exc:
+            limbs, topology, note = [], "graph", str(exc)
         task, orientation = self.task()
         jac = self.jacobian_settings()
         positions = [np.asarray(self.data.oMi[j].translation) for j in range(1, self.model.njoints)]
@@ -349,8 +443,10 @@ class _Builder:
             jacobian=jac,
             length_scale=scale,
             platform_link=link,
+            topology=topology,
+            topology_note=note,
         )
-        self.check_mobility(mech)
+        self.check_structure(mech)
         return mech
 
     def check_platform_joint(self, platform: FrameRef, element) -> None:
@@ -446,21 +542,17 @@ class _Builder:
             in1, in2 = jP in supports[c.frame1.joint], jP in supports[c.frame2.joint]
             if in1 == in2:
                 where = "both on" if in1 else "both off"
-                raise ClosureError(
+                raise _NotSerial(
                     f"closure '{c.name}': frames '{c.frame1.name}' and '{c.frame2.name}' are {where} the "
-                    "platform side; a closure must join a limb to the platform",
-                    self.source,
-                    c.element,
+                    "platform side (a loop that does not run from the base to the platform)"
                 )
             ground, plat = (c.frame2, c.frame1) if in1 else (c.frame1, c.frame2)
             ground_chain = supports[ground.joint]
             shared = [j for j in ground_chain if j in platform_chain]
             if shared:
-                raise TopologyError(
+                raise _NotSerial(
                     f"closure '{c.name}': the limb through '{ground.name}' shares joint "
-                    f"'{model.names[shared[-1]]}' with the limb carrying the platform; limbs must be serial chains",
-                    self.source,
-                    c.element,
+                    f"'{model.names[shared[-1]]}' with the limb carrying the platform"
                 )
             down = [j for j in supports[plat.joint] if j not in supports[jP]]
             joints = movable(ground_chain) + movable(reversed(down))
@@ -474,18 +566,11 @@ class _Builder:
         for name, joints, *_ in limbs:
             for j in joints:
                 if j in owner:
-                    raise TopologyError(
-                        f"joint '{model.names[j]}' belongs to limbs '{owner[j]}' and '{name}'; each limb must be "
-                        "its own serial chain from the base to the platform",
-                        self.source,
-                    )
+                    raise _NotSerial(f"joint '{model.names[j]}' belongs to limbs '{owner[j]}' and '{name}'")
                 owner[j] = name
         for j in kin.joint_of_dof:
             if j not in owner:
-                raise TopologyError(
-                    f"joint '{model.names[j]}' lies on no limb (no closure path through it to the platform)",
-                    self.source,
-                )
+                raise _NotSerial(f"joint '{model.names[j]}' lies on no serial path from the base to the platform")
         out = []
         declared = set(actuated.values())
         for name, joints, signs, closure, att in limbs:
@@ -493,14 +578,10 @@ class _Builder:
             act = [k for k, d in enumerate(dofs) if d in declared]
             if len(act) > 1:
                 names = [kin.dof_names[dofs[k]] for k in act]
-                raise MobilityError(f"limb '{name}' has more than one actuated joint: {names}", self.source)
+                raise _NotSerial(f"limb '{name}' has more than one actuated joint: {names}")
             limb = Limb(name, tuple(dofs), tuple(signs), closure, act[0] if act else None, att)
             if limb.connectivity > 6:
-                raise TopologyError(
-                    f"limb '{name}' has {limb.connectivity} one-DOF joints (closure included); a limb of a "
-                    "parallel mechanism has at most 6",
-                    self.source,
-                )
+                raise _NotSerial(f"limb '{name}' has {limb.connectivity} one-DOF joints (closure included)")
             out.append(limb)
         return out
 
@@ -538,24 +619,77 @@ class _Builder:
             raise self.error(ModelError, "independent must be 'translation' or 'rotation'", el)
         return JacobianSettings(method, el.get("motion"), rows, radius, angles, independent)
 
-    def check_mobility(self, mech: Mechanism) -> None:
-        from .jacobian import constraint_rank_at_reference
+    def check_structure(self, mech: Mechanism) -> None:
+        """Mobility, idle mobilities and actuation from the loop velocity equations (METHOD.md sec. 7).
 
-        rank = constraint_rank_at_reference(mech)
-        mobility = 6 - rank
-        mech.mobility = mobility
-        if mobility != mech.f:
+        Refuses, naming the closure or joints: a closure that adds no
+        constraint, a platform that cannot move, an actuator that cannot move
+        or moves without the platform, too few or too many (redundant)
+        actuators, a task of the wrong size, and a singular reference
+        configuration with no well-conditioned one nearby.
+        """
+        from .graph import WELL_CONDITIONED, analyse_structure, null_of_platform_map
+        from .solve import system
+
+        sys = system(mech, "velocity")
+        reference = sys.solve(sys.reference_state(1))
+        st = analyse_structure(mech, reference)
+        mech.structure = st
+        mech.mobility = st.mobility
+        elements = {c.name: c.element for c in mech.closures}
+        for name, gain in st.closure_rank_gain.items():
+            if gain == 0:
+                raise ClosureError(
+                    f"closure '{name}' adds no constraint: the joints and the closures declared before it already "
+                    "hold its two frames as it would (remove it, or check its frames and type)",
+                    self.source,
+                    elements[name],
+                )
+        if st.mobility == 0:
+            raise TopologyError(
+                f"the platform '{mech.platform_link}' cannot move: the loops hold it fixed to the base", self.source
+            )
+        Z, SZ = null_of_platform_map(mech, st)
+        names = mech.actuator_names
+        idle = [names[k] for k in range(mech.f) if np.abs(SZ[k]).max(initial=0.0) > 1e-6]
+        if idle:
             raise MobilityError(
-                f"the limbs' screw systems leave the platform {mobility} degrees of freedom at q = 0, but "
-                f"{mech.f} joints are declared actuated ({', '.join(mech.actuator_names)}); declare {mobility}",
+                f"actuated joints {idle} can move while the platform stays still (they drive a branch that "
+                "carries nothing, or an idle motion); actuate joints whose motion moves the platform",
                 self.source,
             )
-        if len(mech.task) != mobility:
+        f, count = st.mobility, mech.f
+        what = f"the loops leave the platform {f} degrees of freedom, but {count} joints are declared actuated"
+        if count != f:
+            extra = (
+                f"; {count - f} would be redundant actuation, which the method does not treat"
+                if count > f
+                else ""
+            )
+            raise MobilityError(f"{what} ({', '.join(names)}); declare {f}{extra}", self.source)
+        if st.actuator_rank < st.platform_actuator_rank:
+            raise MobilityError(
+                f"the actuated joints ({', '.join(names)}) are not independent: with them locked the platform "
+                f"keeps {st.platform_actuator_rank - st.actuator_rank} degree(s) of freedom; actuate other joints",
+                self.source,
+            )
+        if len(mech.task) != f:
             raise ModelError(
                 f"<pkm:task> names {len(mech.task)} coordinates ({' '.join(mech.task)}) but the mechanism has "
-                f"{mobility} degrees of freedom",
+                f"{f} degrees of freedom",
                 self.source,
             )
+        if st.reference_singular and st.conditioning < WELL_CONDITIONED:
+            raise MobilityError(
+                "the reference configuration q = 0 is singular and no well-conditioned configuration was found "
+                f"near it (best relative singular value {st.conditioning:.2g}); assemble the model at a "
+                "non-singular configuration",
+                self.source,
+            )
+
+
+class _NotSerial(Exception):
+    """The mechanism is not a set of serial limbs: it is analysed as a graph (METHOD.md sec. 7)."""
 
 
 __all__ = ["Mechanism", "Limb", "JacobianSettings", "load", "loads", "REVOLUTE", "PRISMATIC", "perpendiculars"]

@@ -96,8 +96,11 @@ class PoseSystem:
 
     Args:
         mech: the mechanism.
-        mode: ``"inverse"`` (task coordinates given) or ``"forward"``
-            (actuated joint values given).
+        mode: ``"inverse"`` (task coordinates given), ``"forward"``
+            (actuated joint values given) or ``"velocity"`` (nothing given:
+            every joint and, for a floating platform, its whole pose are
+            unknowns; the columns of its Jacobian are the velocity unknowns of
+            :mod:`pkm_dhj.graph`).
     """
 
     def __init__(self, mech, mode: str):
@@ -285,7 +288,7 @@ class PoseSystem:
 
     def finish(self, state: PoseState, fk: Placements) -> None:
         """Pose outputs consistent with the solved joints."""
-        tree_pose = not self.mech.floating and self.mode == "forward"
+        tree_pose = not self.mech.floating and self.mode in ("forward", "velocity")
         if tree_pose:
             state.R, state.p = self.platform_from_tree(fk)
         if self.local_rotation or tree_pose:
@@ -412,7 +415,21 @@ class PoseSystem:
         """
         if J.shape[1] == J.shape[2]:
             return ("square", J)
+        if J.shape[1] < J.shape[2]:
+            return self._minimum_norm_factor(J)
         return self._normal_factor(J)
+
+    @staticmethod
+    def _minimum_norm_factor(J: np.ndarray):
+        """``("minnorm", J, J J^T + mu I)``: fewer equations than unknowns (idle mobilities).
+
+        The step ``-J^T (J J^T + mu I)^-1 r`` is the minimum-norm Gauss-Newton
+        step, so motions the equations do not see (an idle spin) are not moved.
+        """
+        A = J @ np.swapaxes(J, 1, 2)
+        scale = np.trace(A, axis1=1, axis2=2) / max(1, A.shape[1])
+        A = A + (1e-13 * scale + 1e-300)[:, None, None] * np.eye(A.shape[1])
+        return ("minnorm", J, A)
 
     @staticmethod
     def _normal_factor(J: np.ndarray):
@@ -433,6 +450,10 @@ class PoseSystem:
             _, J, A = factor
             g = np.einsum("nki,nk->ni", J, r)
             step = -np.linalg.solve(A, g[:, :, None])[:, :, 0]
+        elif factor[0] == "minnorm":
+            _, J, A = factor
+            y = np.linalg.solve(A, r[:, :, None])
+            step = -(np.swapaxes(J, 1, 2) @ y)[:, :, 0]
         ratio = np.abs(step) / self.clamp
         limit = np.maximum(1.0, ratio.max(axis=1))
         return step / limit[:, None]
