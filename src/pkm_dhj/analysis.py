@@ -99,22 +99,20 @@ def attachment_points(mech) -> np.ndarray:
     return np.array(out).reshape(-1, 3)
 
 
-def default_points(mech) -> tuple[float, tuple[float, ...]]:
+def default_points(mech) -> tuple[float | None, tuple[float, ...]]:
     """Point-set size p (platform joint circle radius) and angles beta from the attachments.
 
     p is the mean in-plane distance from O' of the platform-side joint centres
     (those off O', :func:`attachment_points`); beta are their position angles
     when there are exactly three of them, else the paper's 11 pi/6 - (i - 1) 2 pi/3.
+    p is None when no joint centre lies off O' (a serial arm, a wrist with
+    every joint at its centre): the caller must give it.
     """
     points = attachment_points(mech)
     radius = np.hypot(points[:, 0], points[:, 1])
     off = radius > 1e-6 * mech.length_scale
     if not off.any():
-        raise ModelError(
-            "no platform-side joint centre lies off O' in the platform plane; give the point-set size with "
-            "<pkm:jacobian radius=...> (or the p option)",
-            mech.source,
-        )
+        return None, DEFAULT_BETA
     p = float(radius[off].mean())
     beta = DEFAULT_BETA
     if off.sum() == 3:
@@ -169,6 +167,12 @@ def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, inde
     p_default, beta_default = default_points(mech) if (p is None and settings.radius is None) or (
         beta is None and settings.angles is None) else (None, None)
     p = p if p is not None else settings.radius if settings.radius is not None else p_default
+    if p is None:
+        raise ModelError(
+            "no platform-side joint centre lies off O' in the platform plane, so there is no default size of the "
+            "point set: give it with <pkm:jacobian radius=...> or the p option (--p)",
+            mech.source,
+        )
     if not (np.isfinite(p) and p > 0):
         raise OptionError(f"the size p of the point set must be a positive length, got {p}")
     beta = tuple(beta) if beta is not None else settings.angles if settings.angles is not None else beta_default

@@ -25,7 +25,15 @@ def get_argument_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     def model_arg(p):
-        p.add_argument("model", help="URDF file with pkm: extension elements (e.g. models/3rps.urdf)")
+        p.add_argument("model", help="URDF file with pkm: extension elements (e.g. models/3rps.urdf), or "
+                       "package://NAME/path of an installed package's file")
+        g = p.add_argument_group("model options (instead of, or over, the file's pkm: elements)")
+        g.add_argument("--platform", metavar="LINK", help="the platform link")
+        g.add_argument("--reference", metavar="FRAME", help="the frame O' on the platform (default: the link's)")
+        g.add_argument("--task", metavar="NAMES",
+                       help="task coordinates, comma-separated, e.g. y,z or x,y,z,roll,pitch,yaw")
+        g.add_argument("--orientation", choices=("zxz", "rpy"), help="orientation angles of the task")
+        g.add_argument("--actuated", metavar="J1,J2,...", help="the actuated joints, in actuator order")
 
     def pose_args(p, required_pose: bool = False):
         g = p.add_mutually_exclusive_group(required=required_pose)
@@ -86,6 +94,25 @@ def get_argument_parser() -> argparse.ArgumentParser:
 
 
 # ----- helpers --------------------------------------------------------------
+
+
+def load_model(args):
+    """The mechanism of ``args.model`` with the model options of the command line."""
+    from .model import load
+
+    return load(args.model, **model_options(args))
+
+
+def model_options(args) -> dict:
+    """Keyword arguments of :func:`pkm_dhj.load` from ``--platform`` ... ``--actuated``."""
+    out = {}
+    for name in ("platform", "reference", "orientation"):
+        if getattr(args, name, None):
+            out[name] = getattr(args, name)
+    for name in ("task", "actuated"):
+        if getattr(args, name, None):
+            out[name] = tuple(t for t in args.__dict__[name].replace(",", " ").split())
+    return out
 
 
 def parse_values(mech, items) -> dict[str, float]:
@@ -266,9 +293,7 @@ def _pose_rows(conf) -> list[tuple[str, str]]:
 
 
 def cmd_solve(args) -> int:
-    from .model import load
-
-    conf = _solve(load(args.model), args)
+    conf = _solve(load_model(args), args)
     if args.json:
         print(json.dumps(solution_fields(conf), indent=2))
     else:
@@ -277,9 +302,7 @@ def cmd_solve(args) -> int:
 
 
 def cmd_kappa(args) -> int:
-    from .model import load
-
-    mech = load(args.model)
+    mech = load_model(args)
     spec = _spec(mech, args)
     conf = _solve(mech, args)
     d = conf.dexterity(spec)
@@ -316,12 +339,11 @@ def cmd_kappa(args) -> int:
 
 
 def cmd_sweep(args) -> int:
-    from .model import load
     from .workspace import CHUNK_SIZE, figures_of_merit, save, sweep, sweep_poses
 
     check_output(args.output)
     warn_unitless(args.grid, "grid")
-    mech = load(args.model)
+    mech = load_model(args)
     spec = _spec(mech, args)
     if args.poses:
         ds = sweep_poses(mech, read_poses(mech, args.poses), spec, chunk_size=args.chunk or CHUNK_SIZE,
@@ -364,7 +386,8 @@ def cmd_view(args) -> int:
     from . import viewer
 
     return viewer.view(args.model, pose=parse_pose(args.pose) if args.pose else None, sweep_path=args.sweep,
-                       html=args.html, open_browser=args.open, port=args.port) or 0
+                       html=args.html, open_browser=args.open, port=args.port,
+                       model_options=model_options(args)) or 0
 
 
 COMMANDS = {"solve": cmd_solve, "kappa": cmd_kappa, "sweep": cmd_sweep, "plot": cmd_plot, "view": cmd_view}

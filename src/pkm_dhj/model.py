@@ -116,6 +116,7 @@ class Mechanism:
     mobility: int = 0
     topology: str = "limbs"
     topology_note: str = ""
+    overrides: Overrides = field(default_factory=lambda: Overrides())
     structure: LoopStructure | None = field(default=None, repr=False)
     _cache: dict = field(default_factory=dict, repr=False)
 
@@ -124,7 +125,9 @@ class Mechanism:
         """SHA-256 of the model text: sweeps record it, so a sweep is never shown with another model."""
         import hashlib
 
-        return hashlib.sha256(self.xml.encode("utf-8")).hexdigest()
+        given = self.overrides.as_kwargs()
+        text = self.xml if not given else self.xml + "\n<!-- load options: " + repr(sorted(given.items())) + " -->"
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
     # ----- names -----------------------------------------------------------
     @property
@@ -199,6 +202,10 @@ class Overrides:
     orientation: str | None = None
     actuated: tuple[str, ...] | None = None
 
+    def as_kwargs(self) -> dict:
+        """The options given, as keyword arguments of :func:`load`."""
+        return {k: v for k, v in self.__dict__.items() if v is not None}
+
     def apply(self, root) -> None:
         """Write the overrides into the parsed model as ``pkm:`` elements (replacing the file's)."""
         if self.platform is not None or self.reference is not None:
@@ -236,13 +243,39 @@ def load(path: str | Path, *, platform: str | None = None, reference: str | None
     sequence), ``orientation`` (``"zxz"`` or ``"rpy"``) and ``actuated`` (joint
     names in actuator order).
     """
-    path = Path(path)
+    path = resolve_package_uri(path)
     try:
         text = path.read_text()
     except OSError as exc:
         raise ModelError(f"cannot read the file ({exc.strerror})", str(path)) from exc
     return loads(text, source=str(path), platform=platform, reference=reference, task=task,
                  orientation=orientation, actuated=actuated)
+
+
+def resolve_package_uri(path: str | Path) -> Path:
+    """A file path, or a ROS-style ``package://NAME/relative/path`` resolved to an installed package's file.
+
+    Packages are looked for in the ``share/NAME`` folders of this Python
+    environment (where ``example-robot-data`` installs its robots) and in the
+    folders of ``ROS_PACKAGE_PATH``.
+    """
+    text = str(path)
+    if not text.startswith("package://"):
+        return Path(path)
+    import os
+    import site
+    import sys
+
+    name, _, relative = text[len("package://") :].partition("/")
+    roots = [Path(sys.prefix) / "share"]
+    for folder in site.getsitepackages() + [site.getusersitepackages()]:
+        roots += [Path(folder) / "cmeel.prefix" / "share"]
+    roots += [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+    for root in roots:
+        candidate = root / name / relative
+        if candidate.is_file():
+            return candidate
+    raise ModelError(f"package '{name}' has no file '{relative}' in {', '.join(str(r) for r in roots)}", text)
 
 
 def _names(value) -> tuple[str, ...] | None:
@@ -259,12 +292,13 @@ def loads(xml: str, source: str = "<string>", *, platform: str | None = None, re
     root = _parse_xml(xml, source)
     _check_tree(root, source)
     adopt_conventions(root, source)
-    Overrides(platform, reference, _names(task), orientation, _names(actuated)).apply(root)
+    overrides = Overrides(platform, reference, _names(task), orientation, _names(actuated))
+    overrides.apply(root)
     try:
         model = pin.buildModelFromXML(xml)
     except Exception as exc:  # pinocchio raises RuntimeError/ValueError with its own text
         raise ModelError(f"Pinocchio could not build the model: {exc}", source) from exc
-    return _Builder(root, xml, source, model).build()
+    return _Builder(root, xml, source, model, overrides).build()
 
 
 def _parse_xml(xml: str, source: str):
@@ -329,8 +363,9 @@ def _check_tree(root, source: str) -> None:
 class _Builder:
     """Reads the ``pkm:`` elements and assembles a Mechanism."""
 
-    def __init__(self, root, xml: str, source: str, model: pin.Model):
+    def __init__(self, root, xml: str, source: str, model: pin.Model, overrides: Overrides | None = None):
         self.root, self.xml, self.source, self.model = root, xml, source, model
+        self.overrides = overrides or Overrides()
         self.data = model.createData()
         self.q0 = pin.neutral(model)
         pin.framesForwardKinematics(model, self.data, self.q0)
@@ -445,6 +480,7 @@ class _Builder:
             platform_link=link,
             topology=topology,
             topology_note=note,
+            overrides=self.overrides,
         )
         self.check_structure(mech)
         return mech

@@ -1233,10 +1233,12 @@ def parse_pose(mech, pose) -> dict[str, float]:
     return out
 
 
-def build_scene(model_path=None, pose=None, sweep_path=None, port: int | None = None, **options) -> Scene:
+def build_scene(model_path=None, pose=None, sweep_path=None, port: int | None = None, model_options=None,
+                **options) -> Scene:
     """The scene of ``pkm-dhj view``: a pose, or a sweep (and, if given, a pose in it).
 
-    ``model_path`` may be omitted with a sweep (its ``model`` attribute is used).
+    ``model_path`` may be omitted with a sweep (its ``model`` attribute is used);
+    ``model_options`` are the keyword arguments of :func:`pkm_dhj.load`.
     Extra options go to :func:`show_sweep` or :func:`show_pose`.
     """
     from .configuration import solve_pose
@@ -1248,7 +1250,7 @@ def build_scene(model_path=None, pose=None, sweep_path=None, port: int | None = 
         if ds is None:
             raise ValueError("view needs a model file, or a sweep that names its model")
         model_path = ds.attrs["model"]
-    mech = load(model_path)
+    mech = load(model_path, **(model_options or {}))
     conf = solve_pose(mech, **parse_pose(mech, pose)) if pose is not None else None
     if ds is not None:
         return show_sweep(mech, ds, conf=conf, port=port, **options)
@@ -1256,7 +1258,7 @@ def build_scene(model_path=None, pose=None, sweep_path=None, port: int | None = 
 
 
 def view(model_path=None, pose=None, sweep_path=None, html=None, open_browser: bool = False,
-         port: int | None = None, out=None) -> int:
+         port: int | None = None, out=None, model_options=None) -> int:
     """``pkm-dhj view``: serve the scene on 127.0.0.1 until Ctrl-C, or write it as HTML.
 
     Args:
@@ -1267,12 +1269,13 @@ def view(model_path=None, pose=None, sweep_path=None, html=None, open_browser: b
         open_browser: open the page in the default browser.
         port: web server port (default: the first free from 7000).
         out: where to print (default: standard output).
+        model_options: keyword arguments of :func:`pkm_dhj.load` (platform, task, actuated...).
 
     Returns:
         the exit status: 0, or 1 when the server stopped by itself.
     """
     out = out if out is not None else sys.stdout
-    scene = build_scene(model_path, pose, sweep_path, port=port)
+    scene = build_scene(model_path, pose, sweep_path, port=port, model_options=model_options)
     try:
         if html is not None:
             path = scene.save_html(html)

@@ -293,10 +293,10 @@ def _replace(result, idx: np.ndarray, other) -> None:
 
 def _run_block(args):
     """Worker entry: sweep one block of the grid (the last axis split between workers)."""
-    source, xml, spec, axes, chunk_size = args
+    source, xml, overrides, spec, axes, chunk_size = args
     from .model import loads
 
-    mech = loads(xml, source)
+    mech = loads(xml, source, **overrides)
     sweeper = _Sweeper(mech, spec, axes, chunk_size, None)
     sweeper.run()
     return sweeper.kappa, sweeper.sv, sweeper.status, sweeper.residual, sweeper.joints, sweeper.pose
@@ -341,7 +341,8 @@ def _parallel(mech, spec, axes, chunk_size, workers, bar):
     import multiprocessing as mp
 
     splits = np.array_split(np.arange(len(axes[-1].values)), workers)
-    jobs = [(mech.source, mech.xml, spec, axes[:-1] + [Axis(axes[-1].name, axes[-1].values[s])], chunk_size)
+    options = mech.overrides.as_kwargs()
+    jobs = [(mech.source, mech.xml, options, spec, axes[:-1] + [Axis(axes[-1].name, axes[-1].values[s])], chunk_size)
             for s in splits]
     ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
     with ctx.Pool(workers) as pool:
