@@ -46,7 +46,7 @@ from .solve import PoseState, SolveResult, system
 RANK_TOL = 1e-9  # relative singular value (unit-free) below which a direction is taken as lost
 WELL_CONDITIONED = 1e-4  # relative singular value a generic sample must keep to be called well conditioned
 N_SAMPLES = 6  # configurations near the reference examined for the generic ranks
-SAMPLE_STEP = 0.05  # size of the random feasible motion to each sample [rad, or L for lengths]
+SAMPLE_STEP = 0.1  # size of the random feasible motion to each sample [rad, or L for lengths]
 
 
 @dataclass(frozen=True)
@@ -164,17 +164,27 @@ def feasible_motions(K: np.ndarray, n_feasible: int) -> tuple[np.ndarray, np.nda
     return np.swapaxes(Vt[:, n - n_feasible :, :], 1, 2), s
 
 
-def _relative(s: np.ndarray, k: int) -> np.ndarray:
-    """``s[:, k] / s[:, 0]`` (0 where there is no k-th value or s vanishes)."""
+def _relative(s: np.ndarray, k: int, scale: float = 0.0) -> np.ndarray:
+    """``s[:, k] / max(s[:, 0], scale)`` (0 where there is no k-th value or s vanishes).
+
+    ``scale`` as in :func:`_rank`: 1 for products of the unit-free T or S with an orthonormal basis.
+    """
     if k < 0 or k >= s.shape[1]:
         return np.zeros(s.shape[0]) if k >= 0 else np.ones(s.shape[0])
-    top = np.where(s[:, 0] > 0, s[:, 0], 1.0)
-    return np.where(s[:, 0] > 0, s[:, k] / top, 0.0)
+    top = np.maximum(s[:, 0], scale)
+    return np.where(top > 0, s[:, k] / np.where(top > 0, top, 1.0), 0.0)
 
 
-def _rank(s: np.ndarray, tol: float = RANK_TOL) -> int:
-    """Numerical rank of one matrix from its singular values (descending)."""
-    return int((s > tol * s[0]).sum()) if s.size and s[0] > 0 else 0
+def _rank(s: np.ndarray, scale: float = 0.0, tol: float = RANK_TOL) -> int:
+    """Numerical rank of one matrix from its singular values (descending).
+
+    Values below ``tol`` times the largest of ``s[0]`` and ``scale`` do not
+    count; ``scale`` = 1 for products of the unit-free T or S with an
+    orthonormal basis, whose entries are of order one even when the product
+    vanishes (a zero matrix has rank 0, not the rank of its rounding noise).
+    """
+    top = max(float(s[0]) if s.size else 0.0, scale)
+    return int((s > tol * top).sum()) if top > 0 else 0
 
 
 @dataclass
@@ -221,17 +231,17 @@ def loop_jacobian(mech, state: PoseState, fk: Placements) -> LoopJacobian:
     B = eq.S @ N  # (N, f, n_feasible): actuator rates of the feasible motions
     if n_feasible > f:
         s_A = np.linalg.svd(A, compute_uv=False)
-        gained = _relative(s_A, f) > RANK_TOL
+        gained = _relative(s_A, f, 1.0) > RANK_TOL
         flags.append((gained, "singular-constraint",
                       "constraint singularity: the platform gains a degree of freedom"))
         _, s_C, Vt_C = np.linalg.svd(np.concatenate([A, B], axis=1), full_matrices=True)
         keep = np.swapaxes(Vt_C[:, :f, :], 1, 2)  # (N, n_feasible, f): complement of the idle mobilities
         A, B = A @ keep, B @ keep
     U_A, s_Ap, Vt_A = np.linalg.svd(A, full_matrices=True)  # A: (N, 6, f)
-    flags.append((_relative(s_Ap, f - 1) < RANK_TOL, "singular-limb",
+    flags.append((_relative(s_Ap, f - 1, 1.0) < RANK_TOL, "singular-limb",
                   "serial singularity: an actuator can move while the platform stays still"))
     s_B = np.linalg.svd(B, compute_uv=False)
-    flags.append((_relative(s_B, f - 1) < RANK_TOL, "singular-actuation",
+    flags.append((_relative(s_B, f - 1, 1.0) < RANK_TOL, "singular-actuation",
                   "actuation singularity: the platform can move with every actuator locked"))
     safe = np.where(s_Ap > 0, s_Ap, 1.0)
     pinv_A = np.swapaxes(Vt_A, 1, 2) @ (np.swapaxes(U_A[:, :, :f], 1, 2) / safe[:, :, None])  # (N, f, 6)
@@ -252,7 +262,7 @@ def _platform_gain(eq: LoopEquations, idx: np.ndarray, n_null: int, f: int) -> n
     """At poses ``idx`` where K lost rank: do the enlarged feasible motions move the platform in > f ways?"""
     N, _ = feasible_motions(eq.K[idx], min(n_null, eq.K.shape[2]))
     s = np.linalg.svd(eq.T[idx] @ N, compute_uv=False)
-    return _relative(s, f) > RANK_TOL
+    return _relative(s, f, 1.0) > RANK_TOL
 
 
 # ---------------------------------------------------------------------------
@@ -288,7 +298,7 @@ def _ranks(mech, solved: SolveResult) -> _Ranks:
         _, s_C, Vt_C = np.linalg.svd(C, full_matrices=True)
     else:
         s_C, Vt_C = np.zeros(0), np.zeros((0, 0))
-    rank_T, rank_S, rank_TS = _rank(s_A), _rank(s_B), _rank(s_C)
+    rank_T, rank_S, rank_TS = _rank(s_A, 1.0), _rank(s_B, 1.0), _rank(s_C, 1.0)
     idle = N @ Vt_C[rank_TS:].T if N.shape[1] else np.zeros((n, 0))
     kept = [s_K[rank_K - 1] / s_K[0] if rank_K else 1.0, s_A[rank_T - 1] / s_A[0] if rank_T else 1.0,
             s_C[rank_TS - 1] / s_C[0] if rank_TS else 1.0]
@@ -336,7 +346,8 @@ def analyse_structure(mech, reference: SolveResult) -> LoopStructure:
     r = ranks[pick]
     n = sys.n_unknowns
     gains = _closure_rank_gains(mech, samples[pick])
-    idle_joints = tuple(_idle_joints(mech, r.idle_basis[:, k]) for k in range(r.idle_basis.shape[1]))
+    idle = _localised(r.idle_basis, len(sys.free_dofs))
+    idle_joints = tuple(_idle_joints(mech, idle[:, k]) for k in range(idle.shape[1]))
     return LoopStructure(
         n_rates=n,
         n_constraints=sys.n_equations,
@@ -366,6 +377,23 @@ def _closure_rank_gains(mech, solved: SolveResult) -> dict:
     return out
 
 
+def _localised(basis: np.ndarray, n_joints: int) -> np.ndarray:
+    """The same space as ``basis`` (n, k), each vector pinned to one joint (reduced echelon form).
+
+    Pivot joints are chosen by QR with column pivoting; the basis is then
+    recombined so that vector j is 1 at pivot j and 0 at the other pivots, so
+    idle motions that are separate (one spin per rod) come out separate.
+    """
+    import scipy.linalg
+
+    k = basis.shape[1]
+    if k == 0:
+        return basis
+    _, _, pivots = scipy.linalg.qr(basis[:n_joints].T, pivoting=True, mode="economic")
+    pivots = pivots[:k]
+    return basis @ np.linalg.inv(basis[pivots])
+
+
 def _idle_joints(mech, direction: np.ndarray) -> tuple[str, ...]:
     """Names of the joints an idle mobility turns (components above 10 % of the largest)."""
     sys = system(mech, "velocity")
@@ -391,5 +419,5 @@ def null_of_platform_map(mech, structure: LoopStructure) -> tuple[np.ndarray, np
     if not N.shape[1]:
         return np.zeros((N.shape[0], 0)), np.zeros((mech.f, 0))
     _, s, Vt = np.linalg.svd(A, full_matrices=True)
-    Z = N @ Vt[_rank(s):].T
+    Z = N @ Vt[_rank(s, 1.0):].T
     return Z, eq.S[0] @ Z

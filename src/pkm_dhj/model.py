@@ -672,6 +672,13 @@ class _Builder:
         st = analyse_structure(mech, reference)
         mech.structure = st
         mech.mobility = st.mobility
+        if st.reference_singular and st.conditioning < WELL_CONDITIONED:
+            raise MobilityError(
+                "the reference configuration q = 0 is singular and no well-conditioned configuration was found "
+                f"near it (best relative singular value {st.conditioning:.2g}); assemble the model at a "
+                "non-singular configuration",
+                self.source,
+            )
         elements = {c.name: c.element for c in mech.closures}
         for name, gain in st.closure_rank_gain.items():
             if gain == 0:
@@ -713,13 +720,6 @@ class _Builder:
             raise ModelError(
                 f"<pkm:task> names {len(mech.task)} coordinates ({' '.join(mech.task)}) but the mechanism has "
                 f"{f} degrees of freedom",
-                self.source,
-            )
-        if st.reference_singular and st.conditioning < WELL_CONDITIONED:
-            raise MobilityError(
-                "the reference configuration q = 0 is singular and no well-conditioned configuration was found "
-                f"near it (best relative singular value {st.conditioning:.2g}); assemble the model at a "
-                "non-singular configuration",
                 self.source,
             )
 

@@ -1,0 +1,243 @@
+"""Any loop topology (METHOD.md sec. 7): the graph derivation of J against independent oracles.
+
+* Delta (parallelogram forearms of S-S rods, idle spins), Stewart 6-UPS, 3-PRS
+  and a spherical 3-RRR wrist against the closed forms of ``tests/oracles.py``
+  (pure numpy, no pkm_dhj) at 50 random poses each: kappa and J_pa to 1e-9.
+* Per-limb (sec. 2) and graph (sec. 7) derivations agree on every model made
+  of serial limbs.
+* A serial arm (the UR5 of example-robot-data, loaded from the installed
+  package's own file): J_a is the inverse of Pinocchio's frame Jacobian.
+* Internal mobilities, generic mobility at a singular reference, and the
+  refusals of the graph analysis.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from oracles import ACTUATORS, ORACLES, SAMPLERS
+
+import pkm_dhj
+import pkm_dhj.graph
+from pkm_dhj import ClosureError, MobilityError, TopologyError
+
+RTOL = 1e-9
+N_POSES = 50
+SERIAL_LIMB_MODELS = ("3rps", "3rps_tree", "tricept", "3rrr", "stewart", "3prs", "spm")
+UR5 = "package://example-robot-data/robots/ur_description/urdf/ur5_robot.urdf"
+UR5_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint",
+              "wrist_3_joint")
+
+
+def _relative(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.abs(np.asarray(a) - np.asarray(b)).max() / np.abs(np.asarray(b)).max())
+
+
+@pytest.fixture(scope="module")
+def models(mechanisms):
+    out = dict(mechanisms)
+    for name in ("delta", "stewart", "3prs", "spm"):
+        out[name] = pkm_dhj.load(f"models/{name}.urdf")
+    return out
+
+
+@pytest.mark.parametrize("name", ["delta", "stewart", "3prs", "spm"])
+def test_model_against_its_closed_form(models, name):
+    """kappa, J_pa and the actuator values of the pipeline equal the model's own closed forms."""
+    mech = models[name]
+    rng = np.random.default_rng(2011)
+    for task in SAMPLERS[name](rng, N_POSES):
+        pose = dict(zip(mech.task, map(float, task)))
+        conf = pkm_dhj.solve_pose(mech, **pose)
+        d = conf.dexterity()
+        o = ORACLES[name](*task, rows=d.rows, p=d.spec.p, beta=d.spec.beta)
+        assert d.kappa == pytest.approx(o.kappa, rel=RTOL), (name, pose)
+        assert _relative(d.J_pa, o.J_pa) < RTOL, (name, pose)
+        q = np.array([conf.actuators[a] for a in ACTUATORS[name]])
+        assert np.abs(q - o.q).max() < 1e-9, (name, pose)
+
+
+@pytest.mark.parametrize("name", SERIAL_LIMB_MODELS)
+def test_limb_and_graph_derivations_agree(models, name):
+    """Sec. 2 (limb screw systems) and sec. 7 (loop velocity equations) give the same J_pa."""
+    mech = models[name]
+    assert mech.topology == "limbs"
+    ref = pkm_dhj.analysis.reference_solution(mech)
+    rng = np.random.default_rng(7)
+    # poses a random feasible motion away from the reference, through the forward problem
+    for _ in range(10):
+        values = {a: float(v) for a, v in zip(mech.actuator_names, rng.uniform(-0.03, 0.03, mech.f))}
+        conf = pkm_dhj.solve_forward(mech, **values)
+        limbs = conf.dexterity(derivation="limbs")
+        graph = conf.dexterity(derivation="graph")
+        assert graph.kappa == pytest.approx(limbs.kappa, rel=RTOL), (name, values)
+        assert _relative(graph.J_pa, limbs.J_pa) < RTOL, (name, values)
+        J_graph = conf.generalized_jacobian("graph")
+        assert J_graph.J.shape[1:] == (6, 6) and J_graph.limbs == []
+    assert ref.converged[0]
+
+
+def test_graph_J_annihilates_feasible_twists_and_returns_rates(models):
+    """J $t = [qdot_a; 0] on the feasible twists (eq. 8), checked by the forward problem's finite differences."""
+    mech = models["delta"]
+    conf = pkm_dhj.solve_pose(mech, x=0.05, y=-0.03, z=-0.48)
+    J = conf.generalized_jacobian().J[0]
+    h = 1e-6
+    for k, name in enumerate(mech.actuator_names):
+        moved = []
+        for sign in (1, -1):
+            values = dict(conf.actuators)
+            values[name] += sign * h
+            moved.append(pkm_dhj.solve_forward(mech, start=conf, **values))
+        v = (moved[0].p_world_Oprime - moved[1].p_world_Oprime) / (2 * h)
+        R = moved[0].R_world_platform @ moved[1].R_world_platform.T
+        w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / (4 * h)
+        rates = J @ np.concatenate([v, w])
+        expected = np.zeros(6)
+        expected[k] = 1.0
+        assert np.abs(rates - expected).max() < 1e-6, (name, rates)
+
+
+def test_idle_spins_of_ss_rods(models):
+    """Delta: six S-S rods, one idle spin each, mobility 3; the spins are reported rod by rod."""
+    mech = models["delta"]
+    st = mech.structure
+    assert mech.topology == "graph" and mech.mobility == 3 and mech.f == 3
+    assert st.idle == 6 and mech.idle == 6
+    rods = sorted({name.split("_")[0] for joints in st.idle_joints for name in joints})
+    assert rods == [f"rod{i}{j}" for i in (1, 2, 3) for j in (1, 2)]
+    assert all(len({n.split("_")[0] for n in joints}) == 1 for joints in st.idle_joints)
+    assert st.n_feasible == 9
+
+
+def test_delta_sweep_cells_equal_single_poses(models):
+    """Sweeps run unchanged on the graph path; every ok cell equals an independent cold single-pose solve."""
+    from pkm_dhj.workspace import sweep
+
+    mech = models["delta"]
+    ds = sweep(mech, ["x=-0.1:0.1:5", "y=-0.1:0.1:4", "z=-0.5:-0.4:3"], progress=False)
+    status = ds["status"].values
+    assert (status == 0).all()
+    kappa = ds["kappa"].values
+    for idx in np.ndindex(kappa.shape):
+        pose = {name: float(ds[name].values[i]) for name, i in zip(ds["kappa"].dims, idx)}
+        single = pkm_dhj.solve_pose(mech, **pose).dexterity().kappa
+        assert kappa[idx] == pytest.approx(single, rel=1e-9), pose
+
+
+def test_delta_forward_of_inverse(models):
+    mech = models["delta"]
+    conf = pkm_dhj.solve_pose(mech, x=0.08, y=0.02, z=-0.52)
+    back = pkm_dhj.solve_forward(mech, **conf.actuators)
+    assert np.abs(back.p_world_Oprime - conf.p_world_Oprime).max() < 1e-10
+    assert np.abs(back.R_world_platform - np.eye(3)).max() < 1e-10
+
+
+# ---------------------------------------------------------------------------
+# a serial arm from example-robot-data, loaded from the package's own file
+# ---------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def ur5():
+    return pkm_dhj.load(UR5, platform="tool0", task="x y z roll pitch yaw", orientation="rpy", actuated=UR5_JOINTS)
+
+
+def test_ur5_loads_at_its_singular_reference(ur5):
+    st = ur5.structure
+    assert ur5.topology == "graph" and ur5.mobility == 6 and ur5.idle == 0
+    assert st.reference_singular  # stretched out at q = 0: rank 5 there
+    assert st.n_constraints == 0 and st.n_rates == 6
+
+
+def test_ur5_J_a_is_the_inverse_frame_jacobian(ur5):
+    """One limb, six actuators: N = I, T = the frame Jacobian, S = I, so J_a = T^-1 (METHOD.md sec. 7)."""
+    model = ur5.model
+    data = model.createData()
+    frame = model.getFrameId("tool0")
+    rng = np.random.default_rng(3)
+    for _ in range(N_POSES):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        conf = pkm_dhj.solve_forward(ur5, **dict(zip(UR5_JOINTS, q)))
+        J_a = conf.generalized_jacobian().J_a[0]
+        pin.computeJointJacobians(model, data, conf.pinocchio_q())
+        pin.updateFramePlacements(model, data)
+        jac = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)  # [v; w] at tool0, world axes
+        if np.linalg.cond(jac) > 1e6:
+            continue
+        assert _relative(J_a, np.linalg.inv(jac)) < RTOL
+        assert np.abs(conf.p_world_Oprime - data.oMf[frame].translation).max() < 1e-12
+
+
+def test_ur5_kappa_from_the_command_line(capsys):
+    from pkm_dhj.cli import main
+
+    values = [f"{j}={v}" for j, v in zip(UR5_JOINTS, (0.3, -1.0, 1.2, -0.5, 0.7, 0.1))]
+    status = main(["kappa", UR5, "--platform", "tool0", "--task", "x,y,z,roll,pitch,yaw", "--orientation", "rpy",
+                   "--actuated", ",".join(UR5_JOINTS), "--actuators", *values, "--p", "100mm", "--json"])
+    assert status == 0
+    import json
+
+    out = json.loads(capsys.readouterr().out)
+    assert out["kappa"] == pytest.approx(np.linalg.cond(np.array(out["J_pa"])), rel=1e-12)
+    assert out["J_pa_units"] == "1/m"
+
+
+def test_reference_singular_without_well_conditioned_neighbour(monkeypatch):
+    """With samples only 0.005 rad from the stretched-out UR5, no well-conditioned configuration is found."""
+    monkeypatch.setattr(pkm_dhj.graph, "SAMPLE_STEP", 0.005)
+    with pytest.raises(MobilityError, match="reference configuration q = 0 is singular and no well-conditioned"):
+        pkm_dhj.load(UR5, platform="tool0", task="x y z roll pitch yaw", orientation="rpy", actuated=UR5_JOINTS)
+
+
+# ---------------------------------------------------------------------------
+# refusals of the graph analysis, each naming the file and the element
+# ---------------------------------------------------------------------------
+
+
+def _delta_text() -> str:
+    with open("models/delta.urdf") as fh:
+        return fh.read()
+
+
+def test_actuator_on_an_idle_spin(write_urdf):
+    text = _delta_text().replace('<pkm:actuated joint="arm3_R"/>', '<pkm:actuated joint="rod11_S3"/>')
+    with pytest.raises(MobilityError, match=r"actuated joints \['rod11_S3'\] can move while the platform stays still"):
+        pkm_dhj.load(write_urdf("idle_actuator", text))
+
+
+def test_delta_with_a_missing_actuator(write_urdf):
+    text = _delta_text().replace('<pkm:actuated joint="arm3_R"/>', "")
+    with pytest.raises(MobilityError, match="3 degrees of freedom, but 2 joints are declared actuated"):
+        pkm_dhj.load(write_urdf("delta_two", text))
+
+
+def test_closure_that_adds_no_constraint(write_urdf):
+    dup = '<pkm:closure name="again" type="spherical" frame1="rod11_tip" frame2="platform_P11"/>\n'
+    text = _delta_text().replace("</robot>", dup + "</robot>")
+    with pytest.raises(ClosureError, match="closure 'again' adds no constraint") as info:
+        pkm_dhj.load(write_urdf("no_constraint", text))
+    assert "no_constraint.urdf" in str(info.value) and "<pkm:closure name='again'>" in str(info.value)
+
+
+def test_platform_that_cannot_move(write_urdf):
+    weld = (
+        '<joint name="anchor_joint" type="fixed"><parent link="base"/><child link="anchor"/>'
+        '<origin xyz="0 0 -0.45" rpy="0 0 0"/></joint><link name="anchor"/>'
+        '<pkm:closure name="weld" type="fixed" frame1="anchor" frame2="platform"/>\n'
+    )
+    text = _delta_text().replace("</robot>", weld + "</robot>")
+    with pytest.raises(TopologyError, match="the platform 'platform' cannot move"):
+        pkm_dhj.load(write_urdf("welded", text))
+
+
+def test_detached_cycle_of_links(write_urdf):
+    cycle = (
+        '<link name="loose_a"/><link name="loose_b"/>'
+        '<joint name="ab" type="fixed"><parent link="loose_a"/><child link="loose_b"/></joint>'
+        '<joint name="ba" type="fixed"><parent link="loose_b"/><child link="loose_a"/></joint>\n'
+    )
+    text = _delta_text().replace("</robot>", cycle + "</robot>")
+    with pytest.raises(TopologyError, match=r"links \['loose_a', 'loose_b'\] are not connected to the base link"):
+        pkm_dhj.load(write_urdf("detached", text))
