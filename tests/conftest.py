@@ -17,7 +17,7 @@ import pytest
 import pkm_dhj
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
-MODEL_NAMES = ("3rps", "3rps_tree", "tricept", "3rrr")
+MODEL_NAMES = ("3rps", "3rps_tree", "tricept", "3rrr", "delta", "stewart", "3prs", "spm")
 
 
 def point_and_axis(row: str, p: float, beta) -> tuple[np.ndarray, np.ndarray]:

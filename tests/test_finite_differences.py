@@ -23,6 +23,7 @@ import pinocchio as pin
 import pytest
 
 import pkm_dhj
+from oracles import SAMPLERS, TASKS
 
 H = 1e-6  # actuator step [m or rad]
 RTOL = 1e-6  # relative to the largest entry of the matrix compared
@@ -30,8 +31,10 @@ N_POSES = 4
 
 
 def _poses(model: str, seed: int) -> list[dict[str, float]]:
-    """Random task coordinates inside the paper's workspaces [m, rad]."""
+    """Random task coordinates inside the paper's workspaces, or the documented ones of the oracles [m, rad]."""
     rng = np.random.default_rng(seed)
+    if model in SAMPLERS:
+        return [dict(zip(TASKS[model], map(float, task))) for task in SAMPLERS[model](rng, N_POSES)]
     out = []
     for _ in range(N_POSES):
         if model == "3rrr":  # planar: x, y within 40 mm, yaw within 0.3 rad
@@ -58,8 +61,13 @@ CASES = [
     ("tricept", {"method": "eq12", "rows": ("$0,30", "$4,10", "$4,20")}),
     ("3rps", {"rows": ("$1,20", "$2,20", "$4,10"), "p": 0.1, "beta": (0.0, 2 * math.pi / 3, 4 * math.pi / 3)}),
     ("3rrr", {}),  # revolute actuators (h in rad), revolute closures, overconstrained J
+    ("delta", {}),  # graph path: parallelograms of S-S rods with idle spins, revolute actuators
+    ("stewart", {}),  # 6-UPS, six task coordinates
+    ("3prs", {}),  # actuated vertical rails
+    ("spm", {}),  # pure rotations, overconstrained spherical wrist
 ]
-POSES = {name: _poses(name, seed) for name, seed in (("3rps", 11), ("3rps_tree", 12), ("tricept", 13), ("3rrr", 14))}
+SEEDS = {"3rps": 11, "3rps_tree": 12, "tricept": 13, "3rrr": 14, "delta": 15, "stewart": 16, "3prs": 17, "spm": 18}
+POSES = {name: _poses(name, seed) for name, seed in SEEDS.items()}
 PARAMS = [
     pytest.param(model, options, k, id=f"{model}-{'-'.join(options.get('rows', [options.get('method', 'model')]))}-{k}")
     for model, options in CASES
@@ -121,7 +129,7 @@ def test_inverse_dhj_against_finite_differences(solved, oracle, model, options, 
 
 
 @pytest.mark.parametrize("k", range(N_POSES))
-@pytest.mark.parametrize("model", ["3rps", "3rps_tree", "tricept"])
+@pytest.mark.parametrize("model", ["3rps", "3rps_tree", "tricept", "delta", "stewart", "3prs", "spm"])
 def test_generalized_jacobian_against_finite_differences(solved, model, k):
     conf, pairs = solved(model, k)
     gj = conf.generalized_jacobian()

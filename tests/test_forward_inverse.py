@@ -7,12 +7,15 @@ import numpy as np
 import pytest
 
 import pkm_dhj
+from oracles import SAMPLERS, TASKS
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
 
 
 def random_tasks(name: str, n: int, seed: int) -> list[dict[str, float]]:
     rng = np.random.default_rng(seed)
+    if name in SAMPLERS:
+        return [dict(zip(TASKS[name], map(float, task))) for task in SAMPLERS[name](rng, n)]
     out = []
     for _ in range(n):
         if name == "tricept":
@@ -26,15 +29,18 @@ def random_tasks(name: str, n: int, seed: int) -> list[dict[str, float]]:
     return out
 
 
-@pytest.mark.parametrize("name", ["3rps", "3rps_tree", "tricept", "3rrr"])
+@pytest.mark.parametrize("name", ["3rps", "3rps_tree", "tricept", "3rrr", "delta", "stewart", "3prs", "spm"])
 def test_forward_of_inverse_is_the_pose(name):
     mech = pkm_dhj.load(MODELS / f"{name}.urdf")
+    # idle spins (the Delta's rods) move nothing: the two solves need not agree on them
+    idle = {n for joints in mech.structure.idle_joints for n in joints}
+    kept = [k for k, n in enumerate(mech.dof_names) if n not in idle]
     for task in random_tasks(name, 5, seed=len(name)):
         pose = pkm_dhj.solve_pose(mech, **task)
         back = pkm_dhj.solve_forward(mech, **pose.actuators)
         np.testing.assert_allclose(back.R_world_platform, pose.R_world_platform, atol=1e-9)
         np.testing.assert_allclose(back.p_world_Oprime, pose.p_world_Oprime, atol=1e-9)
-        np.testing.assert_allclose(back.theta, pose.theta, atol=1e-8)
+        np.testing.assert_allclose(back.theta[kept], pose.theta[kept], atol=1e-8)
         near = pkm_dhj.solve_forward(mech, start=pose, **pose.actuators)
         np.testing.assert_allclose(near.theta, pose.theta, atol=1e-9)
         assert back.residual < 1e-10 and near.residual < 1e-10

@@ -79,8 +79,8 @@ def attachment_points(mech) -> np.ndarray:
     """Platform-side joint centres in R0 at q = 0, (k, 3) [m].
 
     Serial limbs: each limb's joint centre on the platform.  Otherwise the
-    origins of the closure frames fixed to the platform body and of the joints
-    hanging from it.
+    origins of the closure frames fixed to the platform body, of the joints
+    hanging from it and, in the tree layout, of the joint that carries it.
     """
     ref = reference_solution(mech)
     fk, R, p = ref.placements, ref.state.R[0], ref.state.p[0]
@@ -91,7 +91,7 @@ def attachment_points(mech) -> np.ndarray:
         frames = [fr for c in mech.closures for fr in (c.frame1, c.frame2) if fr.joint == body]
         model = mech.model
         frames += [FrameRef(model.names[j], j, np.eye(3), np.zeros(3)) for j in range(1, model.njoints)
-                   if model.parents[j] == body]
+                   if model.parents[j] == body or (j == body and not mech.floating)]
     out = []
     for frame in frames:
         _, pw = frame.world(fk.R[:, frame.joint], fk.p[:, frame.joint])
