@@ -21,9 +21,9 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from oracles import SAMPLERS, TASKS
 
 import pkm_dhj
-from oracles import SAMPLERS, TASKS
 
 H = 1e-6  # actuator step [m or rad]
 RTOL = 1e-6  # relative to the largest entry of the matrix compared

@@ -180,7 +180,8 @@ def _geared_urdf() -> str:
     <origin xyz="{vec(CRANK_PIVOT)}"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
   <link name="crank"/>
   <joint name="coupler" type="revolute"><parent link="crank"/><child link="coupler"/>
-    <origin xyz="{vec(K - CRANK_PIVOT)}"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    <origin xyz="{vec(K - CRANK_PIVOT)}"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
   <link name="coupler"/>
   <joint name="coupler_end" type="fixed"><parent link="coupler"/><child link="coupler_end"/>
     <origin xyz="{vec(Q - K)}"/></joint>

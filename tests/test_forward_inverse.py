@@ -5,9 +5,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from oracles import SAMPLERS, TASKS
 
 import pkm_dhj
-from oracles import SAMPLERS, TASKS
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
 
