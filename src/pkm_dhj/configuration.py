@@ -7,7 +7,6 @@ platform pose and the closure residual of one pose, computed once.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
@@ -90,21 +89,7 @@ class Configuration:
         return pinocchio_configuration(self.mechanism, self.theta, self.R_world_platform, self.p_world_Oprime)
 
     def _one(self) -> SolveResult:
-        r, k = self._result, self._index
-        st = r.state
-        from .kinematics import Placements
-
-        return SolveResult(
-            PoseState(st.theta[k : k + 1], st.R[k : k + 1], st.p[k : k + 1], st.angles[k : k + 1]),
-            r.residual[k : k + 1], r.worst[k : k + 1], r.converged[k : k + 1], r.iterations,
-            Placements(r.placements.R[k : k + 1], r.placements.p[k : k + 1], r.placements.axis[k : k + 1]),
-            None if r.limit_violation is None else r.limit_violation[k : k + 1],
-            None if r.flipped is None else r.flipped[k : k + 1],
-        )
-
-    @cached_property
-    def _default_batch(self):
-        return evaluate(self.mechanism, make_spec(self.mechanism), self._one(), keep_jacobian=True)
+        return self._result.take(slice(self._index, self._index + 1))
 
     def generalized_jacobian(self, derivation: str | None = None):
         """J = [J_a; J_c] (eq. 8) at O' in world axes.

@@ -19,6 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .batch import Batch
+
 REVOLUTE, PRISMATIC, FREEFLYER = "revolute", "prismatic", "freeflyer"
 
 def skew(v: np.ndarray) -> np.ndarray:
@@ -47,17 +49,21 @@ def joint_kind_and_axis(model: pin.Model, data: pin.Data, j: int) -> tuple[str, 
 
 
 @dataclass
-class Placements:
+class Placements(Batch):
     """World placements of every Pinocchio joint for N poses.
 
     ``R[:, j]`` (N, J, 3, 3) and ``p[:, j]`` (N, J, 3) [m] are the orientation and
     origin of joint frame ``j`` (index 0: the universe).  ``axis[:, j]`` is the
-    unit joint axis in world axes (zero for joints without one).
+    unit joint axis in world axes (zero for joints without one).  ``frames``,
+    when set, holds the world placements of the two frames of every closure
+    equation, ``((R1, p1), (R2, p2))`` each (N, 3, 3), (N, 3), as the pose
+    solver evaluated them (so its Jacobian need not recompute them).
     """
 
     R: np.ndarray
     p: np.ndarray
     axis: np.ndarray
+    frames: tuple | None = None
 
 
 class TreeKinematics:

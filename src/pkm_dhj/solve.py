@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .batch import Batch
 from .batched import cross
 from .closure import Closure, FrameRef
 from .errors import CoordinateError
@@ -47,7 +48,7 @@ def rodrigues(w: np.ndarray) -> np.ndarray:
 
 
 @dataclass
-class PoseState:
+class PoseState(Batch):
     """Poses of a batch: joint values, platform placement and pose coordinates.
 
     ``theta`` (N, ndof) [rad, m]; ``R`` (N, 3, 3) orientation of R0 in R;
@@ -60,12 +61,6 @@ class PoseState:
     p: np.ndarray
     angles: np.ndarray
 
-    def take(self, idx) -> PoseState:
-        return PoseState(self.theta[idx].copy(), self.R[idx].copy(), self.p[idx].copy(), self.angles[idx].copy())
-
-    def put(self, idx, other: PoseState) -> None:
-        self.theta[idx], self.R[idx], self.p[idx], self.angles[idx] = other.theta, other.R, other.p, other.angles
-
     @property
     def coords(self) -> np.ndarray:
         """The six pose coordinates (N, 6): x, y, z [m] and three angles [rad]."""
@@ -73,12 +68,13 @@ class PoseState:
 
 
 @dataclass
-class SolveResult:
-    """Outcome of a batched solve.
+class SolveResult(Batch):
+    """A batch of solved poses: the poses, their joint placements, residuals and flags.
 
-    ``residual`` (N,) is the largest closure residual [m or rad], ``worst`` (N,)
-    the name of the equation holding it, ``converged`` (N,) where it is below the
-    tolerance; ``placements`` are the joint placements at the solution.
+    ``state`` the poses; ``placements`` the joint placements at them;
+    ``residual`` (N,) the largest closure residual [m or rad], ``worst`` (N,)
+    the name of the equation holding it, ``converged`` (N,) where it is below
+    the tolerance; ``iterations`` the Newton iterations the batch took.
     """
 
     state: PoseState
@@ -249,14 +245,14 @@ class PoseSystem:
             f2 = self._frame(closure.frame2, virtual, state, fk)
             frames.append((f1, f2))
             res.append(closure.residual_and_jacobian(f1[0], f1[1], none, f2[0], f2[1], none)[0])
-        fk.frames = frames
+        fk.frames = tuple(frames)
         return (np.concatenate(res, axis=1) if res else np.zeros((n, 0))), fk
 
     def jacobian(self, state: PoseState, fk: Placements) -> np.ndarray:
         """Derivatives (N, m, n_unknowns) of the residuals with respect to the unknowns."""
         pose_axes = (state.p, self._rotation_axes(state))
         jac = []
-        frames = getattr(fk, "frames", None)
+        frames = fk.frames
         for k, (closure, virtual) in enumerate(self._equations()):
             if frames is not None:
                 (R1, p1), (R2, p2) = frames[k]
@@ -325,9 +321,7 @@ class PoseSystem:
         worst = np.zeros(n, int)
         done = np.zeros(n, bool)
         J_count = self.kin.njoints
-        out_R = np.zeros((n, J_count, 3, 3))
-        out_p = np.zeros((n, J_count, 3))
-        out_a = np.zeros((n, J_count, 3))
+        out = Placements(np.zeros((n, J_count, 3, 3)), np.zeros((n, J_count, 3)), np.zeros((n, J_count, 3)))
         active = np.arange(n)
         sub = state.take(active)
         iterations = 0
@@ -342,24 +336,24 @@ class PoseSystem:
             if ok.any():
                 idx = active[ok]
                 finished = sub.take(ok)
-                fk_ok = Placements(fk.R[ok], fk.p[ok], fk.axis[ok])
+                fk_ok = fk.take(ok)
                 self.finish(finished, fk_ok)
                 state.put(idx, finished)
-                out_R[idx], out_p[idx], out_a[idx] = fk_ok.R, fk_ok.p, fk_ok.axis
+                out.put(idx, fk_ok)
                 done[idx] = True
             if ok.all():
                 break
             if ok.any():
                 keep = ~ok
                 active, sub, r, err = active[keep], sub.take(keep), r[keep], err[keep]
-                fk = _subset(fk, keep)
+                fk = fk.take(keep)
                 if factor is not None:
                     factor = (factor[0],) + tuple(a[keep] for a in factor[1:])
                 previous = previous[keep] if previous is not None else None
             if iterations == max_iter:
                 self.finish(sub, fk)
                 state.put(active, sub)
-                out_R[active], out_p[active], out_a[active] = fk.R, fk.p, fk.axis
+                out.put(active, fk)
                 break
             quadratic = (
                 previous is not None
@@ -371,10 +365,10 @@ class PoseSystem:
             previous = err
             self.update(sub, self._step(r, factor))
             r, fk = self.residuals(sub)
-        placements = Placements(out_R, out_p, out_a)
+        placements = out
         flipped = np.zeros(n, bool)
         if done.any():
-            flips = self.flipped(state.take(done), Placements(out_R[done], out_p[done], out_a[done]))
+            flips = self.flipped(state.take(done), out.take(done))
             idx = np.flatnonzero(done)[flips]
             done[idx] = False
             flipped[idx] = True
@@ -543,15 +537,6 @@ class PoseSystem:
             self.set_task(state, values)
         else:
             self.set_actuators(state, values)
-
-
-def _subset(fk: Placements, keep: np.ndarray) -> Placements:
-    """Placements (and cached frame placements) of a subset of poses."""
-    out = Placements(fk.R[keep], fk.p[keep], fk.axis[keep])
-    frames = getattr(fk, "frames", None)
-    if frames is not None:
-        out.frames = [tuple((R[keep], p[keep]) for R, p in pair) for pair in frames]
-    return out
 
 
 def system(mech, mode: str) -> PoseSystem:

@@ -28,7 +28,7 @@ from .analysis import STATUS, DhjSpec, evaluate, make_spec
 from .closure import vee_antisym
 from .errors import CoordinateError
 from .rotations import rotation
-from .solve import PoseState, rodrigues, system
+from .solve import PoseState, SolveResult, rodrigues, system
 from .units import coordinate_kind, parse_kind, parse_quantity, unit_of
 
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
@@ -152,7 +152,7 @@ class _Sweeper:
             valid.append(ok)
             if self.progress is not None:
                 self.progress.update(n)
-        return _concatenate(states), np.concatenate(valid)
+        return PoseState.concatenate(states), np.concatenate(valid)
 
     def _solve(self, cells: np.ndarray, guess: PoseState, cold: np.ndarray):
         values = self.task_values(cells)
@@ -169,7 +169,7 @@ class _Sweeper:
             redo = cold | ~result.converged | (jump.max(axis=1, initial=0.0) > JUMP_LIMIT)
             if redo.any():
                 idx = np.flatnonzero(redo)
-                _replace(result, idx, sys.solve_from_reference(values[idx], tol=self.tol))
+                result.put(idx, sys.solve_from_reference(values[idx], tol=self.tol))
         self._queue(cells, result)
         return result.state, result.converged.copy()
 
@@ -185,7 +185,7 @@ class _Sweeper:
         if not self._pending:
             return
         cells = np.concatenate([c for c, _ in self._pending])
-        result = _concatenate_results([r for _, r in self._pending])
+        result = SolveResult.concatenate([r for _, r in self._pending])
         self._pending, self._pending_size = [], 0
         batch = evaluate(self.mech, self.spec, result, want_J_pa=False)
         self.kappa[cells] = batch.kappa
@@ -222,12 +222,8 @@ class _Sweeper:
                 kept.append(history[-1])
         if not collect:
             return None
-        return _concatenate([st for st, _ in kept]), np.concatenate([v for _, v in kept])
+        return PoseState.concatenate([st for st, _ in kept]), np.concatenate([v for _, v in kept])
 
-
-
-def _concatenate(states: list[PoseState]) -> PoseState:
-    return PoseState(*(np.concatenate(parts) for parts in zip(*((s.theta, s.R, s.p, s.angles) for s in states))))
 
 
 def _extrapolate(history: list[tuple[PoseState, np.ndarray]], sys) -> tuple[PoseState, np.ndarray]:
@@ -262,33 +258,6 @@ def _extrapolate(history: list[tuple[PoseState, np.ndarray]], sys) -> tuple[Pose
     if not sys.local_rotation:
         guess.R = rotation(sys.mech.orientation, guess.angles)
     return guess, run == 0
-
-
-def _concatenate_results(results):
-    if len(results) == 1:
-        return results[0]
-    from .kinematics import Placements
-    from .solve import SolveResult
-
-    cat = np.concatenate
-    return SolveResult(
-        _concatenate([r.state for r in results]), cat([r.residual for r in results]),
-        cat([r.worst for r in results]), cat([r.converged for r in results]), max(r.iterations for r in results),
-        Placements(cat([r.placements.R for r in results]), cat([r.placements.p for r in results]),
-                   cat([r.placements.axis for r in results])),
-        cat([r.limit_violation for r in results]),
-        cat([r.flipped for r in results]),
-    )
-
-
-def _replace(result, idx: np.ndarray, other) -> None:
-    """Overwrite poses ``idx`` of a solve result with those of another."""
-    for name in ("residual", "worst", "converged", "limit_violation", "flipped"):
-        getattr(result, name)[idx] = getattr(other, name)
-    result.state.put(idx, other.state)
-    result.placements.R[idx] = other.placements.R
-    result.placements.p[idx] = other.placements.p
-    result.placements.axis[idx] = other.placements.axis
 
 
 def _run_block(args):
