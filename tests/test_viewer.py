@@ -192,7 +192,7 @@ def test_close_stops_the_server_and_is_idempotent():
 def test_sweep_scene_holds_links_points_failed_cells_and_legend(scene_3rps, mechanisms, sweeps):
     mech, ds = mechanisms["3rps"], sweeps["3rps"]
     objects = scene_3rps.objects()
-    links = {f"{viewer.VISUALS}/{g.name}" for g in mech.geometry_model().geometryObjects}
+    links = {f"{viewer.VISUALS}/{g.name}" for g in viewer.geometry_model(mech).geometryObjects}
     assert links <= set(objects), f"missing link visuals: {sorted(links - set(objects))}"
     for axis in "xyz":
         assert f"{viewer.PKM}/platform_frame/{axis}" in objects
@@ -299,7 +299,7 @@ def test_pose_scene_shows_links_platform_frame_and_kappa(mechanisms, name):
     kappa = conf.dexterity().kappa
     with viewer.show_pose(mech, conf) as scene:
         objects = scene.objects()
-        for g in mech.geometry_model().geometryObjects:
+        for g in viewer.geometry_model(mech).geometryObjects:
             assert objects.get(f"{viewer.VISUALS}/{g.name}") == "Mesh", g.name
         assert viewer.LEGEND in objects
         T = np.array(scene.record[f"{viewer.PKM}/platform_frame"]["transform"]).reshape(4, 4).T
@@ -352,7 +352,7 @@ def test_static_html_is_self_contained_and_holds_the_scene(html_3rps, mechanisms
     assert "MeshCat.Viewer" in html and "viewer.connect" not in html
     commands = html_commands(html)
     objects = {c["path"]: c["object"] for c in commands if c["type"] == "set_object"}
-    for g in mechanisms["3rps"].geometry_model().geometryObjects:
+    for g in viewer.geometry_model(mechanisms["3rps"]).geometryObjects:
         assert f"{viewer.VISUALS}/{g.name}" in objects, g.name
     for path in (f"{viewer.PKM}/sweep/points", f"{viewer.PKM}/sweep/failed", viewer.LEGEND):
         assert path in objects, path

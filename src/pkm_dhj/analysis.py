@@ -30,7 +30,7 @@ from .homogeneous import (
     units_verdict,
 )
 from .jacobian import GeneralizedJacobian, jacobian_at
-from .solve import SolveResult, system
+from .solve import SolveResult
 
 SINGULAR_TOL = 1e-10  # relative singular value of the (unit-normalised) J at a singularity
 KAPPA_MAX = 1e10  # condition numbers above this are reported as a singularity
@@ -68,11 +68,8 @@ class DhjSpec:
 
 
 def reference_solution(mech) -> SolveResult:
-    """The reference configuration q = 0 as a one-pose solve result (computed once per mechanism)."""
-    if "reference_solution" not in mech._cache:
-        sys = system(mech, "inverse")
-        mech._cache["reference_solution"] = sys.solve(sys.reference_state(1))
-    return mech._cache["reference_solution"]
+    """The reference configuration q = 0 as a one-pose solve result (solved by the loader)."""
+    return mech.reference
 
 
 def attachment_points(mech) -> np.ndarray:

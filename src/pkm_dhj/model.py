@@ -20,7 +20,7 @@ Gepetto way are read too (:mod:`pkm_dhj.conventions`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -30,9 +30,10 @@ from lxml import etree
 from .closure import CLOSURE_TYPES, Closure, FrameRef, perpendiculars
 from .conventions import adopt as adopt_conventions
 from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError
-from .graph import LoopStructure
+from .graph import WELL_CONDITIONED, LoopStructure, analyse_structure, null_of_platform_map
 from .kinematics import FREEFLYER, PRISMATIC, REVOLUTE, TreeKinematics
 from .rotations import ORIENTATIONS
+from .solve import PoseSystem, SolveResult
 from .units import parse_quantity
 
 NAMESPACE = "urn:pkm-dhj:1"
@@ -94,9 +95,17 @@ class JacobianSettings:
     independent: str = "translation"
 
 
-@dataclass
+@dataclass(frozen=True)
 class Mechanism:
-    """A loaded, validated parallel mechanism."""
+    """A loaded, validated parallel mechanism (immutable).
+
+    Besides the description read from the file (model, closures, limbs,
+    actuators, task), the loader stores what follows from it: ``structure``,
+    the generic dimensions of the loop velocity equations (mobility, idle
+    mobilities, METHOD.md sec. 7), and ``reference``, the solved reference
+    configuration q = 0 (joint placements included).  Pose solvers are built
+    on first use by :meth:`system`.
+    """
 
     name: str
     source: str
@@ -118,7 +127,16 @@ class Mechanism:
     topology_note: str = ""
     overrides: Overrides = field(default_factory=lambda: Overrides())
     structure: LoopStructure | None = field(default=None, repr=False)
-    _cache: dict = field(default_factory=dict, repr=False)
+    reference: SolveResult | None = field(default=None, repr=False)
+    _systems: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def system(self, mode: str) -> PoseSystem:
+        """The pose solver of this mechanism for ``mode`` (``"inverse"``, ``"forward"`` or ``"velocity"``)."""
+        if mode not in self._systems:
+            if mode not in ("inverse", "forward", "velocity"):
+                raise ValueError(f"mode must be 'inverse', 'forward' or 'velocity', not '{mode}'")
+            self._systems[mode] = PoseSystem(self, mode)
+        return self._systems[mode]
 
     @property
     def digest(self) -> str:
@@ -156,14 +174,6 @@ class Mechanism:
     def f(self) -> int:
         """Degrees of freedom of the mechanism (number of actuators)."""
         return len(self.actuators)
-
-    def geometry_model(self, kind=pin.GeometryType.VISUAL) -> pin.GeometryModel:
-        """Pinocchio visual (or collision) geometry of the URDF."""
-        key = ("geometry", kind)
-        if key not in self._cache:
-            dirs = [str(Path(self.source).resolve().parent)] if Path(self.source).exists() else []
-            self._cache[key] = pin.buildGeomFromUrdfString(self.model, self.xml, kind, package_dirs=dirs)
-        return self._cache[key]
 
     @property
     def idle(self) -> int:
@@ -482,6 +492,10 @@ class _Builder:
             topology_note=note,
             overrides=self.overrides,
         )
+        velocity = mech.system("velocity")
+        reference = velocity.solve(velocity.reference_state(1))
+        structure = analyse_structure(mech, reference)
+        mech = replace(mech, structure=structure, reference=reference, mobility=structure.mobility)
         self.check_structure(mech)
         return mech
 
@@ -664,14 +678,7 @@ class _Builder:
         actuators, a task of the wrong size, and a singular reference
         configuration with no well-conditioned one nearby.
         """
-        from .graph import WELL_CONDITIONED, analyse_structure, null_of_platform_map
-        from .solve import system
-
-        sys = system(mech, "velocity")
-        reference = sys.solve(sys.reference_state(1))
-        st = analyse_structure(mech, reference)
-        mech.structure = st
-        mech.mobility = st.mobility
+        st = mech.structure
         if st.reference_singular and st.conditioning < WELL_CONDITIONED:
             raise MobilityError(
                 "the reference configuration q = 0 is singular and no well-conditioned configuration was found "

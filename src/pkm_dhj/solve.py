@@ -502,17 +502,8 @@ class PoseSystem:
     def reference_state(self, n: int) -> PoseState:
         """The reference configuration q = 0, repeated n times."""
         mech = self.mech
-        key = "reference_state"
-        if key not in mech._cache:
-            theta = np.zeros((1, self.kin.ndof))
-            fk = self.kin.reference()
-            plat = mech.platform
-            R, p = plat.world(fk.R[:, plat.joint], fk.p[:, plat.joint])
-            mech._cache[key] = PoseState(theta, R, p, angles_from_rotation(mech.orientation, R))
-        ref = mech._cache[key]
-        return PoseState(
-            np.repeat(ref.theta, n, 0), np.repeat(ref.R, n, 0), np.repeat(ref.p, n, 0), np.repeat(ref.angles, n, 0)
-        )
+        ref = mech.reference.state if mech.reference is not None else reference_pose(mech)
+        return PoseState.concatenate([ref] * n) if n > 1 else ref.take(slice(None))
 
     def set_task(self, state: PoseState, task_values: np.ndarray) -> None:
         """Write task coordinates (N, f) [SI] into a state."""
@@ -540,11 +531,17 @@ class PoseSystem:
 
 
 def system(mech, mode: str) -> PoseSystem:
-    """The (cached) pose system of a mechanism for ``mode``."""
-    key = ("system", mode)
-    if key not in mech._cache:
-        mech._cache[key] = PoseSystem(mech, mode)
-    return mech._cache[key]
+    """The pose system of a mechanism for ``mode`` (see :meth:`pkm_dhj.model.Mechanism.system`)."""
+    return mech.system(mode)
+
+
+def reference_pose(mech) -> PoseState:
+    """The pose at q = 0 (one pose): zero joint values, the platform where the tree puts it."""
+    kin = mech.kinematics
+    fk = kin.reference()
+    plat = mech.platform
+    R, p = plat.world(fk.R[:, plat.joint], fk.p[:, plat.joint])
+    return PoseState(np.zeros((1, kin.ndof)), R, p, angles_from_rotation(mech.orientation, R))
 
 
 def task_array(mech, coordinates: dict[str, float]) -> np.ndarray:

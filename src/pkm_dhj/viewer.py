@@ -780,6 +780,15 @@ def _describe_pose(conf) -> str:
 # ---------------------------------------------------------------------------
 
 
+def geometry_model(mech, kind=None):
+    """Pinocchio visual (or collision) geometry of the mechanism's URDF, meshes found beside the file."""
+    import pinocchio as pin
+
+    kind = pin.GeometryType.VISUAL if kind is None else kind
+    dirs = [str(Path(mech.source).resolve().parent)] if Path(mech.source).exists() else []
+    return pin.buildGeomFromUrdfString(mech.model, mech.xml, kind, package_dirs=dirs)
+
+
 def _reset(scene: Scene, mech):
     """Clear what a previous show_* drew and (re)load the URDF visuals; returns Pinocchio's visualizer."""
     from pinocchio.visualize import MeshcatVisualizer
@@ -789,7 +798,7 @@ def _reset(scene: Scene, mech):
             scene.delete(path)
     if scene.animation is not None and scene.animation["animations"]:  # stop it in open browsers too
         scene.send("set_animation", ANIMATION_NODE, animations=[], options={"play": False})
-    robot = MeshcatVisualizer(mech.model, None, mech.geometry_model())
+    robot = MeshcatVisualizer(mech.model, None, geometry_model(mech))
     robot.initViewer(viewer=scene.vis, open=False, loadModel=False)
     robot.loadViewerModel(rootNodeName="pinocchio")
     scene.robot, scene.mechanism = robot, mech

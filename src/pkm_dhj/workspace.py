@@ -107,8 +107,10 @@ def check_axes(mech, axes: list[Axis]) -> None:
 class _Sweeper:
     """Solves and evaluates a grid slice by slice."""
 
-    def __init__(self, mech, spec: DhjSpec, axes: list[Axis], chunk_size: int, progress, tol: float | None = None):
+    def __init__(self, mech, spec: DhjSpec, axes: list[Axis], chunk_size: int, progress, tol: float | None = None,
+                 poses: np.ndarray | None = None):
         self.mech, self.spec, self.axes = mech, spec, axes
+        self.poses = poses  # an explicit list of task poses (P, f) instead of the grid of ``axes``
         self.tol = SWEEP_TOL * max(1.0, mech.length_scale) if tol is None else tol
         self.sys = system(mech, "inverse")
         self.chunk_size = chunk_size
@@ -127,6 +129,9 @@ class _Sweeper:
         self._pending_size = 0
 
     def task_values(self, flat_index: np.ndarray) -> np.ndarray:
+        """Task coordinates (n, f) of cells given by flat index: grid points, or rows of the pose list."""
+        if self.poses is not None:
+            return self.poses[flat_index]
         multi = np.unravel_index(flat_index, self.shape)
         values = np.empty((len(flat_index), self.mech.f))
         for axis, idx in zip(self.axes, multi):
@@ -357,8 +362,8 @@ def sweep_poses(mech, poses: np.ndarray, spec: DhjSpec | None = None, chunk_size
         raise CoordinateError(f"{mech.name}: poses need {mech.f} columns ({' '.join(mech.task)}), got {poses.shape[1]}")
     spec = spec or make_spec(mech)
     axes = [Axis("sample", np.arange(len(poses), dtype=float))]
-    sweeper = _Sweeper(mech, spec, axes, chunk_size, _progress_bar(len(poses), progress, f"poses {mech.name}"))
-    sweeper.task_values = lambda cells: poses[cells]
+    sweeper = _Sweeper(mech, spec, axes, chunk_size, _progress_bar(len(poses), progress, f"poses {mech.name}"),
+                       poses=poses)
     sweeper.solve_cells(np.arange(len(poses)), None)
     sweeper.flush()
     if sweeper.progress is not None:
