@@ -123,8 +123,8 @@ def test_sweep_and_plot(tmp_path, capsys):
     assert png.stat().st_size > 10_000
 
 
-@pytest.mark.skipif(shutil.which("pkm-dhj") is None, reason="the pkm-dhj entry point is not installed")
 def test_installed_entry_point():
+    assert shutil.which("pkm-dhj") is not None, "the pkm-dhj entry point is not installed (pip install -e .)"
     done = subprocess.run(["pkm-dhj", "kappa", RPS, "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--json"],
                           capture_output=True, text=True, check=True)
     assert json.loads(done.stdout)["kappa"] == pytest.approx(
@@ -185,5 +185,7 @@ def test_more_user_mistakes_give_one_line(tmp_path, capsys):
 
 
 def test_unitless_angle_beyond_a_turn_warns(capsys):
-    assert main(["kappa", RPS, "--pose", "z=0.5364", "theta=33", "psi=335deg", "--no-limits", "--json"]) in (0, 2)
-    assert "did you mean 33deg" in capsys.readouterr().err
+    assert main(["kappa", RPS, "--pose", "z=0.5364", "theta=33", "psi=335deg", "--no-limits", "--json"]) == 0
+    captured = capsys.readouterr()
+    assert "did you mean 33deg" in captured.err
+    assert json.loads(captured.out)["pose"]["theta"] == pytest.approx(33.0)

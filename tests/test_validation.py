@@ -577,8 +577,7 @@ def test_constraint_singularity():
     k2 = pkm_dhj.solve_pose(mech, z=0.6, theta=0.001, psi=0.0).dexterity().kappa
     assert 50 < k1 < k2 and k2 / k1 == pytest.approx(10.0, rel=0.05)
     conf = _level_pose(mech)
-    if conf is None:
-        pytest.skip("the pose solver converged onto none of the (singular) level poses; nothing to classify")
+    assert conf is not None, "the pose solver converged onto none of the (singular) level poses"
     assert abs(conf.coordinates["theta"]) < 1e-9
     # independent oracle: the constraint force lines through A_i along the R axes s_i have rank 2
     R = conf.R_world_platform

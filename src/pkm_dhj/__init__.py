@@ -25,6 +25,7 @@ from .errors import (
     OptionError,
     PkmError,
     SingularityError,
+    SweepFileError,
     TopologyError,
     UnreachablePoseError,
 )
@@ -50,6 +51,7 @@ __all__ = [
     "OptionError",
     "PkmError",
     "SingularityError",
+    "SweepFileError",
     "TopologyError",
     "UnreachablePoseError",
     "load",

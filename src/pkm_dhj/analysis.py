@@ -51,6 +51,8 @@ class DhjSpec:
         independent: for eq. 14, ``"translation"`` or ``"rotation"``.
         chosen_by: ``"user"``, ``"motion type 1T2R"``, ``"systematic rule"``...
         units: the units verdict.
+        beta_from: where beta came from (``"user"``, ``"model file"``, the
+            platform joint centres' angles, or the paper's angles and why).
     """
 
     method: str
@@ -60,6 +62,7 @@ class DhjSpec:
     independent: str
     chosen_by: str
     units: Units
+    beta_from: str = ""
 
     @cached_property
     def J_pa0(self) -> np.ndarray:
@@ -96,25 +99,27 @@ def attachment_points(mech) -> np.ndarray:
     return np.array(out).reshape(-1, 3)
 
 
-def default_points(mech) -> tuple[float | None, tuple[float, ...]]:
+def default_points(mech) -> tuple[float | None, tuple[float, ...], str]:
     """Point-set size p (platform joint circle radius) and angles beta from the attachments.
 
     p is the mean in-plane distance from O' of the platform-side joint centres
     (those off O', :func:`attachment_points`); beta are their position angles
     when there are exactly three of them, else the paper's 11 pi/6 - (i - 1) 2 pi/3.
     p is None when no joint centre lies off O' (a serial arm, a wrist with
-    every joint at its centre): the caller must give it.
+    every joint at its centre): the caller must give it.  The third value
+    says where beta came from, for the output.
     """
     points = attachment_points(mech)
     radius = np.hypot(points[:, 0], points[:, 1])
     off = radius > 1e-6 * mech.length_scale
+    paper = "the paper's default, 11 pi/6 - (i - 1) 2 pi/3"
     if not off.any():
-        return None, DEFAULT_BETA
+        return None, DEFAULT_BETA, f"{paper} (no platform joint centre off O')"
     p = float(radius[off].mean())
-    beta = DEFAULT_BETA
     if off.sum() == 3:
         beta = tuple(float(math.atan2(y, x)) for x, y in points[off, :2])
-    return p, beta
+        return p, beta, "the angles of the three platform joint centres"
+    return p, DEFAULT_BETA, f"{paper} (the platform has {int(off.sum())} joint centres off O', not 3)"
 
 
 def permitted_twists_at_reference(mech) -> np.ndarray:
@@ -161,8 +166,8 @@ def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, inde
     if independent not in ("translation", "rotation"):
         raise OptionError(f"independent must be 'translation' or 'rotation', not '{independent}'")
     units = units_verdict(mech.actuator_kinds, method, independent, mech.actuator_names, f"{mech.name} ({mech.source})")
-    p_default, beta_default = default_points(mech) if (p is None and settings.radius is None) or (
-        beta is None and settings.angles is None) else (None, None)
+    p_default, beta_default, beta_note = default_points(mech) if (p is None and settings.radius is None) or (
+        beta is None and settings.angles is None) else (None, None, "")
     p = p if p is not None else settings.radius if settings.radius is not None else p_default
     if p is None:
         raise ModelError(
@@ -172,6 +177,7 @@ def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, inde
         )
     if not (np.isfinite(p) and p > 0):
         raise OptionError(f"the size p of the point set must be a positive length, got {p}")
+    beta_from = "user" if beta is not None else "model file" if settings.angles is not None else beta_note
     beta = tuple(beta) if beta is not None else settings.angles if settings.angles is not None else beta_default
     if len(beta) != 3 or not np.all(np.isfinite(beta)):
         raise OptionError(f"beta needs three finite angles, got {beta}")
@@ -184,7 +190,7 @@ def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, inde
                 f"eq. 14 with {independent} coordinates needs the task coordinates {' '.join(wanted)}; "
                 f"{mech.name} has {' '.join(mech.task)} (use eq. 12 with point rows)"
             )
-        return DhjSpec("eq14", (), float(p), beta, independent, "partitioned form", units)
+        return DhjSpec("eq14", (), float(p), beta, independent, "partitioned form", units, beta_from)
     if rows is not None:
         rows, chosen = tuple(rows), "user"
     elif motion is not None or (not systematic and settings.rows is None and settings.motion is not None):
@@ -204,7 +210,7 @@ def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, inde
     row_indices(rows)
     if len(rows) != mech.f:
         raise OptionError(f"{len(rows)} rows given ({' '.join(rows)}) for {mech.name}, which has f = {mech.f}")
-    return DhjSpec("eq12", tuple(rows), float(p), beta, independent, chosen, units)
+    return DhjSpec("eq12", tuple(rows), float(p), beta, independent, chosen, units, beta_from)
 
 
 @dataclass

@@ -2,8 +2,10 @@
 
 NumPy's stacked LAPACK calls (``svd``, ``qr``) cost a few microseconds per
 6 x 6 matrix; the loops here run over the (at most six) columns instead of
-over the poses, which is several times faster for the small matrices of screw
-theory.
+over the poses.  For the QR of the limb screw problems this is only modestly
+faster: measured at N = 1024 (factor and apply Q to the needed columns,
+against ``np.linalg.qr(mode="complete")`` and a product), 1.07x for 6 x 5,
+1.15x for 5 x 3 and 1.6x for 6 x 2 matrices.
 """
 
 from __future__ import annotations

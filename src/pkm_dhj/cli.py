@@ -318,6 +318,7 @@ def cmd_kappa(args) -> int:
         "units_note": spec.units.note,
         "p": spec.p,
         "beta": [float(b) for b in spec.beta],
+        "beta_from": spec.beta_from,
         "rows_chosen_by": spec.chosen_by,
     })
     if args.json:
@@ -327,6 +328,8 @@ def cmd_kappa(args) -> int:
     rows += [
         ("method", d.method + (f", rows {' '.join(d.rows)} ({spec.chosen_by}), p = {1000 * spec.p:.3f} mm"
                                if d.method == "eq12" else f" ({spec.independent} coordinates)")),
+        *([("beta", "  ".join(f"{math.degrees(b):.6g}" for b in spec.beta) + f" deg ({spec.beta_from})")]
+          if d.method == "eq12" else []),
         ("kappa(J_pa)", f"{d.kappa:.12g}"),
         ("singular values", "  ".join(f"{s:.9g}" for s in d.singular_values) + f"  [{spec.units.unit}]"),
         ("units", spec.units.note),
@@ -339,7 +342,8 @@ def cmd_kappa(args) -> int:
 
 
 def cmd_sweep(args) -> int:
-    from .workspace import CHUNK_SIZE, figures_of_merit, save, sweep, sweep_poses
+    from .results import figures_of_merit, save
+    from .workspace import CHUNK_SIZE, sweep, sweep_poses
 
     check_output(args.output)
     warn_unitless(args.grid, "grid")
@@ -373,7 +377,7 @@ def cmd_sweep(args) -> int:
 
 def cmd_plot(args) -> int:
     from .plots import plot_sweep
-    from .workspace import open_sweep
+    from .results import open_sweep
 
     check_output(args.output, formats=_image_formats())
     ds = open_sweep(args.sweep)
@@ -394,7 +398,7 @@ COMMANDS = {"solve": cmd_solve, "kappa": cmd_kappa, "sweep": cmd_sweep, "plot": 
 
 
 def main(argv=None) -> int:
-    from .errors import PkmError
+    from .errors import JointLimitError, PkmError
 
     argv = sys.argv[1:] if argv is None else list(argv)
     args = get_argument_parser().parse_args(argv)
@@ -402,7 +406,9 @@ def main(argv=None) -> int:
     try:
         return COMMANDS[args.command](args)
     except PkmError as exc:
-        text = str(exc).replace("pass check_limits=False to ignore the limits", "use --no-limits to ignore them")
+        if isinstance(exc, JointLimitError):
+            exc = exc.with_remedy("use --no-limits to ignore them")
+        text = str(exc)
         print(f"pkm-dhj: error: {text}", file=sys.stderr)
         return 2
     except OSError as exc:

@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .batched import cross
+from .rotations import vee_antisym
 
 # position constraint kind, orientation constraint kind, permissions (kind, direction, frame)
 CLOSURE_TYPES: dict[str, tuple[str, str | None, tuple[tuple[str, str, int], ...]]] = {
@@ -65,11 +66,6 @@ def perpendiculars(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     u = np.cross(axis, helper)
     u /= np.linalg.norm(u)
     return u, np.cross(axis, u)
-
-
-def vee_antisym(E: np.ndarray) -> np.ndarray:
-    """``vee((E - E^T) / 2)`` of rotation matrices (N, 3, 3): sin(angle) * axis."""
-    return 0.5 * np.stack([E[:, 2, 1] - E[:, 1, 2], E[:, 0, 2] - E[:, 2, 0], E[:, 1, 0] - E[:, 0, 1]], axis=-1)
 
 
 @dataclass(frozen=True)

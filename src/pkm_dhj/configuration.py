@@ -153,7 +153,7 @@ def _raise_unreachable(mech, result: SolveResult, what: str, check_limits: bool 
         name, value = mech.dof_names[d], float(result.state.theta[0, d])
         raise JointLimitError(
             f"{mech.name}: {what} puts joint '{name}' at {value:.6g} (m or rad), outside its URDF limits "
-            f"[{lower[d]:.6g}, {upper[d]:.6g}]; pass check_limits=False to ignore the limits",
+            f"[{lower[d]:.6g}, {upper[d]:.6g}]",
             name, value, float(lower[d]), float(upper[d]),
         )
     if result.flipped is not None and result.flipped[0]:

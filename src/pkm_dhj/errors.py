@@ -81,12 +81,20 @@ class JointLimitError(UnreachablePoseError):
 
     Attributes:
         joint: the joint's name; value, lower, upper [rad or m].
+        remedy: how to ignore the limits, the last part of the message; a
+            front end words it its own way with :meth:`with_remedy`.
     """
 
-    def __init__(self, message: str, joint: str, value: float, lower: float, upper: float):
+    REMEDY = "pass check_limits=False to ignore the limits"
+
+    def __init__(self, message: str, joint: str, value: float, lower: float, upper: float, remedy: str = REMEDY):
         self.joint, self.value, self.lower, self.upper = joint, value, lower, upper
-        PkmError.__init__(self, message)
-        self.closure, self.residual = None, 0.0
+        self.problem, self.remedy = message, remedy
+        super().__init__(f"{message}; {remedy}", closure="", residual=0.0)
+
+    def with_remedy(self, remedy: str) -> JointLimitError:
+        """The same error, its remedy worded for another front end (e.g. ``use --no-limits``)."""
+        return JointLimitError(self.problem, self.joint, self.value, self.lower, self.upper, remedy)
 
 
 class SingularityError(PkmError):
@@ -99,6 +107,18 @@ class SingularityError(PkmError):
     def __init__(self, message: str, kind: str):
         self.kind = kind
         super().__init__(message)
+
+
+class SweepFileError(PkmError):
+    """A sweep file is missing, unreadable, not a sweep, or was made with another model.
+
+    Attributes:
+        path: the file.
+    """
+
+    def __init__(self, message: str, path: str | None = None):
+        self.path = path
+        super().__init__(f"{path}: {message}" if path is not None else message)
 
 
 class ViewerError(PkmError):

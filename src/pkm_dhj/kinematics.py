@@ -20,13 +20,9 @@ import numpy as np
 import pinocchio as pin
 
 from .batch import Batch
+from .rotations import skew
 
 REVOLUTE, PRISMATIC, FREEFLYER = "revolute", "prismatic", "freeflyer"
-
-def skew(v: np.ndarray) -> np.ndarray:
-    """Cross-product matrix of a 3-vector."""
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
 
 def joint_kind_and_axis(model: pin.Model, data: pin.Data, j: int) -> tuple[str, np.ndarray | None]:
     """Classify Pinocchio joint ``j``: (kind, unit axis in the joint frame).

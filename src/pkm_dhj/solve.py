@@ -29,22 +29,10 @@ from .batched import cross
 from .closure import Closure, FrameRef
 from .errors import CoordinateError
 from .kinematics import FREEFLYER, PRISMATIC, Placements
-from .rotations import angles_from_rotation, angular_axes, rotation
+from .rotations import angles_from_rotation, angular_axes, rodrigues, rotation
 
 MAX_STEP_ANGLE = 0.3  # [rad] largest change of an angle per iteration
 MAX_STEP_LENGTH = 0.3  # [length_scale] largest change of a length per iteration
-
-
-def rodrigues(w: np.ndarray) -> np.ndarray:
-    """Rotation matrices exp([w]x) of rotation vectors (N, 3)."""
-    angle = np.linalg.norm(w, axis=1)
-    safe = np.where(angle > 1e-300, angle, 1.0)
-    k = w / safe[:, None]
-    K = np.zeros((w.shape[0], 3, 3))
-    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -k[:, 2], k[:, 1], -k[:, 0]
-    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = k[:, 2], -k[:, 1], k[:, 0]
-    s, c = np.sin(angle)[:, None, None], np.cos(angle)[:, None, None]
-    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
 
 
 @dataclass
@@ -265,11 +253,6 @@ class PoseSystem:
             jac.append(closure.residual_and_jacobian(R1, p1, t1, R2, p2, t2)[1])
         n = state.theta.shape[0]
         return np.concatenate(jac, axis=1) if jac else np.zeros((n, 0, self.n_unknowns))
-
-    def evaluate(self, state: PoseState):
-        """Residuals, their Jacobian and the placements (for tests and diagnostics)."""
-        r, fk = self.residuals(state)
-        return r, self.jacobian(state, fk), fk
 
     def update(self, state: PoseState, step: np.ndarray) -> None:
         nd = len(self.free_dofs)

@@ -1,9 +1,11 @@
-"""Workspace sweeps: J_pa conditioning over grids or lists of task poses.
+"""Workspace sweeps: J_pa conditioning over grids or lists of task poses (the scheduling).
 
 A sweep solves every pose (warm-started from its neighbour), evaluates J_pa
 and returns an ``xarray.Dataset`` labelled by the task coordinates, in SI
 units, with a status per cell: cells that are not ok have NaN kappa and say
-why (``status`` codes, see :data:`pkm_dhj.analysis.STATUS`).  Saved as NetCDF.
+why (``status`` codes, see :data:`pkm_dhj.analysis.STATUS`).  The grid axes
+are parsed by :mod:`pkm_dhj.grid`; the dataset's schema, its NetCDF files and
+the figures of merit are in :mod:`pkm_dhj.results` (re-exported here).
 
 Warm start: the grid is swept along its shortest axis; every slice starts
 from the solutions of the previous slices, extrapolated cell by cell (constant,
@@ -18,90 +20,19 @@ the batch; the result arrays take about ``8 (f + ndof + 9)`` bytes per pose.
 
 from __future__ import annotations
 
-import math
-import os
-from dataclasses import dataclass
-
 import numpy as np
 
-from .analysis import STATUS, DhjSpec, evaluate, make_spec
-from .closure import vee_antisym
+from .analysis import DhjSpec, evaluate, make_spec
 from .errors import CoordinateError
-from .rotations import rotation
-from .solve import PoseState, SolveResult, rodrigues, system
-from .units import coordinate_kind, parse_kind, parse_quantity, unit_of
+from .grid import Axis, check_axes, parse_axis
+from .results import coordinate_attrs, figures_of_merit, make_dataset, open_sweep, save, spec_of
+from .rotations import rodrigues, rotation, vee_antisym
+from .solve import PoseState, SolveResult, system
 
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
 EVALUATE_BATCH = 1024  # solved poses gathered before J_pa is evaluated
 JUMP_LIMIT = 1.0  # a warm start that moves a joint by more than one Newton step limit is redone by continuation
 SWEEP_TOL = 1e-10  # closure residual accepted in sweeps [m or rad], times max(1, model size)
-
-
-@dataclass(frozen=True)
-class Axis:
-    """One grid axis: a task coordinate name and its values [m or rad]."""
-
-    name: str
-    values: np.ndarray
-
-
-def parse_axis(text: str) -> Axis:
-    """``"z=536.4mm:736.4mm:21"`` (START:STOP:COUNT, inclusive) or ``"psi=0,90deg,180deg"``.
-
-    Values are SI unless they carry a unit; a bare ``0`` takes the unit of the
-    others (``theta=0:40deg:41``).  Units must suit the coordinate: lengths for
-    x, y, z, angles for the others.
-    """
-    if "=" not in text:
-        raise CoordinateError(f"grid '{text}' must look like NAME=START:STOP:COUNT, e.g. z=536.4mm:736.4mm:21")
-    name, spec = text.split("=", 1)
-    name = name.strip()
-    try:
-        if ":" in spec:
-            parts = spec.split(":")
-            if len(parts) != 3:
-                raise ValueError("expected START:STOP:COUNT")
-            start, stop = _values(name, parts[:2])
-            try:
-                count = int(parts[2])
-            except ValueError:
-                raise ValueError(f"COUNT must be a whole number, got '{parts[2]}'") from None
-            if count < 1:
-                raise ValueError("COUNT must be at least 1")
-            values = np.linspace(start, stop, count)
-        else:
-            values = np.array(_values(name, spec.split(",")))
-    except ValueError as exc:
-        raise CoordinateError(f"grid '{text}': {exc}") from None
-    return Axis(name, values)
-
-
-def _values(name: str, items: list[str]) -> list[float]:
-    """Values of one axis; a bare zero takes the unit written on the other items."""
-    units = {unit_of(t) for t in items} - {""}
-    if len(units) > 1:
-        raise ValueError(f"mixed units {sorted(units)}")
-    unit = units.pop() if units else ""
-    out = []
-    for t in items:
-        if unit and unit_of(t) == "":
-            if parse_quantity(t) != 0.0:
-                raise ValueError(f"'{t}' has no unit while the other values are in {unit}: write {t}{unit}")
-            t = t + unit
-        out.append(parse_kind(t, coordinate_kind(name), name))
-    return out
-
-
-def check_axes(mech, axes: list[Axis]) -> None:
-    names = [a.name for a in axes]
-    for a in axes:
-        if a.values.ndim != 1 or a.values.size == 0 or not np.all(np.isfinite(a.values)):
-            raise CoordinateError(f"{mech.name}: grid axis '{a.name}' needs at least one finite value")
-    if sorted(names) != sorted(mech.task):
-        raise CoordinateError(
-            f"{mech.name}: a sweep grid needs one axis for each task coordinate ({' '.join(mech.task)}); "
-            f"got {' '.join(names) or 'none'}"
-        )
 
 
 class _Sweeper:
@@ -308,7 +239,7 @@ def sweep(mech, axes, spec: DhjSpec | None = None, chunk_size: int = CHUNK_SIZE,
         arrays = _parallel(mech, spec, axes, chunk_size, workers, bar)
     if bar is not None:
         bar.close()
-    return _dataset(mech, spec, axes, shape, arrays)
+    return make_dataset(mech, spec, axes, shape, arrays)
 
 
 def _parallel(mech, spec, axes, chunk_size, workers, bar):
@@ -369,117 +300,10 @@ def sweep_poses(mech, poses: np.ndarray, spec: DhjSpec | None = None, chunk_size
     if sweeper.progress is not None:
         sweeper.progress.close()
     arrays = (sweeper.kappa, sweeper.sv, sweeper.status, sweeper.residual, sweeper.joints, sweeper.pose)
-    ds = _dataset(mech, spec, axes, (len(poses),), arrays)
+    ds = make_dataset(mech, spec, axes, (len(poses),), arrays)
     for k, name in enumerate(mech.task):
-        ds = ds.assign_coords({name: ("sample", poses[:, k], _coord_attrs(name))})
+        ds = ds.assign_coords({name: ("sample", poses[:, k], coordinate_attrs(name))})
     return ds
-
-
-def _coord_attrs(name: str) -> dict:
-    if name == "sample":
-        return {"units": "1", "long_name": "pose index"}
-    return {"units": "m" if name in ("x", "y", "z") else "rad", "long_name": f"task coordinate {name}"}
-
-
-def _dataset(mech, spec: DhjSpec, axes, shape, arrays):
-    import xarray as xr
-
-    from . import __version__
-
-    kappa, sv, status, residual, joints, pose = arrays
-    dims = tuple(a.name for a in axes)
-    coords = {a.name: (a.name, a.values, _coord_attrs(a.name)) for a in axes}
-    coords["singular_value"] = ("singular_value", np.arange(1, mech.f + 1))
-    coords["joint"] = ("joint", np.array(mech.dof_names, dtype=object))
-    coords["pose_coordinate"] = ("pose_coordinate", np.array(mech.pose_coordinates, dtype=object))
-    unit = spec.units.unit
-    data = {
-        "kappa": (dims, kappa.reshape(shape), {"long_name": "condition number of J_pa", "units": "1"}),
-        "singular_values": (dims + ("singular_value",), sv.reshape(shape + (mech.f,)),
-                            {"long_name": "singular values of J_pa, descending", "units": unit}),
-        "status": (dims, status.reshape(shape), {
-            "long_name": "cell status", "flag_values": np.arange(len(STATUS), dtype=np.int8),
-            "flag_meanings": " ".join(STATUS)}),
-        "residual": (dims, residual.reshape(shape), {"long_name": "largest closure residual", "units": "m or rad"}),
-        "joints": (dims + ("joint",), joints.reshape(shape + (joints.shape[1],)),
-                   {"long_name": "joint values (displacement from q = 0)", "units": "m or rad"}),
-        "pose": (dims + ("pose_coordinate",), pose.reshape(shape + (6,)),
-                 {"long_name": "platform pose: O' position and orientation angles", "units": "m, rad"}),
-    }
-    attrs = {
-        "title": f"kappa(J_pa) of {mech.name}",
-        "model": os.path.abspath(mech.source) if os.path.exists(mech.source) else mech.source,
-        "model_name": mech.name,
-        "model_sha256": mech.digest,
-        "task_coordinates": " ".join(mech.task),
-        "orientation": mech.orientation,
-        "method": spec.method,
-        "rows": " ".join(spec.rows),
-        "rows_chosen_by": spec.chosen_by,
-        "independent": spec.independent if spec.method == "eq14" else "",
-        "dimensionless": int(spec.units.dimensionless),
-        "J_pa_units": unit,
-        "units_note": spec.units.note,
-        **({"p": spec.p, "p_units": "m", "beta": np.array(spec.beta)} if spec.method == "eq12" else {}),
-        "pkm_dhj_version": __version__,
-        "Conventions": "CF-1.8",
-    }
-    return xr.Dataset(data, coords=coords, attrs=attrs)
-
-
-def spec_of(mech, ds) -> DhjSpec:
-    """The J_pa settings a sweep was made with, rebuilt from its attributes."""
-    attrs = ds.attrs
-    method = str(attrs.get("method", "")) or None
-    if method == "eq14":
-        return make_spec(mech, method="eq14", independent=str(attrs.get("independent") or "translation"))
-    rows = str(attrs.get("rows", "")).split() or None
-    beta = attrs.get("beta")
-    return make_spec(mech, method=method, rows=rows, p=float(attrs["p"]) if "p" in attrs else None,
-                     beta=None if beta is None else [float(b) for b in np.atleast_1d(beta)])
-
-
-def save(ds, path) -> None:
-    """Write a sweep to NetCDF (netCDF4 format)."""
-    ds.to_netcdf(path, engine="netcdf4")
-
-
-def open_sweep(path):
-    """Open a saved sweep as an ``xarray.Dataset`` (loaded into memory)."""
-    import xarray as xr
-
-    from .errors import OptionError
-
-    try:
-        with xr.open_dataset(path, engine="netcdf4") as ds:
-            return ds.load()
-    except FileNotFoundError:
-        raise OptionError(f"{path}: no such sweep file") from None
-    except (OSError, ValueError) as exc:
-        raise OptionError(f"{path}: cannot read it as a sweep (NetCDF written by 'pkm-dhj sweep'): {exc}") from None
-
-
-def figures_of_merit(ds) -> dict[str, float]:
-    """Global indices over the cells that are ok.
-
-    ``mean_kappa``, ``worst_kappa``, ``best_kappa``, and the global conditioning
-    index ``gci`` = workspace mean of 1/kappa (over the grid cells; cells are
-    equally weighted), plus the fraction of cells that failed.
-    """
-    kappa = np.asarray(ds["kappa"].values, float).ravel()
-    ok = np.asarray(ds["status"].values).ravel() == 0
-    values = kappa[ok]
-    if values.size == 0:
-        return {"mean_kappa": math.nan, "worst_kappa": math.nan, "best_kappa": math.nan, "gci": math.nan,
-                "failed_fraction": 1.0, "cells": int(kappa.size)}
-    return {
-        "mean_kappa": float(values.mean()),
-        "worst_kappa": float(values.max()),
-        "best_kappa": float(values.min()),
-        "gci": float((1.0 / values).mean()),
-        "failed_fraction": float(1.0 - ok.mean()),
-        "cells": int(kappa.size),
-    }
 
 
 __all__ = ["Axis", "parse_axis", "sweep", "sweep_poses", "save", "open_sweep", "figures_of_merit", "spec_of"]

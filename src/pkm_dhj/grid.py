@@ -1,0 +1,80 @@
+"""Grid axes of a workspace sweep: parsing ``NAME=START:STOP:COUNT`` and checking them against a mechanism."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import CoordinateError
+from .units import coordinate_kind, parse_kind, parse_quantity, unit_of
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One grid axis: a task coordinate name and its values [m or rad]."""
+
+    name: str
+    values: np.ndarray
+
+
+def parse_axis(text: str) -> Axis:
+    """``"z=536.4mm:736.4mm:21"`` (START:STOP:COUNT, inclusive) or ``"psi=0,90deg,180deg"``.
+
+    Values are SI unless they carry a unit; a bare ``0`` takes the unit of the
+    others (``theta=0:40deg:41``).  Units must suit the coordinate: lengths for
+    x, y, z, angles for the others.
+    """
+    if "=" not in text:
+        raise CoordinateError(f"grid '{text}' must look like NAME=START:STOP:COUNT, e.g. z=536.4mm:736.4mm:21")
+    name, spec = text.split("=", 1)
+    name = name.strip()
+    try:
+        if ":" in spec:
+            parts = spec.split(":")
+            if len(parts) != 3:
+                raise ValueError("expected START:STOP:COUNT")
+            start, stop = _values(name, parts[:2])
+            try:
+                count = int(parts[2])
+            except ValueError:
+                raise ValueError(f"COUNT must be a whole number, got '{parts[2]}'") from None
+            if count < 1:
+                raise ValueError("COUNT must be at least 1")
+            values = np.linspace(start, stop, count)
+        else:
+            values = np.array(_values(name, spec.split(",")))
+    except ValueError as exc:
+        raise CoordinateError(f"grid '{text}': {exc}") from None
+    return Axis(name, values)
+
+
+def _values(name: str, items: list[str]) -> list[float]:
+    """Values of one axis; a bare zero takes the unit written on the other items."""
+    units = {unit_of(t) for t in items} - {""}
+    if len(units) > 1:
+        raise ValueError(f"mixed units {sorted(units)}")
+    unit = units.pop() if units else ""
+    out = []
+    for t in items:
+        if unit and unit_of(t) == "":
+            if parse_quantity(t) != 0.0:
+                raise ValueError(f"'{t}' has no unit while the other values are in {unit}: write {t}{unit}")
+            t = t + unit
+        out.append(parse_kind(t, coordinate_kind(name), name))
+    return out
+
+
+def check_axes(mech, axes: list[Axis]) -> None:
+    names = [a.name for a in axes]
+    for a in axes:
+        if a.values.ndim != 1 or a.values.size == 0 or not np.all(np.isfinite(a.values)):
+            raise CoordinateError(f"{mech.name}: grid axis '{a.name}' needs at least one finite value")
+    if sorted(names) != sorted(mech.task):
+        raise CoordinateError(
+            f"{mech.name}: a sweep grid needs one axis for each task coordinate ({' '.join(mech.task)}); "
+            f"got {' '.join(names) or 'none'}"
+        )
+
+
+__all__ = ["Axis", "parse_axis", "check_axes"]

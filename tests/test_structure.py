@@ -1,0 +1,99 @@
+"""The code's organisation: import boundaries, immutable values, batches, error classes, stated defaults."""
+
+from __future__ import annotations
+
+import dataclasses
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import pkm_dhj
+from pkm_dhj.errors import JointLimitError, PkmError, SweepFileError, UnreachablePoseError
+from pkm_dhj.grid import parse_axis
+from pkm_dhj.solve import SolveResult
+
+
+def test_the_paper_module_is_never_imported_by_the_pipeline(tmp_path):
+    """``pkm_dhj.paper`` holds the test oracles: loading, solving, sweeping, the CLI and the viewer never import it."""
+    code = f"""
+import sys
+import pkm_dhj, pkm_dhj.cli, pkm_dhj.viewer, pkm_dhj.workspace, pkm_dhj.plots
+from pkm_dhj.cli import main
+assert main(["kappa", "models/3rps.urdf", "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--json"]) == 0
+assert main(["sweep", "models/tricept.urdf", "--grid", "x=0:0.1:2", "--grid", "y=0", "--grid", "z=1.1",
+             "-o", r"{tmp_path / 's.nc'}", "--no-progress"]) == 0
+assert main(["plot", r"{tmp_path / 's.nc'}", "-o", r"{tmp_path / 's.png'}"]) == 0
+pkm_dhj.viewer.build_scene("models/3rps.urdf", ["z=636.4mm", "theta=0", "psi=0"]).close()
+assert "pkm_dhj.paper" not in sys.modules, "the pipeline imported pkm_dhj.paper"
+"""
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+
+
+def test_mechanism_is_immutable_and_complete(mechanisms):
+    mech = mechanisms["3rps"]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        mech.mobility = 5
+    assert not hasattr(mech, "_cache")
+    assert mech.structure is not None and mech.reference is not None and mech.reference.converged[0]
+    assert mech.system("inverse") is mech.system("inverse")
+    with pytest.raises(ValueError, match="mode must be"):
+        mech.system("sideways")
+
+
+def test_batches_take_put_and_concatenate_themselves(mechanisms):
+    mech = mechanisms["3rps"]
+    sys_ = mech.system("inverse")
+    values = np.array([[0.6, 0.1, 0.2], [0.62, 0.2, 1.0], [0.65, 0.3, 2.0]])
+    result = sys_.solve_from_reference(values)
+    assert len(result) == 3 and len(result.placements) == 3
+    first, rest = result.take(slice(0, 1)), result.take(np.array([False, True, True]))
+    joined = SolveResult.concatenate([first, rest])
+    for name in ("residual", "converged", "limit_violation", "flipped"):
+        np.testing.assert_array_equal(getattr(joined, name), getattr(result, name))
+    np.testing.assert_array_equal(joined.state.theta, result.state.theta)
+    np.testing.assert_array_equal(joined.placements.R, result.placements.R)
+    copy = result.take(slice(None))
+    copy.put(np.array([2]), first)  # pose 0 written over pose 2
+    np.testing.assert_array_equal(copy.state.theta[2], result.state.theta[0])
+    np.testing.assert_array_equal(copy.placements.p[2], result.placements.p[0])
+    np.testing.assert_array_equal(result.state.theta[2], joined.state.theta[2])  # the original is untouched
+
+
+def test_joint_limit_error_is_a_full_unreachable_pose_error():
+    exc = JointLimitError("3rps: z = 2 m puts joint 'leg1_P' at 1.4", "leg1_P", 1.4, -0.4, 0.4)
+    assert isinstance(exc, UnreachablePoseError) and isinstance(exc, PkmError)
+    assert exc.residual == 0.0 and exc.closure == ""
+    assert str(exc).endswith("pass check_limits=False to ignore the limits")
+    cli = exc.with_remedy("use --no-limits to ignore them")
+    assert str(cli) == "3rps: z = 2 m puts joint 'leg1_P' at 1.4; use --no-limits to ignore them"
+    assert (cli.joint, cli.value, cli.lower, cli.upper) == ("leg1_P", 1.4, -0.4, 0.4)
+
+
+def test_missing_sweep_file_is_a_sweep_file_error(tmp_path):
+    from pkm_dhj.results import open_sweep
+
+    with pytest.raises(SweepFileError, match="no such sweep file") as info:
+        open_sweep(tmp_path / "none.nc")
+    assert info.value.path == str(tmp_path / "none.nc")
+
+
+def test_default_beta_says_where_it_came_from(mechanisms):
+    assert "three platform joint centres" in pkm_dhj.make_spec(mechanisms["3rps"]).beta_from
+    delta = pkm_dhj.make_spec(mechanisms["delta"])
+    assert "paper's default" in delta.beta_from and "6 joint centres" in delta.beta_from
+    assert pkm_dhj.make_spec(mechanisms["stewart"]).beta_from == "model file"
+    assert pkm_dhj.make_spec(mechanisms["3rps"], beta=(0.0, 2.0, 4.0)).beta_from == "user"
+
+
+def test_a_fixed_coordinate_is_one_value(mechanisms):
+    """``roll=0`` is a one-value axis (no need for roll=0:0:1)."""
+    axis = parse_axis("roll=0")
+    assert axis.name == "roll" and axis.values.tolist() == [0.0]
+    from pkm_dhj.workspace import sweep
+
+    ds = sweep(mechanisms["stewart"], ["x=-0.05:0.05:3", "y=0", "z=600mm", "roll=0", "pitch=0", "yaw=0:10deg:2"],
+               progress=False)
+    assert ds["kappa"].shape == (3, 1, 1, 1, 1, 2) and (ds["status"].values == 0).all()
