@@ -100,7 +100,8 @@ def open_sweep(path):
     except FileNotFoundError:
         raise SweepFileError("no such sweep file", str(path)) from None
     except (OSError, ValueError) as exc:
-        raise SweepFileError(f"cannot read it as a sweep (NetCDF written by 'pkm-dhj sweep'): {exc}", str(path)) from None
+        message = f"cannot read it as a sweep (NetCDF written by 'pkm-dhj sweep'): {exc}"
+        raise SweepFileError(message, str(path)) from None
 
 
 def figures_of_merit(ds) -> dict[str, float]:
