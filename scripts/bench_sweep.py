@@ -71,9 +71,11 @@ def million(args) -> None:
     elapsed = time.perf_counter() - t0
     peak = peak_rss_mib()
     ok = int((ds["status"].values == 0).sum())
-    print(f"{ds['kappa'].size} poses in {elapsed:.1f} s ({ok} ok); peak RSS {peak:.0f} MiB "
-          f"(after imports and model loading: {base:.0f} MiB; the result dataset itself: "
-          f"{ds.nbytes / 2**20:.0f} MiB)")
+    print(
+        f"{ds['kappa'].size} poses in {elapsed:.1f} s ({ok} ok); peak RSS {peak:.0f} MiB "
+        f"(after imports and model loading: {base:.0f} MiB; the result dataset itself: "
+        f"{ds.nbytes / 2**20:.0f} MiB)"
+    )
 
 
 def main(argv=None) -> int:

@@ -59,8 +59,22 @@ def test_kappa_json_tricept(capsys):
 
 
 def test_kappa_options(capsys):
-    out = run_json(capsys, ["kappa", TRICEPT, "--pose", "x=200mm", "y=-100mm", "z=1100mm", "--method", "eq12",
-                            "--rows", "$0,10 $0,20 $0,30", "--json"])
+    out = run_json(
+        capsys,
+        [
+            "kappa",
+            TRICEPT,
+            "--pose",
+            "x=200mm",
+            "y=-100mm",
+            "z=1100mm",
+            "--method",
+            "eq12",
+            "--rows",
+            "$0,10 $0,20 $0,30",
+            "--json",
+        ],
+    )
     _, kappa = paper.tricept_dhj(0.2, -0.1, 1.1)
     assert out["kappa"] == pytest.approx(float(kappa[0]), rel=1e-9)
     out = run_json(capsys, ["kappa", RPS, "--pose", "z=636.4mm", "theta=0", "psi=0", "--systematic", "--json"])
@@ -88,36 +102,76 @@ def test_errors_are_one_line_with_exit_code_2(capsys):
     assert main(["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--p", "abc"]) == 2
     assert main(["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--p=-250mm"]) == 2
     assert "positive" in capsys.readouterr().err
-    assert main(["kappa", TRICEPT, "--pose", "x=0", "y=0", "z=1.1", "--rows", "$1,20 $2,20 $3,20",
-                 "--method", "eq14"]) == 2
+    assert (
+        main(["kappa", TRICEPT, "--pose", "x=0", "y=0", "z=1.1", "--rows", "$1,20 $2,20 $3,20", "--method", "eq14"])
+        == 2
+    )
     assert main(["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--systematic", "--motion", "1T2R"]) == 2
-    assert main(["sweep", RPS, "--grid", "z=0.6:700mm:3", "--grid", "theta=0:0:1", "--grid", "psi=0:0:1",
-                 "-o", "unused.nc"]) == 2
+    assert (
+        main(
+            ["sweep", RPS, "--grid", "z=0.6:700mm:3", "--grid", "theta=0:0:1", "--grid", "psi=0:0:1", "-o", "unused.nc"]
+        )
+        == 2
+    )
     assert "has no unit" in capsys.readouterr().err
-    assert main(["sweep", RPS, "--grid", "z=0.6:0.7:2", "--grid", "theta=0:40mm:3", "--grid", "psi=0:0:1",
-                 "-o", "unused.nc"]) == 2
+    assert (
+        main(
+            [
+                "sweep",
+                RPS,
+                "--grid",
+                "z=0.6:0.7:2",
+                "--grid",
+                "theta=0:40mm:3",
+                "--grid",
+                "psi=0:0:1",
+                "-o",
+                "unused.nc",
+            ]
+        )
+        == 2
+    )
     assert "angle" in capsys.readouterr().err
 
 
 def test_rows_imply_eq12(capsys):
     """Choosing rows on a model whose default is eq. 14 switches to eq. 12 (not silently ignored)."""
-    out = run_json(capsys, ["kappa", TRICEPT, "--pose", "x=200mm", "y=-100mm", "z=1100mm",
-                            "--rows", "$0,10 $0,20 $0,30", "--json"])
+    out = run_json(
+        capsys, ["kappa", TRICEPT, "--pose", "x=200mm", "y=-100mm", "z=1100mm", "--rows", "$0,10 $0,20 $0,30", "--json"]
+    )
     assert out["method"] == "eq12" and out["rows"] == ["$0,10", "$0,20", "$0,30"]
 
 
 def test_sweep_and_plot(tmp_path, capsys):
     out = tmp_path / "sweep.nc"
-    assert main(["sweep", RPS, "--grid", "z=536.4mm:736.4mm:3", "--grid", "theta=0:40deg:5",
-                 "--grid", "psi=0:360deg:9", "-o", str(out), "--no-progress", "--json"]) == 0
+    assert (
+        main(
+            [
+                "sweep",
+                RPS,
+                "--grid",
+                "z=536.4mm:736.4mm:3",
+                "--grid",
+                "theta=0:40deg:5",
+                "--grid",
+                "psi=0:360deg:9",
+                "-o",
+                str(out),
+                "--no-progress",
+                "--json",
+            ]
+        )
+        == 0
+    )
     summary = json.loads(capsys.readouterr().out)
     assert summary["cells"] == 135 and summary["status"] == {"ok": 135}
     with xr.open_dataset(out) as ds:
         assert ds["kappa"].dims == ("z", "theta", "psi")
         assert ds["theta"].values[-1] == pytest.approx(np.radians(40))
         Z, T, P = np.meshgrid(ds["z"].values, ds["theta"].values, ds["psi"].values, indexing="ij")
-        np.testing.assert_allclose(ds["kappa"].values.ravel(), paper.rps_dhj(Z.ravel(), T.ravel(), P.ravel())[1],
-                                   rtol=1e-9)
+        np.testing.assert_allclose(
+            ds["kappa"].values.ravel(), paper.rps_dhj(Z.ravel(), T.ravel(), P.ravel())[1], rtol=1e-9
+        )
     png = tmp_path / "map.png"
     assert main(["plot", str(out), "-o", str(png)]) == 0
     assert png.stat().st_size > 10_000
@@ -125,10 +179,15 @@ def test_sweep_and_plot(tmp_path, capsys):
 
 def test_installed_entry_point():
     assert shutil.which("pkm-dhj") is not None, "the pkm-dhj entry point is not installed (pip install -e .)"
-    done = subprocess.run(["pkm-dhj", "kappa", RPS, "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--json"],
-                          capture_output=True, text=True, check=True)
+    done = subprocess.run(
+        ["pkm-dhj", "kappa", RPS, "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--json"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert json.loads(done.stdout)["kappa"] == pytest.approx(
-        pkm_dhj.solve_pose(pkm_dhj.load(RPS), z=0.6364, theta=np.radians(20), psi=np.radians(30)).dexterity().kappa)
+        pkm_dhj.solve_pose(pkm_dhj.load(RPS), z=0.6364, theta=np.radians(20), psi=np.radians(30)).dexterity().kappa
+    )
 
 
 def test_sweep_of_a_pose_list(tmp_path, capsys):
@@ -163,15 +222,56 @@ def test_sweep_records_its_command(tmp_path):
 
 def test_more_user_mistakes_give_one_line(tmp_path, capsys):
     sweep_file = tmp_path / "s.nc"
-    assert main(["sweep", RPS, "--grid", "z=0.6:0.6:1", "--grid", "theta=0:0:1", "--grid", "psi=0:0:1",
-                 "-o", str(sweep_file)]) == 0
+    assert (
+        main(
+            [
+                "sweep",
+                RPS,
+                "--grid",
+                "z=0.6:0.6:1",
+                "--grid",
+                "theta=0:0:1",
+                "--grid",
+                "psi=0:0:1",
+                "-o",
+                str(sweep_file),
+            ]
+        )
+        == 0
+    )
     capsys.readouterr()
     cases = [
         (["plot", str(sweep_file), "-o", str(tmp_path / "p.xyz")], "unknown image format"),
-        (["sweep", RPS, "--grid", "z=0.6:0.6:1", "--grid", "theta=0:0:1", "--grid", "psi=0:0:1",
-          "-o", str(tmp_path / "missing" / "x.nc")], "does not exist"),
-        (["sweep", RPS, "--grid", "z=0.6:0.7:2.5", "--grid", "theta=0:0:1", "--grid", "psi=0:0:1",
-          "-o", str(tmp_path / "x.nc")], "COUNT must be a whole number"),
+        (
+            [
+                "sweep",
+                RPS,
+                "--grid",
+                "z=0.6:0.6:1",
+                "--grid",
+                "theta=0:0:1",
+                "--grid",
+                "psi=0:0:1",
+                "-o",
+                str(tmp_path / "missing" / "x.nc"),
+            ],
+            "does not exist",
+        ),
+        (
+            [
+                "sweep",
+                RPS,
+                "--grid",
+                "z=0.6:0.7:2.5",
+                "--grid",
+                "theta=0:0:1",
+                "--grid",
+                "psi=0:0:1",
+                "-o",
+                str(tmp_path / "x.nc"),
+            ],
+            "COUNT must be a whole number",
+        ),
         (["plot", RPS, "-o", str(tmp_path / "p.png")], "cannot read it as a sweep"),
         (["plot", str(tmp_path / "none.nc"), "-o", str(tmp_path / "p.png")], "no such sweep file"),
         (["solve", RPS, "--pose", "z=2m", "theta=0", "psi=0"], "--no-limits"),

@@ -40,8 +40,9 @@ def test_residual_jacobian_by_finite_differences(kind):
         for sign in (1, -1):
             a = moved(R1, p1, t1[:, col], sign * h)
             b = moved(R2, p2, t2[:, col], sign * h)
-            r, _ = closure.residual_and_jacobian(a[0][None], a[1][None], np.zeros((1, 6, 0)), b[0][None],
-                                                 b[1][None], np.zeros((1, 6, 0)))
+            r, _ = closure.residual_and_jacobian(
+                a[0][None], a[1][None], np.zeros((1, 6, 0)), b[0][None], b[1][None], np.zeros((1, 6, 0))
+            )
             res.append(r[0])
         np.testing.assert_allclose(J[0, :, col], (res[0] - res[1]) / (2 * h), atol=1e-7)
     assert J.shape[1] == closure.n_constraints

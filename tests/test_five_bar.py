@@ -100,9 +100,7 @@ def _oracle(x: float, y: float) -> tuple[float, np.ndarray]:
     J_x = np.array([(P - B[i])[:2] for i in range(2)])
     z = np.array([0.0, 0.0, 1.0])
     J_q = np.diag([(P - B[i]) @ np.cross(z, B[i] - A[i]) for i in range(2)])
-    angles = np.array(
-        [math.atan2(*(B[i] - A[i])[[1, 0]]) - math.atan2(*(B_ref[i] - A[i])[[1, 0]]) for i in range(2)]
-    )
+    angles = np.array([math.atan2(*(B[i] - A[i])[[1, 0]]) - math.atan2(*(B_ref[i] - A[i])[[1, 0]]) for i in range(2)])
     return float(np.linalg.cond(np.linalg.solve(J_x, J_q))), angles
 
 

@@ -24,8 +24,13 @@ def random_tasks(name: str, n: int, seed: int) -> list[dict[str, float]]:
         elif name == "3rrr":
             out.append({"x": rng.uniform(-0.04, 0.04), "y": rng.uniform(-0.04, 0.04), "yaw": rng.uniform(-0.3, 0.3)})
         else:
-            out.append({"z": rng.uniform(0.5364, 0.7364), "theta": rng.uniform(0, math.radians(40)),
-                        "psi": rng.uniform(0, 2 * math.pi)})
+            out.append(
+                {
+                    "z": rng.uniform(0.5364, 0.7364),
+                    "theta": rng.uniform(0, math.radians(40)),
+                    "psi": rng.uniform(0, 2 * math.pi),
+                }
+            )
     return out
 
 

@@ -329,8 +329,17 @@ def test_motion_table_covers_every_twist_space(oracle):
 
 @pytest.mark.parametrize(
     "text, name",
-    [("2R2T", "2T2R"), ("1R1T", "1T1R"), ("1t1r", "1T1R"), ("3r", "3R"), ("2t", "2T"), ("2R", "2R"),
-     (" 3 r ", "3R"), ("1r2t", "2T1R"), ("3R3T", "3T3R")],
+    [
+        ("2R2T", "2T2R"),
+        ("1R1T", "1T1R"),
+        ("1t1r", "1T1R"),
+        ("3r", "3R"),
+        ("2t", "2T"),
+        ("2R", "2R"),
+        (" 3 r ", "3R"),
+        ("1r2t", "2T1R"),
+        ("3R3T", "3T3R"),
+    ],
 )
 def test_canonical_motion_accepts_any_order_and_case(text, name):
     assert canonical_motion(text) == name

@@ -30,8 +30,9 @@ def leg_points(x, y, yaw):
         radial = np.array([np.cos(angle), np.sin(angle), 0.0])
         A = RB * radial + [0, 0, Z0]
         c0 = RP * radial
-        C = np.array([x, y, Z0]) + np.array([np.cos(yaw) * c0[0] - np.sin(yaw) * c0[1],
-                                            np.sin(yaw) * c0[0] + np.cos(yaw) * c0[1], 0.0])
+        C = np.array([x, y, Z0]) + np.array(
+            [np.cos(yaw) * c0[0] - np.sin(yaw) * c0[1], np.sin(yaw) * c0[0] + np.cos(yaw) * c0[1], 0.0]
+        )
         d = np.linalg.norm(C - A)
         u = (C - A) / d
         B = (A + C) / 2 - np.sqrt(LINK**2 - d**2 / 4) * np.cross(K, u)
@@ -94,8 +95,13 @@ def test_kappa_invariant_to_the_unit_of_length(mech):
         values = [float(v) * 1000 for v in match.group(2).split()]
         return f'{match.group(1)}="{" ".join(repr(v) for v in values)}"'
 
-    scaled = re.sub(r'(xyz|radius|length)="([^"]+)"', lambda m: scale(m) if m.group(1) != "xyz" or "axis" not in
-                    text[max(0, m.start() - 8):m.start()] else m.group(0), text)
+    scaled = re.sub(
+        r'(xyz|radius|length)="([^"]+)"',
+        lambda m: (
+            scale(m) if m.group(1) != "xyz" or "axis" not in text[max(0, m.start() - 8) : m.start()] else m.group(0)
+        ),
+        text,
+    )
     mm = pkm_dhj.loads(scaled, source="3rrr-mm")
     a = pkm_dhj.solve_pose(mech, x=0.03, y=-0.02, yaw=0.1).dexterity()
     b = pkm_dhj.solve_pose(mm, x=30.0, y=-20.0, yaw=0.1).dexterity()

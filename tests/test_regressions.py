@@ -25,8 +25,10 @@ def remove(text: str, kind: str, name: str) -> str:
 def joint(name, kind, parent, child, xyz=(0, 0, 0), axis=None):
     axis_el = f'<axis xyz="{" ".join(map(str, axis))}"/>' if axis is not None else ""
     limit = '<limit lower="-3" upper="3" effort="1" velocity="1"/>' if kind != "fixed" else ""
-    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
-            f'<origin xyz="{" ".join(map(str, xyz))}" rpy="0 0 0"/>{axis_el}{limit}</joint><link name="{child}"/>')
+    return (
+        f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+        f'<origin xyz="{" ".join(map(str, xyz))}" rpy="0 0 0"/>{axis_el}{limit}</joint><link name="{child}"/>'
+    )
 
 
 def cad_layout_3rps() -> str:
@@ -35,16 +37,26 @@ def cad_layout_3rps() -> str:
     B2 = np.array([-0.125 * np.cos(np.pi / 6), -0.0625, 0.0])
     leg = B2 - (A2 + [0, 0, 0.6364])  # from A2 down to B2, world axes at q = 0
     text = RPS
-    for kind, name in (("joint", "leg2_P"), ("link", "leg2_rod"), ("joint", "leg2_tip"), ("link", "leg2_tip"),
-                       ("joint", "platform_A2"), ("link", "platform_A2")):
+    for kind, name in (
+        ("joint", "leg2_P"),
+        ("link", "leg2_rod"),
+        ("joint", "leg2_tip"),
+        ("link", "leg2_tip"),
+        ("joint", "platform_A2"),
+        ("link", "platform_A2"),
+    ):
         text = remove(text, kind, name)
-    chain = (joint("leg2_S3", "revolute", "platform", "leg2_s3", A2, (0, 0, 1))
-             + joint("leg2_S2", "revolute", "leg2_s3", "leg2_s2", axis=(0, 1, 0))
-             + joint("leg2_S1", "revolute", "leg2_s2", "leg2_s1", axis=(1, 0, 0))
-             + joint("leg2_P", "prismatic", "leg2_s1", "leg2_slider", axis=tuple(leg / np.linalg.norm(leg)))
-             + joint("leg2_foot", "fixed", "leg2_slider", "leg2_foot", tuple(leg)))
-    return text.replace('<pkm:closure name="leg2_S" type="spherical" frame1="leg2_tip" frame2="platform_A2"/>',
-                        chain + '<pkm:closure name="leg2_R" type="fixed" frame1="leg2_cylinder" frame2="leg2_foot"/>')
+    chain = (
+        joint("leg2_S3", "revolute", "platform", "leg2_s3", A2, (0, 0, 1))
+        + joint("leg2_S2", "revolute", "leg2_s3", "leg2_s2", axis=(0, 1, 0))
+        + joint("leg2_S1", "revolute", "leg2_s2", "leg2_s1", axis=(1, 0, 0))
+        + joint("leg2_P", "prismatic", "leg2_s1", "leg2_slider", axis=tuple(leg / np.linalg.norm(leg)))
+        + joint("leg2_foot", "fixed", "leg2_slider", "leg2_foot", tuple(leg))
+    )
+    return text.replace(
+        '<pkm:closure name="leg2_S" type="spherical" frame1="leg2_tip" frame2="platform_A2"/>',
+        chain + '<pkm:closure name="leg2_R" type="fixed" frame1="leg2_cylinder" frame2="leg2_foot"/>',
+    )
 
 
 def test_limb_hanging_from_the_platform_meets_it_at_its_first_joint():
@@ -65,7 +77,8 @@ def test_continuous_joint_on_any_axis():
     ref = pkm_dhj.load(MODELS / "3rps.urdf")
     task = {"z": 0.62, "theta": 0.3, "psi": 2.0}
     assert pkm_dhj.solve_pose(cont, **task).dexterity().kappa == pytest.approx(
-        pkm_dhj.solve_pose(ref, **task).dexterity().kappa, rel=1e-12)
+        pkm_dhj.solve_pose(ref, **task).dexterity().kappa, rel=1e-12
+    )
 
 
 def test_tree_layout_forward_solve_reports_the_orientation_angles():
@@ -81,6 +94,11 @@ def test_axis_closure_half_turn_is_flagged():
     frame = FrameRef("f", 0, np.eye(3), np.zeros(3))
     closure = Closure("c", "revolute", frame, frame, np.array([0.0, 0.0, 1.0]), np.array([0.0, 0.0, 1.0]), np.eye(3))
     R1 = np.broadcast_to(np.eye(3), (3, 3, 3))
-    R2 = np.stack([elementary("z", np.array([2.0]))[0], elementary("x", np.array([np.pi]))[0],
-                   elementary("y", np.array([0.3]))[0]])
+    R2 = np.stack(
+        [
+            elementary("z", np.array([2.0]))[0],
+            elementary("x", np.array([np.pi]))[0],
+            elementary("y", np.array([0.3]))[0],
+        ]
+    )
     np.testing.assert_array_equal(closure.flipped(R1, R2), [False, True, False])

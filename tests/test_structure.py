@@ -23,8 +23,8 @@ import pkm_dhj, pkm_dhj.cli, pkm_dhj.viewer, pkm_dhj.workspace, pkm_dhj.plots
 from pkm_dhj.cli import main
 assert main(["kappa", "models/3rps.urdf", "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--json"]) == 0
 assert main(["sweep", "models/tricept.urdf", "--grid", "x=0:0.1:2", "--grid", "y=0", "--grid", "z=1.1",
-             "-o", r"{tmp_path / 's.nc'}", "--no-progress"]) == 0
-assert main(["plot", r"{tmp_path / 's.nc'}", "-o", r"{tmp_path / 's.png'}"]) == 0
+             "-o", r"{tmp_path / "s.nc"}", "--no-progress"]) == 0
+assert main(["plot", r"{tmp_path / "s.nc"}", "-o", r"{tmp_path / "s.png"}"]) == 0
 pkm_dhj.viewer.build_scene("models/3rps.urdf", ["z=636.4mm", "theta=0", "psi=0"]).close()
 assert "pkm_dhj.paper" not in sys.modules, "the pipeline imported pkm_dhj.paper"
 """
@@ -94,6 +94,9 @@ def test_a_fixed_coordinate_is_one_value(mechanisms):
     assert axis.name == "roll" and axis.values.tolist() == [0.0]
     from pkm_dhj.workspace import sweep
 
-    ds = sweep(mechanisms["stewart"], ["x=-0.05:0.05:3", "y=0", "z=600mm", "roll=0", "pitch=0", "yaw=0:10deg:2"],
-               progress=False)
+    ds = sweep(
+        mechanisms["stewart"],
+        ["x=-0.05:0.05:3", "y=0", "z=600mm", "roll=0", "pitch=0", "yaw=0:10deg:2"],
+        progress=False,
+    )
     assert ds["kappa"].shape == (3, 1, 1, 1, 1, 2) and (ds["status"].values == 0).all()

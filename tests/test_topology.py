@@ -26,8 +26,14 @@ RTOL = 1e-9
 N_POSES = 50
 SERIAL_LIMB_MODELS = ("3rps", "3rps_tree", "tricept", "3rrr", "stewart", "3prs", "spm")
 UR5 = "package://example-robot-data/robots/ur_description/urdf/ur5_robot.urdf"
-UR5_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint",
-              "wrist_3_joint")
+UR5_JOINTS = (
+    "shoulder_pan_joint",
+    "shoulder_lift_joint",
+    "elbow_joint",
+    "wrist_1_joint",
+    "wrist_2_joint",
+    "wrist_3_joint",
+)
 
 
 def _relative(a: np.ndarray, b: np.ndarray) -> float:
@@ -174,8 +180,25 @@ def test_ur5_kappa_from_the_command_line(capsys):
     from pkm_dhj.cli import main
 
     values = [f"{j}={v}" for j, v in zip(UR5_JOINTS, (0.3, -1.0, 1.2, -0.5, 0.7, 0.1))]
-    status = main(["kappa", UR5, "--platform", "tool0", "--task", "x,y,z,roll,pitch,yaw", "--orientation", "rpy",
-                   "--actuated", ",".join(UR5_JOINTS), "--actuators", *values, "--p", "100mm", "--json"])
+    status = main(
+        [
+            "kappa",
+            UR5,
+            "--platform",
+            "tool0",
+            "--task",
+            "x,y,z,roll,pitch,yaw",
+            "--orientation",
+            "rpy",
+            "--actuated",
+            ",".join(UR5_JOINTS),
+            "--actuators",
+            *values,
+            "--p",
+            "100mm",
+            "--json",
+        ]
+    )
     assert status == 0
     import json
 

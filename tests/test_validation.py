@@ -154,11 +154,13 @@ def test_two_closures_share_one_leg(model_text, write_urdf):
     assert "closure 'leg1_bis' adds no constraint" in message
     assert "<pkm:closure name='leg1_bis'>" in message
 
+
 def test_moving_joint_on_no_limb(model_text, write_urdf):
     """Without leg 3's closure, leg 3 dangles: its actuator moves without moving the platform."""
     text = edit(model_text("3rps"), CLOSURE_LEG3, "")
     _, message = load_broken(write_urdf, "no_limb", text, MobilityError)
     assert "actuated joints ['leg3_P'] can move while the platform stays still" in message
+
 
 def test_closure_onto_the_limb_that_carries_the_platform(model_text, write_urdf):
     """Tree layout: a closure from leg 1 (which carries the platform) back onto the platform at its S joint."""
@@ -170,6 +172,7 @@ def test_closure_onto_the_limb_that_carries_the_platform(model_text, write_urdf)
     text = edit(model_text("3rps_tree"), "<pkm:closure", probe + "<pkm:closure")
     _, message = load_broken(write_urdf, "tree_shared", text, ClosureError)
     assert "closure 'leg1_S' adds no constraint" in message and "<pkm:closure name='leg1_S'>" in message
+
 
 def test_closure_with_both_frames_off_the_platform(model_text, write_urdf):
     """A loop between legs 1 and 2 (off the platform): accepted as a graph, it leaves the platform 1 DOF."""
@@ -183,6 +186,7 @@ def test_closure_with_both_frames_off_the_platform(model_text, write_urdf):
     _, message = load_broken(write_urdf, "both_off", text, MobilityError)
     assert "the loops leave the platform 1 degrees of freedom, but 3 joints are declared actuated" in message
     assert "declare 1; 2 would be redundant actuation" in message
+
 
 def test_limb_at_a_serial_singularity_at_q0(model_text, write_urdf):
     """Leg 1's P axis along (B1 - A1) x s1: its R and P screws are dependent at q = 0 but not nearby.
@@ -198,6 +202,7 @@ def test_limb_at_a_serial_singularity_at_q0(model_text, write_urdf):
     mech = pkm_dhj.load(write_urdf("limb_singular", text))
     assert mech.mobility == 3 and mech.structure.reference_singular
     assert mech.structure.idle == 0
+
 
 # ---------------------------------------------------------------------------
 # closures
@@ -277,6 +282,7 @@ def test_two_actuators_in_one_limb(model_text, write_urdf):
     _, message = load_broken(write_urdf, "limb_two_actuators", text, MobilityError)
     assert "3 degrees of freedom, but 4 joints are declared actuated" in message
     assert "leg2_R" in message and "leg2_P" in message and "1 would be redundant actuation" in message
+
 
 def test_actuator_declared_twice(model_text, write_urdf):
     text = edit(

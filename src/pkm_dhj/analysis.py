@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -32,11 +33,21 @@ from .homogeneous import (
 from .jacobian import GeneralizedJacobian, jacobian_at
 from .solve import SolveResult
 
+if TYPE_CHECKING:
+    from .model import Mechanism
+
 SINGULAR_TOL = 1e-10  # relative singular value of the (unit-normalised) J at a singularity
 KAPPA_MAX = 1e10  # condition numbers above this are reported as a singularity
 
-STATUS = ("ok", "unreachable", "singular-limb", "singular-constraint", "singular-actuation", "singular-points",
-          "joint-limit")
+STATUS = (
+    "ok",
+    "unreachable",
+    "singular-limb",
+    "singular-constraint",
+    "singular-actuation",
+    "singular-points",
+    "joint-limit",
+)
 
 
 @dataclass(frozen=True)
@@ -70,12 +81,12 @@ class DhjSpec:
         return candidate_wrenches(self.p, self.beta)[row_indices(self.rows)]
 
 
-def reference_solution(mech) -> SolveResult:
+def reference_solution(mech: Mechanism) -> SolveResult:
     """The reference configuration q = 0 as a one-pose solve result (solved by the loader)."""
     return mech.reference
 
 
-def attachment_points(mech) -> np.ndarray:
+def attachment_points(mech: Mechanism) -> np.ndarray:
     """Platform-side joint centres in R0 at q = 0, (k, 3) [m].
 
     Serial limbs: each limb's joint centre on the platform.  Otherwise the
@@ -90,8 +101,11 @@ def attachment_points(mech) -> np.ndarray:
         body = mech.platform.joint
         frames = [fr for c in mech.closures for fr in (c.frame1, c.frame2) if fr.joint == body]
         model = mech.model
-        frames += [FrameRef(model.names[j], j, np.eye(3), np.zeros(3)) for j in range(1, model.njoints)
-                   if model.parents[j] == body or (j == body and not mech.floating)]
+        frames += [
+            FrameRef(model.names[j], j, np.eye(3), np.zeros(3))
+            for j in range(1, model.njoints)
+            if model.parents[j] == body or (j == body and not mech.floating)
+        ]
     out = []
     for frame in frames:
         _, pw = frame.world(fk.R[:, frame.joint], fk.p[:, frame.joint])
@@ -99,7 +113,7 @@ def attachment_points(mech) -> np.ndarray:
     return np.array(out).reshape(-1, 3)
 
 
-def default_points(mech) -> tuple[float | None, tuple[float, ...], str]:
+def default_points(mech: Mechanism) -> tuple[float | None, tuple[float, ...], str]:
     """Point-set size p (platform joint circle radius) and angles beta from the attachments.
 
     p is the mean in-plane distance from O' of the platform-side joint centres
@@ -122,7 +136,7 @@ def default_points(mech) -> tuple[float | None, tuple[float, ...], str]:
     return p, DEFAULT_BETA, f"{paper} (the platform has {int(off.sum())} joint centres off O', not 3)"
 
 
-def permitted_twists_at_reference(mech) -> np.ndarray:
+def permitted_twists_at_reference(mech: Mechanism) -> np.ndarray:
     """Orthonormal basis (6, f) of the platform twists the loops permit, at O' in R0 axes.
 
     Taken at the reference configuration, or at the generic configuration next
@@ -141,8 +155,9 @@ def permitted_twists_at_reference(mech) -> np.ndarray:
     return np.concatenate([R.T @ basis[:3], R.T @ basis[3:]])
 
 
-def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, independent=None,
-              systematic: bool = False) -> DhjSpec:
+def make_spec(
+    mech: Mechanism, method=None, rows=None, motion=None, p=None, beta=None, independent=None, systematic: bool = False
+) -> DhjSpec:
     """Resolve how J_pa is formed: arguments first, then ``<pkm:jacobian>``, then defaults.
 
     Rows come from an explicit list, else a motion type (:data:`MOTION_ROWS`),
@@ -166,8 +181,11 @@ def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, inde
     if independent not in ("translation", "rotation"):
         raise OptionError(f"independent must be 'translation' or 'rotation', not '{independent}'")
     units = units_verdict(mech.actuator_kinds, method, independent, mech.actuator_names, f"{mech.name} ({mech.source})")
-    p_default, beta_default, beta_note = default_points(mech) if (p is None and settings.radius is None) or (
-        beta is None and settings.angles is None) else (None, None, "")
+    p_default, beta_default, beta_note = (
+        default_points(mech)
+        if (p is None and settings.radius is None) or (beta is None and settings.angles is None)
+        else (None, None, "")
+    )
     p = p if p is not None else settings.radius if settings.radius is not None else p_default
     if p is None:
         raise ModelError(
@@ -198,8 +216,9 @@ def make_spec(mech, method=None, rows=None, motion=None, p=None, beta=None, inde
         rows, chosen = MOTION_ROWS[name], f"motion type {name}"
         if len(rows) != mech.f:
             where = "the motion option" if motion is not None else f"<pkm:jacobian motion=...> in {mech.source}"
-            raise OptionError(f"motion type {name} ({where}) has {len(rows)} degrees of freedom; "
-                              f"{mech.name} has f = {mech.f}")
+            raise OptionError(
+                f"motion type {name} ({where}) has {len(rows)} degrees of freedom; {mech.name} has f = {mech.f}"
+            )
     elif not systematic and settings.rows is not None:
         rows, chosen = settings.rows, "model file"
     else:
@@ -279,8 +298,10 @@ def _maybe_singular(J: np.ndarray, length: float) -> np.ndarray:
     """
     m = J.shape[1]
     if m == 6:
-        rows = np.sqrt(length**2 * np.einsum("nij,nij->ni", J[:, :, :3], J[:, :, :3])
-                       + np.einsum("nij,nij->ni", J[:, :, 3:], J[:, :, 3:]))
+        rows = np.sqrt(
+            length**2 * np.einsum("nij,nij->ni", J[:, :, :3], J[:, :, :3])
+            + np.einsum("nij,nij->ni", J[:, :, 3:], J[:, :, 3:])
+        )
         det = np.abs(np.linalg.det(J)) * length**3 / np.prod(np.where(rows > 0, rows, 1.0), axis=1)
     else:
         Jn = _unit_free(J, length)
@@ -293,8 +314,15 @@ def _maybe_singular(J: np.ndarray, length: float) -> np.ndarray:
     return out
 
 
-def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = False, want_J_pa: bool = True,
-             check_limits: bool = True, derivation: str | None = None) -> DhjBatch:
+def evaluate(
+    mech: Mechanism,
+    spec: DhjSpec,
+    solved: SolveResult,
+    keep_jacobian: bool = False,
+    want_J_pa: bool = True,
+    check_limits: bool = True,
+    derivation: str | None = None,
+) -> DhjBatch:
     """J_pa (eq. 12 or 14), singular values, kappa and status at solved poses.
 
     With ``want_J_pa=False`` only the singular values and kappa are computed
@@ -311,12 +339,18 @@ def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = Fal
         for k in np.atleast_1d(idx):
             reasons[int(k)] = text(int(k)) if callable(text) else text
 
-    flag(np.flatnonzero(~solved.converged), "unreachable",
-         lambda k: f"closure '{solved.worst[k]}' residual {solved.residual[k]:.3g} after solving")
+    flag(
+        np.flatnonzero(~solved.converged),
+        "unreachable",
+        lambda k: f"closure '{solved.worst[k]}' residual {solved.residual[k]:.3g} after solving",
+    )
     if check_limits and solved.limit_violation is not None:
         names = mech.dof_names
-        flag(np.flatnonzero((solved.limit_violation >= 0) & (code == 0)), "joint-limit",
-             lambda k: f"joint '{names[solved.limit_violation[k]]}' outside its URDF limits")
+        flag(
+            np.flatnonzero((solved.limit_violation >= 0) & (code == 0)),
+            "joint-limit",
+            lambda k: f"joint '{names[solved.limit_violation[k]]}' outside its URDF limits",
+        )
     gj = jacobian_at(mech, solved, with_twists=keep_jacobian, derivation=derivation)
     for mask, status, text in gj.flags:
         flag(np.flatnonzero(mask & (code == 0)), status, text)
@@ -363,6 +397,9 @@ def evaluate(mech, spec: DhjSpec, solved: SolveResult, keep_jacobian: bool = Fal
         if spec.method == "eq12":
             flag(idx[~good], "singular-points", "the chosen point rows cannot measure the platform motion here")
         else:
-            flag(idx[~good], "singular-actuation",
-                 "J_ww (or J_vv) is singular: the chosen coordinates are not independent here")
+            flag(
+                idx[~good],
+                "singular-actuation",
+                "J_ww (or J_vv) is singular: the chosen coordinates are not independent here",
+            )
     return DhjBatch(J_pa, sv, kappa, code, reasons, gj if keep_jacobian else None)

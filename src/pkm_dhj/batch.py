@@ -90,5 +90,6 @@ class Batch:
         if len(batches) == 1:
             return batches[0]
         sizes = [len(b) for b in batches]
-        return cls(**{f.name: _concatenate([getattr(b, f.name) for b in batches], sizes)
-                      for f in dataclasses.fields(cls)})
+        return cls(
+            **{f.name: _concatenate([getattr(b, f.name) for b in batches], sizes) for f in dataclasses.fields(cls)}
+        )

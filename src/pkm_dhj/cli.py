@@ -10,11 +10,15 @@ import argparse
 import json
 import math
 import sys
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .errors import CoordinateError, OptionError
 from .units import coordinate_kind, parse_assignments, parse_kind, parse_pose
+
+if TYPE_CHECKING:
+    from .model import Mechanism
 
 
 def get_argument_parser() -> argparse.ArgumentParser:
@@ -25,22 +29,31 @@ def get_argument_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     def model_arg(p):
-        p.add_argument("model", help="URDF file with pkm: extension elements (e.g. models/3rps.urdf), or "
-                       "package://NAME/path of an installed package's file")
+        p.add_argument(
+            "model",
+            help="URDF file with pkm: extension elements (e.g. models/3rps.urdf), or "
+            "package://NAME/path of an installed package's file",
+        )
         g = p.add_argument_group("model options (instead of, or over, the file's pkm: elements)")
         g.add_argument("--platform", metavar="LINK", help="the platform link")
         g.add_argument("--reference", metavar="FRAME", help="the frame O' on the platform (default: the link's)")
-        g.add_argument("--task", metavar="NAMES",
-                       help="task coordinates, comma-separated, e.g. y,z or x,y,z,roll,pitch,yaw")
+        g.add_argument(
+            "--task", metavar="NAMES", help="task coordinates, comma-separated, e.g. y,z or x,y,z,roll,pitch,yaw"
+        )
         g.add_argument("--orientation", choices=("zxz", "rpy"), help="orientation angles of the task")
         g.add_argument("--actuated", metavar="J1,J2,...", help="the actuated joints, in actuator order")
 
     def pose_args(p, required_pose: bool = False):
         g = p.add_mutually_exclusive_group(required=required_pose)
-        g.add_argument("--pose", nargs="+", metavar="NAME=VALUE",
-                       help="task coordinates, e.g. z=636.4mm theta=20deg psi=30deg")
-        g.add_argument("--actuators", nargs="+", metavar="JOINT=VALUE",
-                       help="actuated joint values (displacement from q = 0), e.g. leg1_P=10mm (forward problem)")
+        g.add_argument(
+            "--pose", nargs="+", metavar="NAME=VALUE", help="task coordinates, e.g. z=636.4mm theta=20deg psi=30deg"
+        )
+        g.add_argument(
+            "--actuators",
+            nargs="+",
+            metavar="JOINT=VALUE",
+            help="actuated joint values (displacement from q = 0), e.g. leg1_P=10mm (forward problem)",
+        )
         p.add_argument("--no-limits", action="store_true", help="ignore the URDF joint limits")
         p.add_argument("--json", action="store_true", help="print one JSON object")
 
@@ -48,8 +61,11 @@ def get_argument_parser() -> argparse.ArgumentParser:
         p.add_argument("--method", choices=("eq12", "eq14"), help="eq. 12 (point rows) or eq. 14 (partitioned form)")
         p.add_argument("--rows", help="candidate rows for eq. 12, e.g. '$1,20 $2,20 $3,20'")
         p.add_argument("--motion", help="motion type whose rows to use, e.g. 1T2R, 2T2R, 3T3R")
-        p.add_argument("--systematic", action="store_true",
-                       help="choose the rows by the systematic rule (max smallest singular value at q = 0)")
+        p.add_argument(
+            "--systematic",
+            action="store_true",
+            help="choose the rows by the systematic rule (max smallest singular value at q = 0)",
+        )
         p.add_argument("--p", dest="p", help="size of the point set (default: the platform joint circle radius)")
         p.add_argument("--independent", choices=("translation", "rotation"), help="eq. 14: independent coordinates")
 
@@ -65,10 +81,17 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("sweep", help="kappa(J_pa) over a grid of task coordinates, saved as NetCDF")
     model_arg(p)
     where = p.add_mutually_exclusive_group(required=True)
-    where.add_argument("--grid", action="append", metavar="NAME=START:STOP:COUNT",
-                       help="one axis per task coordinate (inclusive range), e.g. z=536.4mm:736.4mm:21")
-    where.add_argument("--poses", metavar="FILE.csv",
-                       help="an explicit list of poses: CSV with a header naming the task coordinates, SI values")
+    where.add_argument(
+        "--grid",
+        action="append",
+        metavar="NAME=START:STOP:COUNT",
+        help="one axis per task coordinate (inclusive range), e.g. z=536.4mm:736.4mm:21",
+    )
+    where.add_argument(
+        "--poses",
+        metavar="FILE.csv",
+        help="an explicit list of poses: CSV with a header naming the task coordinates, SI values",
+    )
     p.add_argument("-o", "--output", required=True, help="output file (.nc)")
     p.add_argument("--workers", type=positive_int, default=1, help="processes to use (default 1)")
     p.add_argument("--chunk", type=positive_int, default=None, help="poses solved per batch")
@@ -115,7 +138,7 @@ def model_options(args) -> dict:
     return out
 
 
-def parse_values(mech, items) -> dict[str, float]:
+def parse_values(mech: Mechanism, items) -> dict[str, float]:
     """Actuator values, in m for prismatic and rad for revolute actuators."""
     kinds = dict(zip(mech.actuator_names, mech.actuator_kinds))
     out = {}
@@ -136,7 +159,7 @@ def parse_length(text: str | None, what: str) -> float | None:
         raise OptionError(str(exc)) from None
 
 
-def read_poses(mech, path: str) -> np.ndarray:
+def read_poses(mech: Mechanism, path: str) -> np.ndarray:
     """Task poses (P, f) from a CSV file whose header names the task coordinates (values in SI)."""
     import csv
 
@@ -150,8 +173,9 @@ def read_poses(mech, path: str) -> np.ndarray:
     header = [h.strip() for h in rows[0]]
     missing = [c for c in mech.task if c not in header]
     if missing:
-        raise CoordinateError(f"{path}: the header must name the task coordinates {' '.join(mech.task)}; "
-                              f"missing {' '.join(missing)}")
+        raise CoordinateError(
+            f"{path}: the header must name the task coordinates {' '.join(mech.task)}; missing {' '.join(missing)}"
+        )
     columns = [header.index(c) for c in mech.task]
     out = []
     for number, row in enumerate(rows[1:], start=2):
@@ -160,8 +184,9 @@ def read_poses(mech, path: str) -> np.ndarray:
         try:
             out.append([float(row[k]) for k in columns])
         except (ValueError, IndexError):
-            raise CoordinateError(f"{path}, line {number}: needs a number for each of {' '.join(mech.task)}, "
-                                  f"got {','.join(row)}") from None
+            raise CoordinateError(
+                f"{path}, line {number}: needs a number for each of {' '.join(mech.task)}, got {','.join(row)}"
+            ) from None
     return np.array(out, float)
 
 
@@ -198,8 +223,11 @@ def warn_unitless(items, what: str) -> None:
             except ValueError:
                 continue
             if abs(number) > 2 * math.pi:
-                print(f"pkm-dhj: warning: {what} {name.strip()}: {value} has no unit and is read as {value} rad; "
-                      f"did you mean {value}deg?", file=sys.stderr)
+                print(
+                    f"pkm-dhj: warning: {what} {name.strip()}: {value} has no unit and is read as {value} rad; "
+                    f"did you mean {value}deg?",
+                    file=sys.stderr,
+                )
 
 
 def port_number(text: str) -> int:
@@ -216,7 +244,7 @@ def positive_int(text: str) -> int:
     return value
 
 
-def _solve(mech, args):
+def _solve(mech: Mechanism, args):
     from .configuration import solve_forward, solve_pose
 
     check = not args.no_limits
@@ -246,7 +274,7 @@ def _split_rows(text: str) -> list[str]:
     return ["$" + t.lstrip("$") for t in text.split()]
 
 
-def _spec(mech, args):
+def _spec(mech: Mechanism, args):
     from .analysis import make_spec
 
     return make_spec(mech, systematic=getattr(args, "systematic", False), **_spec_options(args))
@@ -307,29 +335,41 @@ def cmd_kappa(args) -> int:
     conf = _solve(mech, args)
     d = conf.dexterity(spec)
     out = solution_fields(conf)
-    out.update({
-        "kappa": d.kappa,
-        "singular_values": [float(s) for s in d.singular_values],
-        "J_pa": np.asarray(d.J_pa).tolist(),
-        "rows": list(d.rows),
-        "method": d.method,
-        "dimensionless": d.dimensionless,
-        "J_pa_units": spec.units.unit,
-        "units_note": spec.units.note,
-        "p": spec.p,
-        "beta": [float(b) for b in spec.beta],
-        "beta_from": spec.beta_from,
-        "rows_chosen_by": spec.chosen_by,
-    })
+    out.update(
+        {
+            "kappa": d.kappa,
+            "singular_values": [float(s) for s in d.singular_values],
+            "J_pa": np.asarray(d.J_pa).tolist(),
+            "rows": list(d.rows),
+            "method": d.method,
+            "dimensionless": d.dimensionless,
+            "J_pa_units": spec.units.unit,
+            "units_note": spec.units.note,
+            "p": spec.p,
+            "beta": [float(b) for b in spec.beta],
+            "beta_from": spec.beta_from,
+            "rows_chosen_by": spec.chosen_by,
+        }
+    )
     if args.json:
         print(json.dumps(out, indent=2))
         return 0
     rows = _pose_rows(conf)
     rows += [
-        ("method", d.method + (f", rows {' '.join(d.rows)} ({spec.chosen_by}), p = {1000 * spec.p:.3f} mm"
-                               if d.method == "eq12" else f" ({spec.independent} coordinates)")),
-        *([("beta", "  ".join(f"{math.degrees(b):.6g}" for b in spec.beta) + f" deg ({spec.beta_from})")]
-          if d.method == "eq12" else []),
+        (
+            "method",
+            d.method
+            + (
+                f", rows {' '.join(d.rows)} ({spec.chosen_by}), p = {1000 * spec.p:.3f} mm"
+                if d.method == "eq12"
+                else f" ({spec.independent} coordinates)"
+            ),
+        ),
+        *(
+            [("beta", "  ".join(f"{math.degrees(b):.6g}" for b in spec.beta) + f" deg ({spec.beta_from})")]
+            if d.method == "eq12"
+            else []
+        ),
         ("kappa(J_pa)", f"{d.kappa:.12g}"),
         ("singular values", "  ".join(f"{s:.9g}" for s in d.singular_values) + f"  [{spec.units.unit}]"),
         ("units", spec.units.note),
@@ -350,11 +390,13 @@ def cmd_sweep(args) -> int:
     mech = load_model(args)
     spec = _spec(mech, args)
     if args.poses:
-        ds = sweep_poses(mech, read_poses(mech, args.poses), spec, chunk_size=args.chunk or CHUNK_SIZE,
-                         progress=args.progress)
+        ds = sweep_poses(
+            mech, read_poses(mech, args.poses), spec, chunk_size=args.chunk or CHUNK_SIZE, progress=args.progress
+        )
     else:
-        ds = sweep(mech, args.grid, spec, chunk_size=args.chunk or CHUNK_SIZE, workers=args.workers,
-                   progress=args.progress)
+        ds = sweep(
+            mech, args.grid, spec, chunk_size=args.chunk or CHUNK_SIZE, workers=args.workers, progress=args.progress
+        )
     ds.attrs["command"] = "pkm-dhj " + " ".join(args.argv)
     save(ds, args.output)
     merit = figures_of_merit(ds)
@@ -365,13 +407,15 @@ def cmd_sweep(args) -> int:
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
-        _print_table([
-            ("wrote", f"{args.output} ({merit['cells']} poses, dims {' x '.join(ds['kappa'].dims)})"),
-            ("mean kappa", f"{merit['mean_kappa']:.6g}"),
-            ("best / worst kappa", f"{merit['best_kappa']:.6g} / {merit['worst_kappa']:.6g}"),
-            ("GCI (mean 1/kappa)", f"{merit['gci']:.6g}"),
-            ("cells", ", ".join(f"{k}: {v}" for k, v in summary["status"].items())),
-        ])
+        _print_table(
+            [
+                ("wrote", f"{args.output} ({merit['cells']} poses, dims {' x '.join(ds['kappa'].dims)})"),
+                ("mean kappa", f"{merit['mean_kappa']:.6g}"),
+                ("best / worst kappa", f"{merit['best_kappa']:.6g} / {merit['worst_kappa']:.6g}"),
+                ("GCI (mean 1/kappa)", f"{merit['gci']:.6g}"),
+                ("cells", ", ".join(f"{k}: {v}" for k, v in summary["status"].items())),
+            ]
+        )
     return 0
 
 
@@ -389,9 +433,18 @@ def cmd_plot(args) -> int:
 def cmd_view(args) -> int:
     from . import viewer
 
-    return viewer.view(args.model, pose=parse_pose(args.pose) if args.pose else None, sweep_path=args.sweep,
-                       html=args.html, open_browser=args.open, port=args.port,
-                       model_options=model_options(args)) or 0
+    return (
+        viewer.view(
+            args.model,
+            pose=parse_pose(args.pose) if args.pose else None,
+            sweep_path=args.sweep,
+            html=args.html,
+            open_browser=args.open,
+            port=args.port,
+            model_options=model_options(args),
+        )
+        or 0
+    )
 
 
 COMMANDS = {"solve": cmd_solve, "kappa": cmd_kappa, "sweep": cmd_sweep, "plot": cmd_plot, "view": cmd_view}

@@ -47,8 +47,14 @@ CLOSURE_TYPES: dict[str, tuple[str, str | None, tuple[tuple[str, str, int], ...]
 # The implicit joint's own constraint wrenches, reciprocal to its permissions:
 # ("force", direction) is a pure force through the joint centre, ("couple", direction) a pure moment.
 CLOSURE_WRENCHES: dict[str, tuple[tuple[str, str, int], ...]] = {
-    "fixed": (("force", "ex", 1), ("force", "ey", 1), ("force", "ez", 1),
-              ("couple", "ex", 1), ("couple", "ey", 1), ("couple", "ez", 1)),
+    "fixed": (
+        ("force", "ex", 1),
+        ("force", "ey", 1),
+        ("force", "ez", 1),
+        ("couple", "ex", 1),
+        ("couple", "ey", 1),
+        ("couple", "ez", 1),
+    ),
     "revolute": (("force", "ex", 1), ("force", "ey", 1), ("force", "ez", 1), ("couple", "u", 1), ("couple", "v", 1)),
     "universal": (("force", "ex", 1), ("force", "ey", 1), ("force", "ez", 1), ("couple", "normal12", 1)),
     "spherical": (("force", "ex", 1), ("force", "ey", 1), ("force", "ez", 1)),

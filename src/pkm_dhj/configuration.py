@@ -7,6 +7,7 @@ platform pose and the closure residual of one pose, computed once.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -14,6 +15,9 @@ import pinocchio as pin
 from .analysis import DhjSpec, evaluate, make_spec
 from .errors import CoordinateError, JointLimitError, SingularityError, UnreachablePoseError
 from .solve import PoseState, SolveResult, system, task_array
+
+if TYPE_CHECKING:
+    from .model import Mechanism
 
 
 @dataclass(frozen=True)
@@ -48,7 +52,7 @@ class Configuration:
     :func:`solve_forward` (actuator values -> pose).
     """
 
-    def __init__(self, mech, result: SolveResult, index: int = 0):
+    def __init__(self, mech: Mechanism, result: SolveResult, index: int = 0):
         self.mechanism = mech
         self._result = result
         self._index = index
@@ -128,7 +132,7 @@ class Configuration:
         return f"Configuration({self.mechanism.name}: {self._describe()}, residual={self.residual:.2g})"
 
 
-def pinocchio_configuration(mech, theta, R_world_platform, p_world_Oprime) -> np.ndarray:
+def pinocchio_configuration(mech: Mechanism, theta, R_world_platform, p_world_Oprime) -> np.ndarray:
     """Pinocchio configuration vector from one-DOF joint values and the platform pose.
 
     ``theta`` (ndof,) [rad or m] are displacements from q = 0; ``R_world_platform``
@@ -146,7 +150,7 @@ def pinocchio_configuration(mech, theta, R_world_platform, p_world_Oprime) -> np
     return kin.pin_configuration(np.asarray(theta, float), freeflyer)
 
 
-def _raise_unreachable(mech, result: SolveResult, what: str, check_limits: bool = True) -> None:
+def _raise_unreachable(mech: Mechanism, result: SolveResult, what: str, check_limits: bool = True) -> None:
     if result.converged[0] and check_limits and result.limit_violation is not None and result.limit_violation[0] >= 0:
         d = int(result.limit_violation[0])
         lower, upper = system(mech, "inverse").limits
@@ -154,13 +158,17 @@ def _raise_unreachable(mech, result: SolveResult, what: str, check_limits: bool 
         raise JointLimitError(
             f"{mech.name}: {what} puts joint '{name}' at {value:.6g} (m or rad), outside its URDF limits "
             f"[{lower[d]:.6g}, {upper[d]:.6g}]",
-            name, value, float(lower[d]), float(upper[d]),
+            name,
+            value,
+            float(lower[d]),
+            float(upper[d]),
         )
     if result.flipped is not None and result.flipped[0]:
         raise UnreachablePoseError(
             f"{mech.name}: at {what} the closure equations only hold with a closure turned half a turn from its "
             "reference orientation (a spurious solution); start from a configuration nearer to the pose",
-            str(result.worst[0]), float(result.residual[0]),
+            str(result.worst[0]),
+            float(result.residual[0]),
         )
     if not result.converged[0]:
         closure, residual = str(result.worst[0]), float(result.residual[0])
@@ -168,11 +176,12 @@ def _raise_unreachable(mech, result: SolveResult, what: str, check_limits: bool 
             f"{mech.name}: cannot reach {what}: closure '{closure}' keeps a residual of {residual:.3g} "
             f"(m or rad) after {result.iterations} iterations; the pose is outside the workspace or the "
             "starting configuration is too far from it",
-            closure, residual,
+            closure,
+            residual,
         )
 
 
-def solve_pose(mech, start: Configuration | None = None, check_limits: bool = True, **task) -> Configuration:
+def solve_pose(mech: Mechanism, start: Configuration | None = None, check_limits: bool = True, **task) -> Configuration:
     """Inverse problem: the configuration at given task coordinates [m, rad].
 
     Example: ``solve_pose(mech, z=0.6364, theta=0.349, psi=0.524)``.
@@ -188,7 +197,9 @@ def solve_pose(mech, start: Configuration | None = None, check_limits: bool = Tr
     return _solve_one(mech, "inverse", task_array(mech, task), start, text, check_limits)
 
 
-def solve_forward(mech, start: Configuration | None = None, check_limits: bool = True, **actuators) -> Configuration:
+def solve_forward(
+    mech: Mechanism, start: Configuration | None = None, check_limits: bool = True, **actuators
+) -> Configuration:
     """Forward problem: the configuration at given actuator values [m or rad].
 
     Actuator values are displacements from q = 0, keyed by joint name.
@@ -205,7 +216,7 @@ def solve_forward(mech, start: Configuration | None = None, check_limits: bool =
     return _solve_one(mech, "forward", values, start, text, check_limits)
 
 
-def _solve_one(mech, mode: str, values: np.ndarray, start, what: str, check_limits: bool) -> Configuration:
+def _solve_one(mech: Mechanism, mode: str, values: np.ndarray, start, what: str, check_limits: bool) -> Configuration:
     """Solve one pose from ``start`` (Newton) or from q = 0 (continuation), or raise."""
     sys = system(mech, mode)
     if start is None:
@@ -220,5 +231,6 @@ def _solve_one(mech, mode: str, values: np.ndarray, start, what: str, check_limi
 
 def _state_of(conf: Configuration) -> PoseState:
     angles = np.array([[conf.coordinates[c] for c in conf.mechanism.pose_coordinates[3:]]])
-    return PoseState(conf.theta[None].copy(), conf.R_world_platform[None].copy(), conf.p_world_Oprime[None].copy(),
-                     angles)
+    return PoseState(
+        conf.theta[None].copy(), conf.R_world_platform[None].copy(), conf.p_world_Oprime[None].copy(), angles
+    )

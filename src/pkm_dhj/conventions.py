@@ -85,8 +85,15 @@ def gepetto_yaml(root, source: str) -> Path | None:
             raise ModelError(f"type entry {k} is '{kind}'; expected '3d' or '6d'", str(path))
         if frozenset(map(str, pair)) in declared:
             continue
-        _add(root, "closure", path.name, name=f"loop{k}", type=GEPETTO_TYPES[str(kind)], frame1=str(pair[0]),
-             frame2=str(pair[1]))
+        _add(
+            root,
+            "closure",
+            path.name,
+            name=f"loop{k}",
+            type=GEPETTO_TYPES[str(kind)],
+            frame1=str(pair[0]),
+            frame2=str(pair[1]),
+        )
     if data.get("name_mot") and not root.findall(f"{{{NAMESPACE}}}actuated"):
         for joint in data["name_mot"]:
             _add(root, "actuated", path.name, joint=str(joint))

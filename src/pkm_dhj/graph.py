@@ -37,11 +37,15 @@ singularity, reported by kind, never a number.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .kinematics import PRISMATIC, Placements
 from .solve import PoseState, SolveResult, system
+
+if TYPE_CHECKING:
+    from .model import Mechanism
 
 RANK_TOL = 1e-9  # relative singular value (unit-free) below which a direction is taken as lost
 WELL_CONDITIONED = 1e-4  # relative singular value a generic sample must keep to be called well conditioned
@@ -98,7 +102,7 @@ class LoopStructure:
     closure_rank_gain: dict = field(default_factory=dict, repr=False)
 
 
-def _column_is_length(mech) -> np.ndarray:
+def _column_is_length(mech: Mechanism) -> np.ndarray:
     """Which velocity unknowns are lengths per unit time (prismatic rates, platform linear velocity)."""
     sys = system(mech, "velocity")
     kinds = mech.kinematics.dof_kind
@@ -109,7 +113,7 @@ def _column_is_length(mech) -> np.ndarray:
     return cols
 
 
-def _row_is_length(mech) -> np.ndarray:
+def _row_is_length(mech: Mechanism) -> np.ndarray:
     """Which closure constraint rows are position residuals [m] (the others are angles)."""
     rows: list[bool] = []
     for c in mech.closures:
@@ -117,7 +121,7 @@ def _row_is_length(mech) -> np.ndarray:
     return np.array(rows, bool)
 
 
-def loop_equations(mech, state: PoseState, fk: Placements) -> LoopEquations:
+def loop_equations(mech: Mechanism, state: PoseState, fk: Placements) -> LoopEquations:
     """K, T and S (unit-free) at solved poses (METHOD.md sec. 7).
 
     Args:
@@ -200,7 +204,7 @@ class LoopJacobian:
     flags: list
 
 
-def loop_jacobian(mech, state: PoseState, fk: Placements) -> LoopJacobian:
+def loop_jacobian(mech: Mechanism, state: PoseState, fk: Placements) -> LoopJacobian:
     """J = [J_a; J_c] (eq. 8) at solved poses, by METHOD.md sec. 7.
 
     A pose is flagged, against the mechanism's generic structure, as
@@ -223,26 +227,45 @@ def loop_jacobian(mech, state: PoseState, fk: Placements) -> LoopJacobian:
         if lost_K.any():
             gains = _platform_gain(eq, np.flatnonzero(lost_K), n_feasible + 1, f)
             idx = np.flatnonzero(lost_K)
-            flags.append((_mask(n_poses, idx[gains]), "singular-constraint",
-                          "constraint singularity: the loops let the platform move beyond its degrees of freedom"))
-            flags.append((_mask(n_poses, idx[~gains]), "singular-limb",
-                          "the loop closure equations lose rank here (joints of a loop become dependent)"))
+            flags.append(
+                (
+                    _mask(n_poses, idx[gains]),
+                    "singular-constraint",
+                    "constraint singularity: the loops let the platform move beyond its degrees of freedom",
+                )
+            )
+            flags.append(
+                (
+                    _mask(n_poses, idx[~gains]),
+                    "singular-limb",
+                    "the loop closure equations lose rank here (joints of a loop become dependent)",
+                )
+            )
     A = eq.T @ N  # (N, 6, n_feasible): platform twists of the feasible motions
     B = eq.S @ N  # (N, f, n_feasible): actuator rates of the feasible motions
     if n_feasible > f:
         s_A = np.linalg.svd(A, compute_uv=False)
         gained = _relative(s_A, f, 1.0) > RANK_TOL
-        flags.append((gained, "singular-constraint",
-                      "constraint singularity: the platform gains a degree of freedom"))
+        flags.append((gained, "singular-constraint", "constraint singularity: the platform gains a degree of freedom"))
         _, s_C, Vt_C = np.linalg.svd(np.concatenate([A, B], axis=1), full_matrices=True)
         keep = np.swapaxes(Vt_C[:, :f, :], 1, 2)  # (N, n_feasible, f): complement of the idle mobilities
         A, B = A @ keep, B @ keep
     U_A, s_Ap, Vt_A = np.linalg.svd(A, full_matrices=True)  # A: (N, 6, f)
-    flags.append((_relative(s_Ap, f - 1, 1.0) < RANK_TOL, "singular-limb",
-                  "serial singularity: an actuator can move while the platform stays still"))
+    flags.append(
+        (
+            _relative(s_Ap, f - 1, 1.0) < RANK_TOL,
+            "singular-limb",
+            "serial singularity: an actuator can move while the platform stays still",
+        )
+    )
     s_B = np.linalg.svd(B, compute_uv=False)
-    flags.append((_relative(s_B, f - 1, 1.0) < RANK_TOL, "singular-actuation",
-                  "actuation singularity: the platform can move with every actuator locked"))
+    flags.append(
+        (
+            _relative(s_B, f - 1, 1.0) < RANK_TOL,
+            "singular-actuation",
+            "actuation singularity: the platform can move with every actuator locked",
+        )
+    )
     safe = np.where(s_Ap > 0, s_Ap, 1.0)
     pinv_A = np.swapaxes(Vt_A, 1, 2) @ (np.swapaxes(U_A[:, :, :f], 1, 2) / safe[:, :, None])  # (N, f, 6)
     J_a_free = B @ pinv_A  # unit-free: maps unit-free twists to unit-free actuator rates
@@ -282,7 +305,7 @@ class _Ranks:
     idle_basis: np.ndarray  # (n, idle) joint-rate directions of the idle mobilities (unit-free)
 
 
-def _ranks(mech, solved: SolveResult) -> _Ranks:
+def _ranks(mech: Mechanism, solved: SolveResult) -> _Ranks:
     eq = loop_equations(mech, solved.state, solved.placements)
     K, T, S = eq.K[0], eq.T[0], eq.S[0]
     n = K.shape[1]
@@ -300,14 +323,17 @@ def _ranks(mech, solved: SolveResult) -> _Ranks:
         s_C, Vt_C = np.zeros(0), np.zeros((0, 0))
     rank_T, rank_S, rank_TS = _rank(s_A, 1.0), _rank(s_B, 1.0), _rank(s_C, 1.0)
     idle = N @ Vt_C[rank_TS:].T if N.shape[1] else np.zeros((n, 0))
-    kept = [s_K[rank_K - 1] / s_K[0] if rank_K else 1.0, s_A[rank_T - 1] / s_A[0] if rank_T else 1.0,
-            s_C[rank_TS - 1] / s_C[0] if rank_TS else 1.0]
+    kept = [
+        s_K[rank_K - 1] / s_K[0] if rank_K else 1.0,
+        s_A[rank_T - 1] / s_A[0] if rank_T else 1.0,
+        s_C[rank_TS - 1] / s_C[0] if rank_TS else 1.0,
+    ]
     if rank_S and rank_S == rank_TS:
         kept.append(s_B[rank_S - 1] / s_B[0])
     return _Ranks(rank_K, rank_T, rank_S, rank_TS, float(min(kept)), idle)
 
 
-def _nearby_samples(mech, reference: SolveResult, count: int) -> list[SolveResult]:
+def _nearby_samples(mech: Mechanism, reference: SolveResult, count: int) -> list[SolveResult]:
     """Assembled configurations a small random feasible motion away from the reference (fixed seed)."""
     sys = system(mech, "velocity")
     eq = loop_equations(mech, reference.state, reference.placements)
@@ -329,7 +355,7 @@ def _nearby_samples(mech, reference: SolveResult, count: int) -> list[SolveResul
     return out
 
 
-def analyse_structure(mech, reference: SolveResult) -> LoopStructure:
+def analyse_structure(mech: Mechanism, reference: SolveResult) -> LoopStructure:
     """Generic dimensions of the loop equations near the reference configuration (METHOD.md sec. 7).
 
     The reference and a few assembled configurations a small random feasible
@@ -364,7 +390,7 @@ def analyse_structure(mech, reference: SolveResult) -> LoopStructure:
     )
 
 
-def _closure_rank_gains(mech, solved: SolveResult) -> dict:
+def _closure_rank_gains(mech: Mechanism, solved: SolveResult) -> dict:
     """For each closure, the rank its rows add to K over the closures declared before it (0: no constraint)."""
     eq = loop_equations(mech, solved.state, solved.placements)
     K = eq.K[0]
@@ -394,7 +420,7 @@ def _localised(basis: np.ndarray, n_joints: int) -> np.ndarray:
     return basis @ np.linalg.inv(basis[pivots])
 
 
-def _idle_joints(mech, direction: np.ndarray) -> tuple[str, ...]:
+def _idle_joints(mech: Mechanism, direction: np.ndarray) -> tuple[str, ...]:
     """Names of the joints an idle mobility turns (components above 10 % of the largest)."""
     sys = system(mech, "velocity")
     nd = len(sys.free_dofs)
@@ -405,7 +431,7 @@ def _idle_joints(mech, direction: np.ndarray) -> tuple[str, ...]:
     return tuple(names[sys.free_dofs[k]] for k in np.flatnonzero(weights > 0.1 * weights.max()))
 
 
-def null_of_platform_map(mech, structure: LoopStructure) -> tuple[np.ndarray, np.ndarray]:
+def null_of_platform_map(mech: Mechanism, structure: LoopStructure) -> tuple[np.ndarray, np.ndarray]:
     """At the generic sample: feasible motions that leave the platform still, and their actuator rates.
 
     Returns ``(Z, SZ)``: Z (n, k) unit-free joint-rate directions with ``T Z = 0``
@@ -419,5 +445,5 @@ def null_of_platform_map(mech, structure: LoopStructure) -> tuple[np.ndarray, np
     if not N.shape[1]:
         return np.zeros((N.shape[0], 0)), np.zeros((mech.f, 0))
     _, s, Vt = np.linalg.svd(A, full_matrices=True)
-    Z = N @ Vt[_rank(s, 1.0):].T
+    Z = N @ Vt[_rank(s, 1.0) :].T
     return Z, eq.S[0] @ Z

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .errors import CoordinateError
 from .units import coordinate_kind, parse_kind, parse_quantity, unit_of
+
+if TYPE_CHECKING:
+    from .model import Mechanism
 
 
 @dataclass(frozen=True)
@@ -65,7 +69,7 @@ def _values(name: str, items: list[str]) -> list[float]:
     return out
 
 
-def check_axes(mech, axes: list[Axis]) -> None:
+def check_axes(mech: Mechanism, axes: list[Axis]) -> None:
     names = [a.name for a in axes]
     for a in axes:
         if a.values.ndim != 1 or a.values.size == 0 or not np.all(np.isfinite(a.values)):

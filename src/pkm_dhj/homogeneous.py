@@ -198,8 +198,9 @@ class Units:
     note: str
 
 
-def units_verdict(actuator_kinds, method: str, independent: str = "translation", actuator_names=None,
-                  mechanism: str = "the mechanism") -> Units:
+def units_verdict(
+    actuator_kinds, method: str, independent: str = "translation", actuator_names=None, mechanism: str = "the mechanism"
+) -> Units:
     """Units of J_pa (METHOD.md sec. 5); refuses mixed prismatic and revolute actuation."""
     kinds = set(actuator_kinds)
     if len(kinds) > 1:
@@ -215,7 +216,12 @@ def units_verdict(actuator_kinds, method: str, independent: str = "translation",
     if prismatic == linear_outputs:
         return Units(True, "1", "J_pa is dimensionless: its condition number and singular values are all valid indices")
     if linear_outputs:
-        return Units(False, "1/m", "revolute actuators: J_pa is homogeneous in 1/m; only its condition number is "
-                     "a valid index")
-    return Units(False, "m", "prismatic actuators with rotation coordinates: J_pa is homogeneous in m; only its "
-                 "condition number is a valid index")
+        return Units(
+            False, "1/m", "revolute actuators: J_pa is homogeneous in 1/m; only its condition number is a valid index"
+        )
+    return Units(
+        False,
+        "m",
+        "prismatic actuators with rotation coordinates: J_pa is homogeneous in m; only its "
+        "condition number is a valid index",
+    )

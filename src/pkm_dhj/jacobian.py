@@ -10,11 +10,15 @@ axes (frame R'), twists ``[v; w]`` and wrenches ``[f; tau]`` (see :mod:`screws`)
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .kinematics import PRISMATIC, Placements
 from .screws import prismatic_screw, reciprocal_bases, revolute_screw
+
+if TYPE_CHECKING:
+    from .model import Mechanism
 
 LIMB_TOL = 1e-9  # relative singular value below which a limb's screws are dependent
 
@@ -64,7 +68,7 @@ class GeneralizedJacobian:
         return np.concatenate([self.J_a, self.J_c], axis=1)
 
 
-def tree_screws(mech, limb, fk: Placements, origin: np.ndarray) -> np.ndarray:
+def tree_screws(mech: Mechanism, limb, fk: Placements, origin: np.ndarray) -> np.ndarray:
     """Unit twists of a limb's tree joints at O' (``origin`` (N, 3) [m]), (N, 6, n_t).
 
     A joint traversed from child to parent on the way to the platform counts
@@ -90,7 +94,7 @@ def _closure_frames(limb, fk: Placements):
     return R1, R2, p2
 
 
-def limb_screws(mech, limb, fk: Placements, origin: np.ndarray) -> np.ndarray:
+def limb_screws(mech: Mechanism, limb, fk: Placements, origin: np.ndarray) -> np.ndarray:
     """All joint unit twists of a limb at O', tree joints then closure joints, (N, 6, n_i)."""
     S = tree_screws(mech, limb, fk, origin)
     if limb.closure is not None:
@@ -99,7 +103,7 @@ def limb_screws(mech, limb, fk: Placements, origin: np.ndarray) -> np.ndarray:
     return S
 
 
-def limb_bases(mech, limb, fk: Placements, origin: np.ndarray, with_twists: bool = True) -> LimbBases:
+def limb_bases(mech: Mechanism, limb, fk: Placements, origin: np.ndarray, with_twists: bool = True) -> LimbBases:
     """Ta, Wc, Tc and the actuation wrench of one limb (METHOD.md sec. 2).
 
     With ``with_twists=False`` the twist bases ``Ta`` and ``Tc`` are left out
@@ -122,7 +126,9 @@ def limb_bases(mech, limb, fk: Placements, origin: np.ndarray, with_twists: bool
     return LimbBases(limb.name, Ta, Wc, Tc, Wa, conditioning)
 
 
-def generalized_jacobian(mech, fk: Placements, origin: np.ndarray, with_twists: bool = True) -> GeneralizedJacobian:
+def generalized_jacobian(
+    mech: Mechanism, fk: Placements, origin: np.ndarray, with_twists: bool = True
+) -> GeneralizedJacobian:
     """J_a and J_c of eq. 8 at O' for the poses of ``fk``.
 
     J_a row k is ``$wa,g_k,k^T / ($wa^T $ta,g_k,k)``, J_c rows are
@@ -137,12 +143,16 @@ def generalized_jacobian(mech, fk: Placements, origin: np.ndarray, with_twists: 
             k = mech.actuators.index(limb.dofs[limb.actuated])
             J_a[:, k] = bases.Wa
     J_c = np.concatenate([np.swapaxes(b.Wc, 1, 2) for b in limbs], axis=1)
-    flags = [(b.conditioning < LIMB_TOL, "singular-limb", f"the joint screws of limb '{b.name}' are dependent")
-             for b in limbs]
+    flags = [
+        (b.conditioning < LIMB_TOL, "singular-limb", f"the joint screws of limb '{b.name}' are dependent")
+        for b in limbs
+    ]
     return GeneralizedJacobian(J_a, J_c, limbs, flags)
 
 
-def jacobian_at(mech, solved, with_twists: bool = True, derivation: str | None = None) -> GeneralizedJacobian:
+def jacobian_at(
+    mech: Mechanism, solved, with_twists: bool = True, derivation: str | None = None
+) -> GeneralizedJacobian:
     """J = [J_a; J_c] (eq. 8) at the poses of a solve result, at O' in world axes.
 
     ``derivation``: ``"limbs"`` (the limbs' screw systems, METHOD.md sec. 2;

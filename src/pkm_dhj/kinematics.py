@@ -24,6 +24,7 @@ from .rotations import skew
 
 REVOLUTE, PRISMATIC, FREEFLYER = "revolute", "prismatic", "freeflyer"
 
+
 def joint_kind_and_axis(model: pin.Model, data: pin.Data, j: int) -> tuple[str, np.ndarray | None]:
     """Classify Pinocchio joint ``j``: (kind, unit axis in the joint frame).
 
@@ -133,8 +134,11 @@ class TreeKinematics:
             else:
                 Rpar = R[:, parent]
                 Rp = Rpar if self.place_identity[j] else Rpar @ self.R_place[j]
-                origin = p[:, parent] + np.einsum("nij,j->ni", Rpar, self.p_place[j]) if self.p_place[j].any() \
+                origin = (
+                    p[:, parent] + np.einsum("nij,j->ni", Rpar, self.p_place[j])
+                    if self.p_place[j].any()
                     else p[:, parent]
+                )
                 axis_world = np.einsum("nij,j->ni", Rp, self.local_axis[j])
             axis[:, j] = axis_world
             if kind == REVOLUTE:

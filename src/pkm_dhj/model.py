@@ -235,7 +235,8 @@ class Overrides:
             for el in old:
                 root.remove(el)
             etree.SubElement(root, _tag("task"), coordinates=coords, orientation=orientation).set(
-                "from", "the task options")
+                "from", "the task options"
+            )
         if self.actuated is not None:
             for el in root.findall(_tag("actuated")):
                 root.remove(el)
@@ -243,8 +244,15 @@ class Overrides:
                 etree.SubElement(root, _tag("actuated"), joint=name).set("from", "the actuated option")
 
 
-def load(path: str | Path, *, platform: str | None = None, reference: str | None = None, task=None,
-         orientation: str | None = None, actuated=None) -> Mechanism:
+def load(
+    path: str | Path,
+    *,
+    platform: str | None = None,
+    reference: str | None = None,
+    task=None,
+    orientation: str | None = None,
+    actuated=None,
+) -> Mechanism:
     """Load and validate a mechanism from a URDF file with ``pkm:`` elements.
 
     The keyword arguments stand in for (or override) the file's elements, so a
@@ -258,8 +266,15 @@ def load(path: str | Path, *, platform: str | None = None, reference: str | None
         text = path.read_text()
     except OSError as exc:
         raise ModelError(f"cannot read the file ({exc.strerror})", str(path)) from exc
-    return loads(text, source=str(path), platform=platform, reference=reference, task=task,
-                 orientation=orientation, actuated=actuated)
+    return loads(
+        text,
+        source=str(path),
+        platform=platform,
+        reference=reference,
+        task=task,
+        orientation=orientation,
+        actuated=actuated,
+    )
 
 
 def resolve_package_uri(path: str | Path) -> Path:
@@ -296,8 +311,16 @@ def _names(value) -> tuple[str, ...] | None:
     return tuple(str(v) for v in value)
 
 
-def loads(xml: str, source: str = "<string>", *, platform: str | None = None, reference: str | None = None,
-          task=None, orientation: str | None = None, actuated=None) -> Mechanism:
+def loads(
+    xml: str,
+    source: str = "<string>",
+    *,
+    platform: str | None = None,
+    reference: str | None = None,
+    task=None,
+    orientation: str | None = None,
+    actuated=None,
+) -> Mechanism:
     """Load and validate a mechanism from URDF text (keyword arguments as for :func:`load`)."""
     root = _parse_xml(xml, source)
     _check_tree(root, source)
@@ -402,8 +425,10 @@ class _Builder:
         data = model.createData()
         pin.forwardKinematics(model, data, kin.pin_configuration(theta[0], ff_q))
         for j in range(1, model.njoints):
-            gap = max(float(np.abs(fk.R[0, j] - data.oMi[j].rotation).max()),
-                      float(np.abs(fk.p[0, j] - data.oMi[j].translation).max()))
+            gap = max(
+                float(np.abs(fk.R[0, j] - data.oMi[j].rotation).max()),
+                float(np.abs(fk.p[0, j] - data.oMi[j].translation).max()),
+            )
             if gap > 1e-9 * max(1.0, float(np.linalg.norm(data.oMi[j].translation))):
                 raise ModelError(
                     f"joint '{model.names[j]}' ({model.joints[j].shortname()}) is not modelled as Pinocchio "
@@ -609,8 +634,9 @@ class _Builder:
             signs = [1] * len(movable(ground_chain)) + [-1] * len(movable(down))
             # the limb meets the platform at the closure frame, or at the first joint below the platform
             first_below = next(iter(movable(down)), None)
-            att = plat if first_below is None else FrameRef(model.names[first_below], first_below, np.eye(3),
-                                                            np.zeros(3))
+            att = (
+                plat if first_below is None else FrameRef(model.names[first_below], first_below, np.eye(3), np.zeros(3))
+            )
             limbs.append((c.name, joints, signs, c, att))
         owner: dict[int, str] = {}
         for name, joints, *_ in limbs:
@@ -711,11 +737,7 @@ class _Builder:
         f, count = st.mobility, mech.f
         what = f"the loops leave the platform {f} degrees of freedom, but {count} joints are declared actuated"
         if count != f:
-            extra = (
-                f"; {count - f} would be redundant actuation, which the method does not treat"
-                if count > f
-                else ""
-            )
+            extra = f"; {count - f} would be redundant actuation, which the method does not treat" if count > f else ""
             raise MobilityError(f"{what} ({', '.join(names)}); declare {f}{extra}", self.source)
         if st.actuator_rank < st.platform_actuator_rank:
             raise MobilityError(

@@ -10,10 +10,14 @@ from __future__ import annotations
 
 import math
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .analysis import STATUS, DhjSpec, make_spec
+
+if TYPE_CHECKING:
+    from .model import Mechanism
 
 
 def coordinate_attrs(name: str) -> dict:
@@ -23,7 +27,7 @@ def coordinate_attrs(name: str) -> dict:
     return {"units": "m" if name in ("x", "y", "z") else "rad", "long_name": f"task coordinate {name}"}
 
 
-def make_dataset(mech, spec: DhjSpec, axes, shape, arrays):
+def make_dataset(mech: Mechanism, spec: DhjSpec, axes, shape, arrays):
     """The sweep dataset from the result arrays (kappa, singular values, status, residual, joints, pose)."""
     import xarray as xr
 
@@ -38,16 +42,31 @@ def make_dataset(mech, spec: DhjSpec, axes, shape, arrays):
     unit = spec.units.unit
     data = {
         "kappa": (dims, kappa.reshape(shape), {"long_name": "condition number of J_pa", "units": "1"}),
-        "singular_values": (dims + ("singular_value",), sv.reshape(shape + (mech.f,)),
-                            {"long_name": "singular values of J_pa, descending", "units": unit}),
-        "status": (dims, status.reshape(shape), {
-            "long_name": "cell status", "flag_values": np.arange(len(STATUS), dtype=np.int8),
-            "flag_meanings": " ".join(STATUS)}),
+        "singular_values": (
+            dims + ("singular_value",),
+            sv.reshape(shape + (mech.f,)),
+            {"long_name": "singular values of J_pa, descending", "units": unit},
+        ),
+        "status": (
+            dims,
+            status.reshape(shape),
+            {
+                "long_name": "cell status",
+                "flag_values": np.arange(len(STATUS), dtype=np.int8),
+                "flag_meanings": " ".join(STATUS),
+            },
+        ),
         "residual": (dims, residual.reshape(shape), {"long_name": "largest closure residual", "units": "m or rad"}),
-        "joints": (dims + ("joint",), joints.reshape(shape + (joints.shape[1],)),
-                   {"long_name": "joint values (displacement from q = 0)", "units": "m or rad"}),
-        "pose": (dims + ("pose_coordinate",), pose.reshape(shape + (6,)),
-                 {"long_name": "platform pose: O' position and orientation angles", "units": "m, rad"}),
+        "joints": (
+            dims + ("joint",),
+            joints.reshape(shape + (joints.shape[1],)),
+            {"long_name": "joint values (displacement from q = 0)", "units": "m or rad"},
+        ),
+        "pose": (
+            dims + ("pose_coordinate",),
+            pose.reshape(shape + (6,)),
+            {"long_name": "platform pose: O' position and orientation angles", "units": "m, rad"},
+        ),
     }
     attrs = {
         "title": f"kappa(J_pa) of {mech.name}",
@@ -63,15 +82,18 @@ def make_dataset(mech, spec: DhjSpec, axes, shape, arrays):
         "dimensionless": int(spec.units.dimensionless),
         "J_pa_units": unit,
         "units_note": spec.units.note,
-        **({"p": spec.p, "p_units": "m", "beta": np.array(spec.beta), "beta_from": spec.beta_from}
-           if spec.method == "eq12" else {}),
+        **(
+            {"p": spec.p, "p_units": "m", "beta": np.array(spec.beta), "beta_from": spec.beta_from}
+            if spec.method == "eq12"
+            else {}
+        ),
         "pkm_dhj_version": __version__,
         "Conventions": "CF-1.8",
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def spec_of(mech, ds) -> DhjSpec:
+def spec_of(mech: Mechanism, ds) -> DhjSpec:
     """The J_pa settings a sweep was made with, rebuilt from its attributes."""
     attrs = ds.attrs
     method = str(attrs.get("method", "")) or None
@@ -79,8 +101,13 @@ def spec_of(mech, ds) -> DhjSpec:
         return make_spec(mech, method="eq14", independent=str(attrs.get("independent") or "translation"))
     rows = str(attrs.get("rows", "")).split() or None
     beta = attrs.get("beta")
-    return make_spec(mech, method=method, rows=rows, p=float(attrs["p"]) if "p" in attrs else None,
-                     beta=None if beta is None else [float(b) for b in np.atleast_1d(beta)])
+    return make_spec(
+        mech,
+        method=method,
+        rows=rows,
+        p=float(attrs["p"]) if "p" in attrs else None,
+        beta=None if beta is None else [float(b) for b in np.atleast_1d(beta)],
+    )
 
 
 def save(ds, path) -> None:
@@ -115,8 +142,14 @@ def figures_of_merit(ds) -> dict[str, float]:
     ok = np.asarray(ds["status"].values).ravel() == 0
     values = kappa[ok]
     if values.size == 0:
-        return {"mean_kappa": math.nan, "worst_kappa": math.nan, "best_kappa": math.nan, "gci": math.nan,
-                "failed_fraction": 1.0, "cells": int(kappa.size)}
+        return {
+            "mean_kappa": math.nan,
+            "worst_kappa": math.nan,
+            "best_kappa": math.nan,
+            "gci": math.nan,
+            "failed_fraction": 1.0,
+            "cells": int(kappa.size),
+        }
     return {
         "mean_kappa": float(values.mean()),
         "worst_kappa": float(values.max()),

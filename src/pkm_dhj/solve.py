@@ -21,6 +21,7 @@ rejected (``SolveResult.flipped``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -30,6 +31,9 @@ from .closure import Closure, FrameRef
 from .errors import CoordinateError
 from .kinematics import FREEFLYER, PRISMATIC, Placements
 from .rotations import angles_from_rotation, angular_axes, rodrigues, rotation
+
+if TYPE_CHECKING:
+    from .model import Mechanism
 
 MAX_STEP_ANGLE = 0.3  # [rad] largest change of an angle per iteration
 MAX_STEP_LENGTH = 0.3  # [length_scale] largest change of a length per iteration
@@ -87,7 +91,7 @@ class PoseSystem:
             :mod:`pkm_dhj.graph`).
     """
 
-    def __init__(self, mech, mode: str):
+    def __init__(self, mech: Mechanism, mode: str):
         self.mech = mech
         self.mode = mode
         kin = mech.kinematics
@@ -513,12 +517,12 @@ class PoseSystem:
             self.set_actuators(state, values)
 
 
-def system(mech, mode: str) -> PoseSystem:
+def system(mech: Mechanism, mode: str) -> PoseSystem:
     """The pose system of a mechanism for ``mode`` (see :meth:`pkm_dhj.model.Mechanism.system`)."""
     return mech.system(mode)
 
 
-def reference_pose(mech) -> PoseState:
+def reference_pose(mech: Mechanism) -> PoseState:
     """The pose at q = 0 (one pose): zero joint values, the platform where the tree puts it."""
     kin = mech.kinematics
     fk = kin.reference()
@@ -527,7 +531,7 @@ def reference_pose(mech) -> PoseState:
     return PoseState(np.zeros((1, kin.ndof)), R, p, angles_from_rotation(mech.orientation, R))
 
 
-def task_array(mech, coordinates: dict[str, float]) -> np.ndarray:
+def task_array(mech: Mechanism, coordinates: dict[str, float]) -> np.ndarray:
     """Task coordinate values (1, f) from a name -> value mapping [SI]."""
     missing = [c for c in mech.task if c not in coordinates]
     extra = [c for c in coordinates if c not in mech.task]

@@ -21,8 +21,7 @@ def parse_quantity(text: str) -> float:
     match = _QUANTITY.match(text)
     if match is None or match.group(2) not in _FACTORS:
         raise ValueError(
-            f"cannot read '{text}' as a number with an optional unit "
-            f"({', '.join(sorted(u for u in _FACTORS if u))})"
+            f"cannot read '{text}' as a number with an optional unit ({', '.join(sorted(u for u in _FACTORS if u))})"
         )
     return float(match.group(1)) * _FACTORS[match.group(2)]
 

@@ -20,6 +20,8 @@ the batch; the result arrays take about ``8 (f + ndof + 9)`` bytes per pose.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .analysis import DhjSpec, evaluate, make_spec
@@ -28,6 +30,9 @@ from .grid import Axis, check_axes, parse_axis
 from .results import coordinate_attrs, figures_of_merit, make_dataset, open_sweep, save, spec_of
 from .rotations import rodrigues, rotation, vee_antisym
 from .solve import PoseState, SolveResult, system
+
+if TYPE_CHECKING:
+    from .model import Mechanism
 
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
 EVALUATE_BATCH = 1024  # solved poses gathered before J_pa is evaluated
@@ -38,8 +43,16 @@ SWEEP_TOL = 1e-10  # closure residual accepted in sweeps [m or rad], times max(1
 class _Sweeper:
     """Solves and evaluates a grid slice by slice."""
 
-    def __init__(self, mech, spec: DhjSpec, axes: list[Axis], chunk_size: int, progress, tol: float | None = None,
-                 poses: np.ndarray | None = None):
+    def __init__(
+        self,
+        mech: Mechanism,
+        spec: DhjSpec,
+        axes: list[Axis],
+        chunk_size: int,
+        progress,
+        tol: float | None = None,
+        poses: np.ndarray | None = None,
+    ):
         self.mech, self.spec, self.axes = mech, spec, axes
         self.poses = poses  # an explicit list of task poses (P, f) instead of the grid of ``axes``
         self.tol = SWEEP_TOL * max(1.0, mech.length_scale) if tol is None else tol
@@ -147,8 +160,9 @@ class _Sweeper:
         if cells.ndim == 1:
             return self.solve_cells(cells, start, cold)
         m = cells[0].size
-        first = self._sweep(cells[0], None if start is None else start.take(slice(0, m)),
-                            None if cold is None else cold[:m])
+        first = self._sweep(
+            cells[0], None if start is None else start.take(slice(0, m)), None if cold is None else cold[:m]
+        )
         kept = [first] if collect else []
         history = [first]  # the last three solved slices with their validity, oldest first
         for k in range(1, cells.shape[0]):
@@ -159,7 +173,6 @@ class _Sweeper:
         if not collect:
             return None
         return PoseState.concatenate([st for st, _ in kept]), np.concatenate([v for _, v in kept])
-
 
 
 def _extrapolate(history: list[tuple[PoseState, np.ndarray]], sys) -> tuple[PoseState, np.ndarray]:
@@ -207,8 +220,14 @@ def _run_block(args):
     return sweeper.kappa, sweeper.sv, sweeper.status, sweeper.residual, sweeper.joints, sweeper.pose
 
 
-def sweep(mech, axes, spec: DhjSpec | None = None, chunk_size: int = CHUNK_SIZE, workers: int = 1,
-          progress: bool | None = None):
+def sweep(
+    mech: Mechanism,
+    axes,
+    spec: DhjSpec | None = None,
+    chunk_size: int = CHUNK_SIZE,
+    workers: int = 1,
+    progress: bool | None = None,
+):
     """kappa(J_pa) over the Cartesian product of ``axes``; returns an ``xarray.Dataset``.
 
     Args:
@@ -221,8 +240,10 @@ def sweep(mech, axes, spec: DhjSpec | None = None, chunk_size: int = CHUNK_SIZE,
         workers: processes to use (the last axis is split between them).
         progress: show a progress bar (default: when stderr is a terminal).
     """
-    axes = [parse_axis(a) if isinstance(a, str) else a if isinstance(a, Axis) else Axis(a[0], np.asarray(a[1], float))
-            for a in axes]
+    axes = [
+        parse_axis(a) if isinstance(a, str) else a if isinstance(a, Axis) else Axis(a[0], np.asarray(a[1], float))
+        for a in axes
+    ]
     check_axes(mech, axes)
     if int(chunk_size) < 1 or int(workers) < 1:
         raise CoordinateError(f"chunk_size and workers must be positive, got {chunk_size} and {workers}")
@@ -242,13 +263,15 @@ def sweep(mech, axes, spec: DhjSpec | None = None, chunk_size: int = CHUNK_SIZE,
     return make_dataset(mech, spec, axes, shape, arrays)
 
 
-def _parallel(mech, spec, axes, chunk_size, workers, bar):
+def _parallel(mech: Mechanism, spec, axes, chunk_size, workers, bar):
     import multiprocessing as mp
 
     splits = np.array_split(np.arange(len(axes[-1].values)), workers)
     options = mech.overrides.as_kwargs()
-    jobs = [(mech.source, mech.xml, options, spec, axes[:-1] + [Axis(axes[-1].name, axes[-1].values[s])], chunk_size)
-            for s in splits]
+    jobs = [
+        (mech.source, mech.xml, options, spec, axes[:-1] + [Axis(axes[-1].name, axes[-1].values[s])], chunk_size)
+        for s in splits
+    ]
     ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
     with ctx.Pool(workers) as pool:
         parts = []
@@ -278,8 +301,13 @@ def _progress_bar(total: int, progress: bool | None, desc: str):
     return tqdm(total=total, desc=desc, unit="pose", unit_scale=True, smoothing=0.1)
 
 
-def sweep_poses(mech, poses: np.ndarray, spec: DhjSpec | None = None, chunk_size: int = CHUNK_SIZE,
-                progress: bool | None = None):
+def sweep_poses(
+    mech: Mechanism,
+    poses: np.ndarray,
+    spec: DhjSpec | None = None,
+    chunk_size: int = CHUNK_SIZE,
+    progress: bool | None = None,
+):
     """kappa(J_pa) at an explicit list of task poses (P, f) [SI], in ``mech.task`` order.
 
     The poses need not be neighbours, so each is solved by continuation from
@@ -293,8 +321,9 @@ def sweep_poses(mech, poses: np.ndarray, spec: DhjSpec | None = None, chunk_size
         raise CoordinateError(f"{mech.name}: poses need {mech.f} columns ({' '.join(mech.task)}), got {poses.shape[1]}")
     spec = spec or make_spec(mech)
     axes = [Axis("sample", np.arange(len(poses), dtype=float))]
-    sweeper = _Sweeper(mech, spec, axes, chunk_size, _progress_bar(len(poses), progress, f"poses {mech.name}"),
-                       poses=poses)
+    sweeper = _Sweeper(
+        mech, spec, axes, chunk_size, _progress_bar(len(poses), progress, f"poses {mech.name}"), poses=poses
+    )
     sweeper.solve_cells(np.arange(len(poses)), None)
     sweeper.flush()
     if sweeper.progress is not None:
