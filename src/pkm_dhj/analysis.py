@@ -31,6 +31,7 @@ from .homogeneous import (
     units_verdict,
 )
 from .jacobian import GeneralizedJacobian, jacobian_at
+from .options import Derivation, Independent, Method
 from .solve import SolveResult
 
 if TYPE_CHECKING:
@@ -66,11 +67,11 @@ class DhjSpec:
             platform joint centres' angles, or the paper's angles and why).
     """
 
-    method: str
+    method: Method
     rows: tuple[str, ...]
     p: float
     beta: tuple[float, ...]
-    independent: str
+    independent: Independent
     chosen_by: str
     units: Units
     beta_from: str = ""
@@ -108,6 +109,8 @@ def attachment_points(mech: Mechanism) -> np.ndarray:
         ]
     out = []
     for frame in frames:
+        if frame is None:
+            continue
         _, pw = frame.world(fk.R[:, frame.joint], fk.p[:, frame.joint])
         out.append(R.T @ (pw[0] - p))
     return np.array(out).reshape(-1, 3)
@@ -212,7 +215,7 @@ def make_spec(
     if rows is not None:
         rows, chosen = tuple(rows), "user"
     elif motion is not None or (not systematic and settings.rows is None and settings.motion is not None):
-        name = canonical_motion(motion or settings.motion)
+        name = canonical_motion(str(motion or settings.motion))
         rows, chosen = MOTION_ROWS[name], f"motion type {name}"
         if len(rows) != mech.f:
             where = "the motion option" if motion is not None else f"<pkm:jacobian motion=...> in {mech.source}"
@@ -321,7 +324,7 @@ def evaluate(
     keep_jacobian: bool = False,
     want_J_pa: bool = True,
     check_limits: bool = True,
-    derivation: str | None = None,
+    derivation: Derivation | None = None,
 ) -> DhjBatch:
     """J_pa (eq. 12 or 14), singular values, kappa and status at solved poses.
 

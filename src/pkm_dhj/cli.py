@@ -250,8 +250,8 @@ def _solve(mech: Mechanism, args):
     check = not args.no_limits
     warn_unitless(args.pose, "pose")
     if args.pose:
-        return solve_pose(mech, check_limits=check, **parse_pose(args.pose))
-    return solve_forward(mech, check_limits=check, **parse_values(mech, args.actuators))
+        return solve_pose(mech, None, check, **parse_pose(args.pose))
+    return solve_forward(mech, None, check, **parse_values(mech, args.actuators))
 
 
 def _spec_options(args) -> dict:

@@ -14,9 +14,11 @@ import pinocchio as pin
 
 from .analysis import DhjSpec, evaluate, make_spec
 from .errors import CoordinateError, JointLimitError, SingularityError, UnreachablePoseError
+from .options import Derivation, Method, Mode
 from .solve import PoseState, SolveResult, system, task_array
 
 if TYPE_CHECKING:
+    from .jacobian import GeneralizedJacobian
     from .model import Mechanism
 
 
@@ -37,7 +39,7 @@ class Dexterity:
     singular_values: np.ndarray
     kappa: float
     rows: tuple[str, ...]
-    method: str
+    method: Method
     spec: DhjSpec
 
     @property
@@ -95,7 +97,7 @@ class Configuration:
     def _one(self) -> SolveResult:
         return self._result.take(slice(self._index, self._index + 1))
 
-    def generalized_jacobian(self, derivation: str | None = None):
+    def generalized_jacobian(self, derivation: Derivation | None = None) -> GeneralizedJacobian:
         """J = [J_a; J_c] (eq. 8) at O' in world axes.
 
         ``derivation``: ``"limbs"`` (the limbs' screw systems and their bases,
@@ -106,7 +108,7 @@ class Configuration:
 
         return jacobian_at(self.mechanism, self._one(), derivation=derivation)
 
-    def dexterity(self, spec: DhjSpec | None = None, derivation: str | None = None, **options) -> Dexterity:
+    def dexterity(self, spec: DhjSpec | None = None, derivation: Derivation | None = None, **options) -> Dexterity:
         """J_pa, its singular values and kappa (eq. 12 or 14).
 
         Keyword options (``method``, ``rows``, ``motion``, ``p``, ``beta``,
@@ -142,6 +144,7 @@ def pinocchio_configuration(mech: Mechanism, theta, R_world_platform, p_world_Op
     kin = mech.kinematics
     freeflyer = None
     if mech.floating:
+        assert kin.freeflyer is not None
         plat = mech.platform
         T_world_platform = pin.SE3(np.asarray(R_world_platform, float), np.asarray(p_world_Oprime, float))
         M_world_joint = T_world_platform * pin.SE3(plat.R, plat.p).inverse()
@@ -216,7 +219,7 @@ def solve_forward(
     return _solve_one(mech, "forward", values, start, text, check_limits)
 
 
-def _solve_one(mech: Mechanism, mode: str, values: np.ndarray, start, what: str, check_limits: bool) -> Configuration:
+def _solve_one(mech: Mechanism, mode: Mode, values: np.ndarray, start, what: str, check_limits: bool) -> Configuration:
     """Solve one pose from ``start`` (Newton) or from q = 0 (continuation), or raise."""
     sys = system(mech, mode)
     if start is None:

@@ -47,6 +47,7 @@ import numpy as np
 
 from .errors import MixedActuationError, OptionError
 from .kinematics import PRISMATIC
+from .options import Independent
 
 CANDIDATE_ROWS = ("$0,10", "$0,20", "$0,30", "$1,10", "$1,20", "$2,10", "$2,20", "$3,10", "$3,20", "$4,10", "$4,20")
 
@@ -147,7 +148,8 @@ def best_rows(permitted_twists_R0: np.ndarray, f: int, beta=DEFAULT_BETA) -> tup
     """
     B, _ = np.linalg.qr(permitted_twists_R0)
     rows = candidate_wrenches(1.0, beta) @ B
-    best, best_value = None, -1.0
+    best: tuple[int, ...] = ()
+    best_value = -1.0
     for subset in itertools.combinations(range(len(CANDIDATE_ROWS)), f):
         value = float(np.linalg.svd(rows[list(subset)], compute_uv=False)[-1])
         if value > best_value + 1e-9:
@@ -177,7 +179,7 @@ def inverse_dhj_eq12(J: np.ndarray, J_a: np.ndarray, J_pa0: np.ndarray, R: np.nd
     return rows_world @ G  # the point rows expressed in R' axes, applied to the twist map
 
 
-def dhj_eq14(J_a: np.ndarray, J_c: np.ndarray, independent: str = "translation") -> np.ndarray:
+def dhj_eq14(J_a: np.ndarray, J_c: np.ndarray, independent: Independent = "translation") -> np.ndarray:
     """Partitioned form, eqs. 13-14: ``J_pa = J_vv - J_vw J_ww^-1 J_wv`` (N, 3, 3).
 
     Requires a square J (f = 3 actuation rows and 3 constraint rows).  With

@@ -15,10 +15,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .kinematics import PRISMATIC, Placements
+from .options import Derivation
 from .screws import prismatic_screw, reciprocal_bases, revolute_screw
 
 if TYPE_CHECKING:
     from .model import Mechanism
+    from .solve import SolveResult
 
 LIMB_TOL = 1e-9  # relative singular value below which a limb's screws are dependent
 
@@ -39,9 +41,9 @@ class LimbBases:
     """
 
     name: str
-    Ta: np.ndarray
+    Ta: np.ndarray | None  # None when computed without twists
     Wc: np.ndarray
-    Tc: np.ndarray
+    Tc: np.ndarray | None  # None when computed without twists
     Wa: np.ndarray | None
     conditioning: np.ndarray
 
@@ -61,7 +63,7 @@ class GeneralizedJacobian:
     J_c: np.ndarray
     limbs: list[LimbBases]
     flags: list = field(default_factory=list)  # (mask (N,), status, message) of singular poses
-    derivation: str = "limbs"
+    derivation: Derivation = "limbs"
 
     @property
     def J(self) -> np.ndarray:
@@ -151,7 +153,7 @@ def generalized_jacobian(
 
 
 def jacobian_at(
-    mech: Mechanism, solved, with_twists: bool = True, derivation: str | None = None
+    mech: Mechanism, solved: SolveResult, with_twists: bool = True, derivation: Derivation | None = None
 ) -> GeneralizedJacobian:
     """J = [J_a; J_c] (eq. 8) at the poses of a solve result, at O' in world axes.
 

@@ -98,7 +98,7 @@ class TreeKinematics:
         self.RK = [None if k is None else Rp @ k for Rp, k in zip(self.R_place, self.K)]
         self.RK2 = [None if k is None else Rp @ k for Rp, k in zip(self.R_place, self.K2)]
         self.dof_names = [model.names[j] for j in self.joint_of_dof]
-        self.dof_kind = [self.kind[j] for j in self.joint_of_dof]
+        self.dof_kind: list[str] = [str(self.kind[j]) for j in self.joint_of_dof]
 
     def forward(
         self,
@@ -128,9 +128,11 @@ class TreeKinematics:
                 p[:, j] = freeflyer_p
                 continue
             value = theta[:, self.dof_of_joint[j]]
+            local_axis = self.local_axis[j]
+            assert local_axis is not None  # every joint but the free-flyer has an axis
             if parent == 0:  # the joint frame at theta = 0 is fixed in the world
                 Rp, K, K2 = self.R_place[j], self.RK[j], self.RK2[j]
-                origin, axis_world = self.p_place[j], self.R_place[j] @ self.local_axis[j]
+                origin, axis_world = self.p_place[j], self.R_place[j] @ local_axis
             else:
                 Rpar = R[:, parent]
                 Rp = Rpar if self.place_identity[j] else Rpar @ self.R_place[j]
@@ -139,7 +141,7 @@ class TreeKinematics:
                     if self.p_place[j].any()
                     else p[:, parent]
                 )
-                axis_world = np.einsum("nij,j->ni", Rp, self.local_axis[j])
+                axis_world = np.einsum("nij,j->ni", Rp, local_axis)
             axis[:, j] = axis_world
             if kind == REVOLUTE:
                 s = np.sin(value)[:, None, None]

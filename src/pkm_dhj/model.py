@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import pinocchio as pin
@@ -32,6 +33,7 @@ from .conventions import adopt as adopt_conventions
 from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError
 from .graph import WELL_CONDITIONED, LoopStructure, analyse_structure, null_of_platform_map
 from .kinematics import FREEFLYER, PRISMATIC, REVOLUTE, TreeKinematics
+from .options import Independent, Method, Mode, Orientation, Topology
 from .rotations import ORIENTATIONS
 from .solve import PoseSystem, SolveResult
 from .units import parse_quantity
@@ -87,12 +89,12 @@ class Limb:
 class JacobianSettings:
     """How J_pa is formed for this mechanism (``<pkm:jacobian>``)."""
 
-    method: str = "eq12"
+    method: Method = "eq12"
     motion: str | None = None
     rows: tuple[str, ...] | None = None
     radius: float | None = None
     angles: tuple[float, ...] | None = None
-    independent: str = "translation"
+    independent: Independent = "translation"
 
 
 @dataclass(frozen=True)
@@ -118,19 +120,38 @@ class Mechanism:
     limbs: list[Limb]
     actuators: tuple[int, ...]
     task: tuple[str, ...]
-    orientation: str
+    orientation: Orientation
     jacobian: JacobianSettings
     length_scale: float
     platform_link: str = ""
     mobility: int = 0
-    topology: str = "limbs"
+    topology: Topology = "limbs"
     topology_note: str = ""
     overrides: Overrides = field(default_factory=lambda: Overrides())
-    structure: LoopStructure | None = field(default=None, repr=False)
-    reference: SolveResult | None = field(default=None, repr=False)
+    _structure: LoopStructure | None = field(default=None, repr=False)
+    _reference: SolveResult | None = field(default=None, repr=False)
     _systems: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
-    def system(self, mode: str) -> PoseSystem:
+    @property
+    def structure(self) -> LoopStructure:
+        """Generic dimensions of the loop velocity equations (mobility, idle mobilities), found by the loader."""
+        if self._structure is None:
+            raise RuntimeError(f"{self.name}: the loop structure is computed by the loader; use pkm_dhj.load")
+        return self._structure
+
+    @property
+    def reference(self) -> SolveResult:
+        """The solved reference configuration q = 0 (one pose), found by the loader."""
+        if self._reference is None:
+            raise RuntimeError(f"{self.name}: the reference configuration is solved by the loader; use pkm_dhj.load")
+        return self._reference
+
+    @property
+    def loaded(self) -> bool:
+        """Whether the loader has completed this mechanism (structure and reference known)."""
+        return self._structure is not None and self._reference is not None
+
+    def system(self, mode: Mode) -> PoseSystem:
         """The pose solver of this mechanism for ``mode`` (``"inverse"``, ``"forward"`` or ``"velocity"``)."""
         if mode not in self._systems:
             if mode not in ("inverse", "forward", "velocity"):
@@ -178,7 +199,7 @@ class Mechanism:
     @property
     def idle(self) -> int:
         """Number of internal (idle) mobilities: joint motions that move neither the platform nor an actuator."""
-        return self.structure.idle if self.structure is not None else 0
+        return self.structure.idle
 
     def __repr__(self) -> str:
         parts = f"limbs={len(self.limbs)}" if self.topology == "limbs" else "graph"
@@ -490,7 +511,8 @@ class _Builder:
             raise ModelError(f"closure names must be unique; got {names}", self.source)
         actuated = self.actuated()
         try:
-            limbs, topology, note = self.limbs(platform, closures, actuated), "limbs", ""
+            topology: Topology = "limbs"
+            limbs, note = self.limbs(platform, closures, actuated), ""
         except _NotSerial as exc:
             limbs, topology, note = [], "graph", str(exc)
         task, orientation = self.task()
@@ -520,7 +542,7 @@ class _Builder:
         velocity = mech.system("velocity")
         reference = velocity.solve(velocity.reference_state(1))
         structure = analyse_structure(mech, reference)
-        mech = replace(mech, structure=structure, reference=reference, mobility=structure.mobility)
+        mech = replace(mech, _structure=structure, _reference=reference, mobility=structure.mobility)
         self.check_structure(mech)
         return mech
 
@@ -582,7 +604,7 @@ class _Builder:
 
     def actuated(self) -> dict[int, int]:
         """Actuated joints: {order of declaration: dof index}."""
-        out = {}
+        out: dict[int, int] = {}
         for k, el in enumerate(self.root.findall(_tag("actuated"))):
             name = self.attr(el, "joint")
             if name not in self.kin.dof_names:
@@ -649,19 +671,19 @@ class _Builder:
                 raise _NotSerial(f"joint '{model.names[j]}' lies on no serial path from the base to the platform")
         out = []
         declared = set(actuated.values())
-        for name, joints, signs, closure, att in limbs:
+        for name, joints, signs, closure, attachment in limbs:
             dofs = [kin.dof_of_joint[j] for j in joints]
             act = [k for k, d in enumerate(dofs) if d in declared]
             if len(act) > 1:
                 names = [kin.dof_names[dofs[k]] for k in act]
                 raise _NotSerial(f"limb '{name}' has more than one actuated joint: {names}")
-            limb = Limb(name, tuple(dofs), tuple(signs), closure, act[0] if act else None, att)
+            limb = Limb(name, tuple(dofs), tuple(signs), closure, act[0] if act else None, attachment)
             if limb.connectivity > 6:
                 raise _NotSerial(f"limb '{name}' has {limb.connectivity} one-DOF joints (closure included)")
             out.append(limb)
         return out
 
-    def task(self) -> tuple[tuple[str, ...], str]:
+    def task(self) -> tuple[tuple[str, ...], Orientation]:
         el = self.one("task")
         orientation = el.get("orientation", "zxz")
         if orientation not in ORIENTATIONS:
@@ -675,7 +697,7 @@ class _Builder:
                 f"task coordinates {list(coords)} must be distinct names among {list(allowed)}",
                 el,
             )
-        return coords, orientation
+        return coords, cast(Orientation, orientation)
 
     def jacobian_settings(self) -> JacobianSettings:
         el = self.one("jacobian", required=False)

@@ -35,7 +35,7 @@ def make_dataset(mech: Mechanism, spec: DhjSpec, axes, shape, arrays):
 
     kappa, sv, status, residual, joints, pose = arrays
     dims = tuple(a.name for a in axes)
-    coords = {a.name: (a.name, a.values, coordinate_attrs(a.name)) for a in axes}
+    coords: dict[str, tuple] = {a.name: (a.name, a.values, coordinate_attrs(a.name)) for a in axes}
     coords["singular_value"] = ("singular_value", np.arange(1, mech.f + 1))
     coords["joint"] = ("joint", np.array(mech.dof_names, dtype=object))
     coords["pose_coordinate"] = ("pose_coordinate", np.array(mech.pose_coordinates, dtype=object))

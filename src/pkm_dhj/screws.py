@@ -55,7 +55,7 @@ def to_platform_axes(twist_world_axes: np.ndarray, R_world_platform: np.ndarray)
     return np.concatenate([Rt @ twist_world_axes[:, :3], Rt @ twist_world_axes[:, 3:]], axis=1)
 
 
-def reciprocal_bases(closure_wrenches: np.ndarray, tree_screws: np.ndarray, actuated: int | None = None):
+def reciprocal_bases(closure_wrenches: np.ndarray | None, tree_screws: np.ndarray, actuated: int | None = None):
     """Constraint wrenches and actuation wrench of a limb (METHOD.md sec. 2, paper eq. 8).
 
     The limb's wrenches reciprocal to its implicit closure joint are the
@@ -85,7 +85,7 @@ def reciprocal_bases(closure_wrenches: np.ndarray, tree_screws: np.ndarray, actu
     N, _, n = tree_screws.shape
     M = tree_screws if closure_wrenches is None else np.swapaxes(closure_wrenches, 1, 2) @ tree_screws
     m = M.shape[1]
-    if m == 3 and n in (2, 3):  # a spherical closure: closed forms of the 3 x n problem
+    if closure_wrenches is not None and m == 3 and n in (2, 3):  # a spherical closure: closed forms of 3 x n
         Y, Wa_y, conditioning = _three_row_bases(M, actuated)
         Wc = closure_wrenches @ Y
         Wa = None if Wa_y is None else np.einsum("nij,nj->ni", closure_wrenches, Wa_y)

@@ -30,6 +30,7 @@ from .batched import cross
 from .closure import Closure, FrameRef
 from .errors import CoordinateError
 from .kinematics import FREEFLYER, PRISMATIC, Placements
+from .options import Mode
 from .rotations import angles_from_rotation, angular_axes, rodrigues, rotation
 
 if TYPE_CHECKING:
@@ -91,7 +92,7 @@ class PoseSystem:
             :mod:`pkm_dhj.graph`).
     """
 
-    def __init__(self, mech: Mechanism, mode: str):
+    def __init__(self, mech: Mechanism, mode: Mode):
         self.mech = mech
         self.mode = mode
         kin = mech.kinematics
@@ -135,13 +136,17 @@ class PoseSystem:
                 "platform pose", "fixed", target, mech.platform, np.array([0, 0, 1.0]), np.array([0, 0, 1.0]), np.eye(3)
             )
         self.tol = 1e-12 * max(1.0, mech.length_scale)
-        self._frame_cols = {}
+        self._frame_cols: dict[int, tuple[list[int], list[int], list[int], list[int], bool]] = {}
 
     # ----- frames ------------------------------------------------------------
     def _support_columns(self, joint: int):
         if joint not in self._frame_cols:
             model, kin = self.mech.model, self.kin
-            rev, rev_cols, pri, pri_cols, moves_with_platform = [], [], [], [], False
+            rev: list[int] = []
+            rev_cols: list[int] = []
+            pri: list[int] = []
+            pri_cols: list[int] = []
+            moves_with_platform = False
             for j in model.supports[joint]:
                 if j == 0:
                     continue
@@ -457,7 +462,7 @@ class PoseSystem:
         delta = values - start
         steps = max(1, int(np.ceil(np.max(np.abs(delta) / self.continuation_scale, initial=0.0))))
         state = state.take(slice(None))
-        result = None
+        result: SolveResult | None = None
         for k in range(1, steps + 1):
             self.set_targets(state, start + delta * (k / steps))
             final = k == steps
@@ -465,6 +470,7 @@ class PoseSystem:
                 state, tol=tol if final else 1e-6 * max(1.0, self.mech.length_scale), max_iter=40 if final else 12
             )
             state = result.state
+        assert result is not None  # steps >= 1
         return result
 
     @property
@@ -489,7 +495,7 @@ class PoseSystem:
     def reference_state(self, n: int) -> PoseState:
         """The reference configuration q = 0, repeated n times."""
         mech = self.mech
-        ref = mech.reference.state if mech.reference is not None else reference_pose(mech)
+        ref = mech.reference.state if mech.loaded else reference_pose(mech)
         return PoseState.concatenate([ref] * n) if n > 1 else ref.take(slice(None))
 
     def set_task(self, state: PoseState, task_values: np.ndarray) -> None:
@@ -517,7 +523,7 @@ class PoseSystem:
             self.set_actuators(state, values)
 
 
-def system(mech: Mechanism, mode: str) -> PoseSystem:
+def system(mech: Mechanism, mode: Mode) -> PoseSystem:
     """The pose system of a mechanism for ``mode`` (see :meth:`pkm_dhj.model.Mechanism.system`)."""
     return mech.system(mode)
 
