@@ -35,7 +35,7 @@ from .options import Derivation, Independent, Method
 from .solve import SolveResult
 
 if TYPE_CHECKING:
-    from .model import Mechanism
+    from .mechanism import Mechanism
 
 SINGULAR_TOL = 1e-10  # relative singular value of the (unit-normalised) J at a singularity
 KAPPA_MAX = 1e10  # condition numbers above this are reported as a singularity

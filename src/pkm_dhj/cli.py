@@ -18,7 +18,7 @@ from .errors import CoordinateError, OptionError
 from .units import coordinate_kind, parse_assignments, parse_kind, parse_pose
 
 if TYPE_CHECKING:
-    from .model import Mechanism
+    from .mechanism import Mechanism
 
 
 def get_argument_parser() -> argparse.ArgumentParser:

@@ -19,7 +19,7 @@ from .solve import PoseState, SolveResult, system, task_array
 
 if TYPE_CHECKING:
     from .jacobian import GeneralizedJacobian
-    from .model import Mechanism
+    from .mechanism import Mechanism
 
 
 @dataclass(frozen=True)

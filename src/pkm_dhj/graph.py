@@ -45,7 +45,7 @@ from .kinematics import PRISMATIC, Placements
 from .solve import PoseState, SolveResult, system
 
 if TYPE_CHECKING:
-    from .model import Mechanism
+    from .mechanism import Mechanism
 
 RANK_TOL = 1e-9  # relative singular value (unit-free) below which a direction is taken as lost
 WELL_CONDITIONED = 1e-4  # relative singular value a generic sample must keep to be called well conditioned

@@ -11,7 +11,7 @@ from .errors import CoordinateError
 from .units import coordinate_kind, parse_kind, parse_quantity, unit_of
 
 if TYPE_CHECKING:
-    from .model import Mechanism
+    from .mechanism import Mechanism
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ from .options import Derivation
 from .screws import prismatic_screw, reciprocal_bases, revolute_screw
 
 if TYPE_CHECKING:
-    from .model import Mechanism
+    from .mechanism import Mechanism
     from .solve import SolveResult
 
 LIMB_TOL = 1e-9  # relative singular value below which a limb's screws are dependent

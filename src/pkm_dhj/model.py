@@ -12,15 +12,17 @@ the namespace ``urn:pkm-dhj:1`` that URDF parsers ignore::
       <pkm:jacobian method="eq12" motion="1T2R"/>
     </robot>
 
-Loading validates the description (names, a single parent per link, serial
-limbs, coincident closure frames at q = 0, mobility against actuators) and
-returns a :class:`Mechanism`.  Closures declared the onshape-to-robot or the
+Loading validates the description (names, a single parent per link, one
+connected tree, coincident closure frames at q = 0), decomposes it into serial
+limbs where it can (:mod:`pkm_dhj.limbs`), derives the loop structure
+(mobility, idle mobilities, :mod:`pkm_dhj.graph`), checks the actuators against
+it, and returns an immutable :class:`~pkm_dhj.mechanism.Mechanism`.  Closures declared the onshape-to-robot or the
 Gepetto way are read too (:mod:`pkm_dhj.conventions`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import cast
 
@@ -31,238 +33,18 @@ from lxml import etree
 from .closure import CLOSURE_TYPES, Closure, FrameRef, perpendiculars
 from .conventions import adopt as adopt_conventions
 from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError
-from .graph import WELL_CONDITIONED, LoopStructure, analyse_structure, null_of_platform_map
-from .kinematics import FREEFLYER, PRISMATIC, REVOLUTE, TreeKinematics
-from .options import Independent, Method, Mode, Orientation, Topology
+from .graph import WELL_CONDITIONED, analyse_structure, null_of_platform_map
+from .kinematics import PRISMATIC, REVOLUTE, TreeKinematics
+from .limbs import Limb, NotSerial, serial_limbs
+from .mechanism import POSITION_NAMES, JacobianSettings, Mechanism
+from .options import Orientation, Topology
 from .rotations import ORIENTATIONS
-from .solve import PoseSystem, SolveResult
+from .sources import NAMESPACE, Overrides, describe, names_of, resolve_package_uri, tag
 from .units import parse_quantity
-
-NAMESPACE = "urn:pkm-dhj:1"
-POSITION_NAMES = ("x", "y", "z")
-
-
-def _tag(name: str) -> str:
-    return f"{{{NAMESPACE}}}{name}"
-
-
-def describe(element) -> str:
-    """``<pkm:closure name='leg1_S'> (line 12)`` for messages."""
-    tag = etree.QName(element).localname
-    prefix = "pkm:" if etree.QName(element).namespace == NAMESPACE else ""
-    attrs = " ".join(f"{k}='{v}'" for k, v in element.attrib.items() if k in ("name", "joint", "link"))
-    text = f"<{prefix}{tag}{' ' + attrs if attrs else ''}>"
-    if element.get("from"):
-        return f"{text} (from {element.get('from')})"
-    return f"{text} (line {element.sourceline})" if element.sourceline else text
-
-
-@dataclass(frozen=True)
-class Limb:
-    """A serial chain from the base to the platform.
-
-    Attributes:
-        name: the closure's name, or the platform link's parent chain name.
-        dofs: indices of the limb's one-DOF tree joints (base to platform order).
-        signs: +1 where a joint is traversed from its parent to its child on the
-            way to the platform, -1 where it is traversed backwards.
-        closure: the implicit joint at the end of the limb (None for the limb
-            that carries the platform in the tree layout).
-        actuated: position of the actuated joint in ``dofs`` or None (passive).
-        attachment: frame whose origin is the limb's joint centre on the platform.
-    """
-
-    name: str
-    dofs: tuple[int, ...]
-    signs: tuple[int, ...]
-    closure: Closure | None
-    actuated: int | None
-    attachment: FrameRef | None
-
-    @property
-    def connectivity(self) -> int:
-        """Number of one-DOF joints n_i, implicit closure joints included."""
-        return len(self.dofs) + (self.closure.n_permissions if self.closure else 0)
-
-
-@dataclass(frozen=True)
-class JacobianSettings:
-    """How J_pa is formed for this mechanism (``<pkm:jacobian>``)."""
-
-    method: Method = "eq12"
-    motion: str | None = None
-    rows: tuple[str, ...] | None = None
-    radius: float | None = None
-    angles: tuple[float, ...] | None = None
-    independent: Independent = "translation"
-
-
-@dataclass(frozen=True)
-class Mechanism:
-    """A loaded, validated parallel mechanism (immutable).
-
-    Besides the description read from the file (model, closures, limbs,
-    actuators, task), the loader stores what follows from it: ``structure``,
-    the generic dimensions of the loop velocity equations (mobility, idle
-    mobilities, METHOD.md sec. 7), and ``reference``, the solved reference
-    configuration q = 0 (joint placements included).  Pose solvers are built
-    on first use by :meth:`system`.
-    """
-
-    name: str
-    source: str
-    xml: str
-    model: pin.Model
-    kinematics: TreeKinematics
-    platform: FrameRef
-    floating: bool
-    closures: list[Closure]
-    limbs: list[Limb]
-    actuators: tuple[int, ...]
-    task: tuple[str, ...]
-    orientation: Orientation
-    jacobian: JacobianSettings
-    length_scale: float
-    platform_link: str = ""
-    mobility: int = 0
-    topology: Topology = "limbs"
-    topology_note: str = ""
-    overrides: Overrides = field(default_factory=lambda: Overrides())
-    _structure: LoopStructure | None = field(default=None, repr=False)
-    _reference: SolveResult | None = field(default=None, repr=False)
-    _systems: dict = field(default_factory=dict, init=False, repr=False, compare=False)
-
-    @property
-    def structure(self) -> LoopStructure:
-        """Generic dimensions of the loop velocity equations (mobility, idle mobilities), found by the loader."""
-        if self._structure is None:
-            raise RuntimeError(f"{self.name}: the loop structure is computed by the loader; use pkm_dhj.load")
-        return self._structure
-
-    @property
-    def reference(self) -> SolveResult:
-        """The solved reference configuration q = 0 (one pose), found by the loader."""
-        if self._reference is None:
-            raise RuntimeError(f"{self.name}: the reference configuration is solved by the loader; use pkm_dhj.load")
-        return self._reference
-
-    @property
-    def loaded(self) -> bool:
-        """Whether the loader has completed this mechanism (structure and reference known)."""
-        return self._structure is not None and self._reference is not None
-
-    def system(self, mode: Mode) -> PoseSystem:
-        """The pose solver of this mechanism for ``mode`` (``"inverse"``, ``"forward"`` or ``"velocity"``)."""
-        if mode not in self._systems:
-            if mode not in ("inverse", "forward", "velocity"):
-                raise ValueError(f"mode must be 'inverse', 'forward' or 'velocity', not '{mode}'")
-            self._systems[mode] = PoseSystem(self, mode)
-        return self._systems[mode]
-
-    @property
-    def digest(self) -> str:
-        """SHA-256 of the model text: sweeps record it, so a sweep is never shown with another model."""
-        import hashlib
-
-        given = self.overrides.as_kwargs()
-        text = self.xml if not given else self.xml + "\n<!-- load options: " + repr(sorted(given.items())) + " -->"
-        return hashlib.sha256(text.encode("utf-8")).hexdigest()
-
-    # ----- names -----------------------------------------------------------
-    @property
-    def pose_coordinates(self) -> tuple[str, ...]:
-        """The six pose coordinates: x, y, z of O' [m] and three angles [rad]."""
-        return POSITION_NAMES + ORIENTATIONS[self.orientation]
-
-    @property
-    def parasitic(self) -> tuple[str, ...]:
-        """Pose coordinates that are not task coordinates."""
-        return tuple(c for c in self.pose_coordinates if c not in self.task)
-
-    @property
-    def dof_names(self) -> list[str]:
-        return self.kinematics.dof_names
-
-    @property
-    def actuator_names(self) -> list[str]:
-        return [self.kinematics.dof_names[d] for d in self.actuators]
-
-    @property
-    def actuator_kinds(self) -> list[str]:
-        return [self.kinematics.dof_kind[d] for d in self.actuators]
-
-    @property
-    def f(self) -> int:
-        """Degrees of freedom of the mechanism (number of actuators)."""
-        return len(self.actuators)
-
-    @property
-    def idle(self) -> int:
-        """Number of internal (idle) mobilities: joint motions that move neither the platform nor an actuator."""
-        return self.structure.idle
-
-    def __repr__(self) -> str:
-        parts = f"limbs={len(self.limbs)}" if self.topology == "limbs" else "graph"
-        idle = f", idle={self.idle}" if self.idle else ""
-        return (
-            f"Mechanism('{self.name}', f={self.f}, {parts}{idle}, "
-            f"task={' '.join(self.task)}, layout={'floating' if self.floating else 'tree'})"
-        )
-
 
 # ---------------------------------------------------------------------------
 # loading
 # ---------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Overrides:
-    """What the caller says of a model instead of (or over) its ``pkm:`` elements.
-
-    Attributes:
-        platform: the platform link (``<pkm:platform link=...>``).
-        reference: the frame O' on it (``reference=...``).
-        task: the task coordinate names (``<pkm:task coordinates=...>``).
-        orientation: ``"zxz"`` or ``"rpy"``.
-        actuated: the actuated joints, in actuator order (``<pkm:actuated>``).
-    """
-
-    platform: str | None = None
-    reference: str | None = None
-    task: tuple[str, ...] | None = None
-    orientation: str | None = None
-    actuated: tuple[str, ...] | None = None
-
-    def as_kwargs(self) -> dict:
-        """The options given, as keyword arguments of :func:`load`."""
-        return {k: v for k, v in self.__dict__.items() if v is not None}
-
-    def apply(self, root) -> None:
-        """Write the overrides into the parsed model as ``pkm:`` elements (replacing the file's)."""
-        if self.platform is not None or self.reference is not None:
-            old = root.findall(_tag("platform"))
-            link = self.platform or (old[0].get("link") if old else None)
-            reference = self.reference or (old[0].get("reference") if old and self.platform is None else None)
-            for el in old:
-                root.remove(el)
-            el = etree.SubElement(root, _tag("platform"), link=link or "")
-            if reference:
-                el.set("reference", reference)
-            el.set("from", "the platform options")
-        if self.task is not None or self.orientation is not None:
-            old = root.findall(_tag("task"))
-            coords = " ".join(self.task) if self.task is not None else (old[0].get("coordinates", "") if old else "")
-            orientation = self.orientation or (old[0].get("orientation", "zxz") if old else "zxz")
-            for el in old:
-                root.remove(el)
-            etree.SubElement(root, _tag("task"), coordinates=coords, orientation=orientation).set(
-                "from", "the task options"
-            )
-        if self.actuated is not None:
-            for el in root.findall(_tag("actuated")):
-                root.remove(el)
-            for name in self.actuated:
-                etree.SubElement(root, _tag("actuated"), joint=name).set("from", "the actuated option")
 
 
 def load(
@@ -298,40 +80,6 @@ def load(
     )
 
 
-def resolve_package_uri(path: str | Path) -> Path:
-    """A file path, or a ROS-style ``package://NAME/relative/path`` resolved to an installed package's file.
-
-    Packages are looked for in the ``share/NAME`` folders of this Python
-    environment (where ``example-robot-data`` installs its robots) and in the
-    folders of ``ROS_PACKAGE_PATH``.
-    """
-    text = str(path)
-    if not text.startswith("package://"):
-        return Path(path)
-    import os
-    import site
-    import sys
-
-    name, _, relative = text[len("package://") :].partition("/")
-    roots = [Path(sys.prefix) / "share"]
-    for folder in site.getsitepackages() + [site.getusersitepackages()]:
-        roots += [Path(folder) / "cmeel.prefix" / "share"]
-    roots += [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
-    for root in roots:
-        candidate = root / name / relative
-        if candidate.is_file():
-            return candidate
-    raise ModelError(f"package '{name}' has no file '{relative}' in {', '.join(str(r) for r in roots)}", text)
-
-
-def _names(value) -> tuple[str, ...] | None:
-    if value is None:
-        return None
-    if isinstance(value, str):
-        value = value.replace(",", " ").split()
-    return tuple(str(v) for v in value)
-
-
 def loads(
     xml: str,
     source: str = "<string>",
@@ -346,7 +94,7 @@ def loads(
     root = _parse_xml(xml, source)
     _check_tree(root, source)
     adopt_conventions(root, source)
-    overrides = Overrides(platform, reference, _names(task), orientation, _names(actuated))
+    overrides = Overrides(platform, reference, names_of(task), orientation, names_of(actuated))
     overrides.apply(root)
     try:
         model = pin.buildModelFromXML(xml)
@@ -461,7 +209,7 @@ class _Builder:
         return cls(message, self.source, describe(element) if element is not None else None)
 
     def one(self, name: str, required: bool = True):
-        found = self.root.findall(_tag(name))
+        found = self.root.findall(tag(name))
         if len(found) > 1:
             raise self.error(ModelError, f"only one <pkm:{name}> element is allowed", found[1])
         if not found and required:
@@ -505,15 +253,15 @@ class _Builder:
         platform = self.frame(platform_el.get("reference", link), platform_el)
         floating = self.kin.freeflyer is not None
         self.check_platform_joint(platform, platform_el)
-        closures = [self.closure(el) for el in self.root.findall(_tag("closure"))]
+        closures = [self.closure(el) for el in self.root.findall(tag("closure"))]
         names = [c.name for c in closures]
         if len(set(names)) != len(names):
             raise ModelError(f"closure names must be unique; got {names}", self.source)
         actuated = self.actuated()
         try:
             topology: Topology = "limbs"
-            limbs, note = self.limbs(platform, closures, actuated), ""
-        except _NotSerial as exc:
+            limbs, note = serial_limbs(self.model, self.kin, platform, closures, actuated), ""
+        except NotSerial as exc:
             limbs, topology, note = [], "graph", str(exc)
         task, orientation = self.task()
         jac = self.jacobian_settings()
@@ -605,7 +353,7 @@ class _Builder:
     def actuated(self) -> dict[int, int]:
         """Actuated joints: {order of declaration: dof index}."""
         out: dict[int, int] = {}
-        for k, el in enumerate(self.root.findall(_tag("actuated"))):
+        for k, el in enumerate(self.root.findall(tag("actuated"))):
             name = self.attr(el, "joint")
             if name not in self.kin.dof_names:
                 movable = self.kin.dof_names
@@ -616,71 +364,6 @@ class _Builder:
             out[k] = d
         if not out:
             raise ModelError("no <pkm:actuated joint=...> element: declare the actuated joints", self.source)
-        return out
-
-    def limbs(self, platform: FrameRef, closures: list[Closure], actuated: dict[int, int]) -> list[Limb]:
-        model, kin = self.model, self.kin
-        supports = [list(model.supports[j]) for j in range(model.njoints)]
-        jP = platform.joint
-        platform_chain = set(supports[jP]) - {0}
-
-        def movable(joints):
-            return [j for j in joints if j != 0 and kin.kind[j] != FREEFLYER]
-
-        limbs: list[tuple[str, list[int], list[int], Closure | None, FrameRef | None]] = []
-        tree_chain = movable(supports[jP])
-        if tree_chain:
-            last = tree_chain[-1]
-            att = FrameRef(model.names[last], last, np.eye(3), np.zeros(3))
-            limbs.append(
-                (f"{model.names[tree_chain[0]]}..{model.names[last]}", tree_chain, [1] * len(tree_chain), None, att)
-            )
-        for c in closures:
-            in1, in2 = jP in supports[c.frame1.joint], jP in supports[c.frame2.joint]
-            if in1 == in2:
-                where = "both on" if in1 else "both off"
-                raise _NotSerial(
-                    f"closure '{c.name}': frames '{c.frame1.name}' and '{c.frame2.name}' are {where} the "
-                    "platform side (a loop that does not run from the base to the platform)"
-                )
-            ground, plat = (c.frame2, c.frame1) if in1 else (c.frame1, c.frame2)
-            ground_chain = supports[ground.joint]
-            shared = [j for j in ground_chain if j in platform_chain]
-            if shared:
-                raise _NotSerial(
-                    f"closure '{c.name}': the limb through '{ground.name}' shares joint "
-                    f"'{model.names[shared[-1]]}' with the limb carrying the platform"
-                )
-            down = [j for j in supports[plat.joint] if j not in supports[jP]]
-            joints = movable(ground_chain) + movable(reversed(down))
-            signs = [1] * len(movable(ground_chain)) + [-1] * len(movable(down))
-            # the limb meets the platform at the closure frame, or at the first joint below the platform
-            first_below = next(iter(movable(down)), None)
-            att = (
-                plat if first_below is None else FrameRef(model.names[first_below], first_below, np.eye(3), np.zeros(3))
-            )
-            limbs.append((c.name, joints, signs, c, att))
-        owner: dict[int, str] = {}
-        for name, joints, *_ in limbs:
-            for j in joints:
-                if j in owner:
-                    raise _NotSerial(f"joint '{model.names[j]}' belongs to limbs '{owner[j]}' and '{name}'")
-                owner[j] = name
-        for j in kin.joint_of_dof:
-            if j not in owner:
-                raise _NotSerial(f"joint '{model.names[j]}' lies on no serial path from the base to the platform")
-        out = []
-        declared = set(actuated.values())
-        for name, joints, signs, closure, attachment in limbs:
-            dofs = [kin.dof_of_joint[j] for j in joints]
-            act = [k for k, d in enumerate(dofs) if d in declared]
-            if len(act) > 1:
-                names = [kin.dof_names[dofs[k]] for k in act]
-                raise _NotSerial(f"limb '{name}' has more than one actuated joint: {names}")
-            limb = Limb(name, tuple(dofs), tuple(signs), closure, act[0] if act else None, attachment)
-            if limb.connectivity > 6:
-                raise _NotSerial(f"limb '{name}' has {limb.connectivity} one-DOF joints (closure included)")
-            out.append(limb)
         return out
 
     def task(self) -> tuple[tuple[str, ...], Orientation]:
@@ -775,8 +458,17 @@ class _Builder:
             )
 
 
-class _NotSerial(Exception):
-    """The mechanism is not a set of serial limbs: it is analysed as a graph (METHOD.md sec. 7)."""
-
-
-__all__ = ["Mechanism", "Limb", "JacobianSettings", "load", "loads", "REVOLUTE", "PRISMATIC", "perpendiculars"]
+__all__ = [
+    "Mechanism",
+    "Limb",
+    "JacobianSettings",
+    "Overrides",
+    "NAMESPACE",
+    "describe",
+    "load",
+    "loads",
+    "resolve_package_uri",
+    "REVOLUTE",
+    "PRISMATIC",
+    "perpendiculars",
+]

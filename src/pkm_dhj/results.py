@@ -17,7 +17,7 @@ import numpy as np
 from .analysis import STATUS, DhjSpec, make_spec
 
 if TYPE_CHECKING:
-    from .model import Mechanism
+    from .mechanism import Mechanism
 
 
 def coordinate_attrs(name: str) -> dict:

@@ -34,7 +34,7 @@ from .options import Mode
 from .rotations import angles_from_rotation, angular_axes, rodrigues, rotation
 
 if TYPE_CHECKING:
-    from .model import Mechanism
+    from .mechanism import Mechanism
 
 MAX_STEP_ANGLE = 0.3  # [rad] largest change of an angle per iteration
 MAX_STEP_LENGTH = 0.3  # [length_scale] largest change of a length per iteration
@@ -524,7 +524,7 @@ class PoseSystem:
 
 
 def system(mech: Mechanism, mode: Mode) -> PoseSystem:
-    """The pose system of a mechanism for ``mode`` (see :meth:`pkm_dhj.model.Mechanism.system`)."""
+    """The pose system of a mechanism for ``mode`` (see :meth:`pkm_dhj.mechanism.Mechanism.system`)."""
     return mech.system(mode)
 
 

@@ -32,7 +32,7 @@ from .rotations import rodrigues, rotation, vee_antisym
 from .solve import PoseState, SolveResult, system
 
 if TYPE_CHECKING:
-    from .model import Mechanism
+    from .mechanism import Mechanism
 
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
 EVALUATE_BATCH = 1024  # solved poses gathered before J_pa is evaluated

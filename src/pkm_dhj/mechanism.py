@@ -1,0 +1,146 @@
+"""The loaded mechanism: an immutable description plus what the loader derived from it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import pinocchio as pin
+
+from .closure import Closure, FrameRef
+from .graph import LoopStructure
+from .kinematics import TreeKinematics
+from .limbs import Limb
+from .options import Independent, Method, Mode, Orientation, Topology
+from .rotations import ORIENTATIONS
+from .solve import PoseSystem, SolveResult
+from .sources import Overrides
+
+POSITION_NAMES = ("x", "y", "z")
+
+
+@dataclass(frozen=True)
+class JacobianSettings:
+    """How J_pa is formed for this mechanism (``<pkm:jacobian>``)."""
+
+    method: Method = "eq12"
+    motion: str | None = None
+    rows: tuple[str, ...] | None = None
+    radius: float | None = None
+    angles: tuple[float, ...] | None = None
+    independent: Independent = "translation"
+
+
+@dataclass(frozen=True)
+class Mechanism:
+    """A loaded, validated parallel mechanism (immutable).
+
+    Besides the description read from the file (model, closures, limbs,
+    actuators, task), the loader stores what follows from it: ``structure``,
+    the generic dimensions of the loop velocity equations (mobility, idle
+    mobilities, METHOD.md sec. 7), and ``reference``, the solved reference
+    configuration q = 0 (joint placements included).  Pose solvers are built
+    on first use by :meth:`system`.
+    """
+
+    name: str
+    source: str
+    xml: str
+    model: pin.Model
+    kinematics: TreeKinematics
+    platform: FrameRef
+    floating: bool
+    closures: list[Closure]
+    limbs: list[Limb]
+    actuators: tuple[int, ...]
+    task: tuple[str, ...]
+    orientation: Orientation
+    jacobian: JacobianSettings
+    length_scale: float
+    platform_link: str = ""
+    mobility: int = 0
+    topology: Topology = "limbs"
+    topology_note: str = ""
+    overrides: Overrides = field(default_factory=lambda: Overrides())
+    _structure: LoopStructure | None = field(default=None, repr=False)
+    _reference: SolveResult | None = field(default=None, repr=False)
+    _systems: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    @property
+    def structure(self) -> LoopStructure:
+        """Generic dimensions of the loop velocity equations (mobility, idle mobilities), found by the loader."""
+        if self._structure is None:
+            raise RuntimeError(f"{self.name}: the loop structure is computed by the loader; use pkm_dhj.load")
+        return self._structure
+
+    @property
+    def reference(self) -> SolveResult:
+        """The solved reference configuration q = 0 (one pose), found by the loader."""
+        if self._reference is None:
+            raise RuntimeError(f"{self.name}: the reference configuration is solved by the loader; use pkm_dhj.load")
+        return self._reference
+
+    @property
+    def loaded(self) -> bool:
+        """Whether the loader has completed this mechanism (structure and reference known)."""
+        return self._structure is not None and self._reference is not None
+
+    def system(self, mode: Mode) -> PoseSystem:
+        """The pose solver of this mechanism for ``mode`` (``"inverse"``, ``"forward"`` or ``"velocity"``)."""
+        if mode not in self._systems:
+            if mode not in ("inverse", "forward", "velocity"):
+                raise ValueError(f"mode must be 'inverse', 'forward' or 'velocity', not '{mode}'")
+            self._systems[mode] = PoseSystem(self, mode)
+        return self._systems[mode]
+
+    @property
+    def digest(self) -> str:
+        """SHA-256 of the model text: sweeps record it, so a sweep is never shown with another model."""
+        import hashlib
+
+        given = self.overrides.as_kwargs()
+        text = self.xml if not given else self.xml + "\n<!-- load options: " + repr(sorted(given.items())) + " -->"
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+    # ----- names -----------------------------------------------------------
+    @property
+    def pose_coordinates(self) -> tuple[str, ...]:
+        """The six pose coordinates: x, y, z of O' [m] and three angles [rad]."""
+        return POSITION_NAMES + ORIENTATIONS[self.orientation]
+
+    @property
+    def parasitic(self) -> tuple[str, ...]:
+        """Pose coordinates that are not task coordinates."""
+        return tuple(c for c in self.pose_coordinates if c not in self.task)
+
+    @property
+    def dof_names(self) -> list[str]:
+        return self.kinematics.dof_names
+
+    @property
+    def actuator_names(self) -> list[str]:
+        return [self.kinematics.dof_names[d] for d in self.actuators]
+
+    @property
+    def actuator_kinds(self) -> list[str]:
+        return [self.kinematics.dof_kind[d] for d in self.actuators]
+
+    @property
+    def f(self) -> int:
+        """Degrees of freedom of the mechanism (number of actuators)."""
+        return len(self.actuators)
+
+    @property
+    def idle(self) -> int:
+        """Number of internal (idle) mobilities: joint motions that move neither the platform nor an actuator."""
+        return self.structure.idle
+
+    def __repr__(self) -> str:
+        parts = f"limbs={len(self.limbs)}" if self.topology == "limbs" else "graph"
+        idle = f", idle={self.idle}" if self.idle else ""
+        return (
+            f"Mechanism('{self.name}', f={self.f}, {parts}{idle}, "
+            f"task={' '.join(self.task)}, layout={'floating' if self.floating else 'tree'})"
+        )
+
+
+__all__ = ["Mechanism", "JacobianSettings", "POSITION_NAMES"]

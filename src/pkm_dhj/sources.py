@@ -1,0 +1,115 @@
+"""Where a model comes from: the ``pkm:`` XML namespace, load options that stand in for its elements, package URIs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from lxml import etree
+
+from .errors import ModelError
+
+NAMESPACE = "urn:pkm-dhj:1"
+
+
+def tag(name: str) -> str:
+    """The qualified name of a ``pkm:`` element."""
+    return f"{{{NAMESPACE}}}{name}"
+
+
+def describe(element) -> str:
+    """``<pkm:closure name='leg1_S'> (line 12)`` for messages."""
+    tag = etree.QName(element).localname
+    prefix = "pkm:" if etree.QName(element).namespace == NAMESPACE else ""
+    attrs = " ".join(f"{k}='{v}'" for k, v in element.attrib.items() if k in ("name", "joint", "link"))
+    text = f"<{prefix}{tag}{' ' + attrs if attrs else ''}>"
+    if element.get("from"):
+        return f"{text} (from {element.get('from')})"
+    return f"{text} (line {element.sourceline})" if element.sourceline else text
+
+
+@dataclass(frozen=True)
+class Overrides:
+    """What the caller says of a model instead of (or over) its ``pkm:`` elements.
+
+    Attributes:
+        platform: the platform link (``<pkm:platform link=...>``).
+        reference: the frame O' on it (``reference=...``).
+        task: the task coordinate names (``<pkm:task coordinates=...>``).
+        orientation: ``"zxz"`` or ``"rpy"``.
+        actuated: the actuated joints, in actuator order (``<pkm:actuated>``).
+    """
+
+    platform: str | None = None
+    reference: str | None = None
+    task: tuple[str, ...] | None = None
+    orientation: str | None = None
+    actuated: tuple[str, ...] | None = None
+
+    def as_kwargs(self) -> dict:
+        """The options given, as keyword arguments of :func:`load`."""
+        return {k: v for k, v in self.__dict__.items() if v is not None}
+
+    def apply(self, root) -> None:
+        """Write the overrides into the parsed model as ``pkm:`` elements (replacing the file's)."""
+        if self.platform is not None or self.reference is not None:
+            old = root.findall(tag("platform"))
+            link = self.platform or (old[0].get("link") if old else None)
+            reference = self.reference or (old[0].get("reference") if old and self.platform is None else None)
+            for el in old:
+                root.remove(el)
+            el = etree.SubElement(root, tag("platform"), link=link or "")
+            if reference:
+                el.set("reference", reference)
+            el.set("from", "the platform options")
+        if self.task is not None or self.orientation is not None:
+            old = root.findall(tag("task"))
+            coords = " ".join(self.task) if self.task is not None else (old[0].get("coordinates", "") if old else "")
+            orientation = self.orientation or (old[0].get("orientation", "zxz") if old else "zxz")
+            for el in old:
+                root.remove(el)
+            etree.SubElement(root, tag("task"), coordinates=coords, orientation=orientation).set(
+                "from", "the task options"
+            )
+        if self.actuated is not None:
+            for el in root.findall(tag("actuated")):
+                root.remove(el)
+            for name in self.actuated:
+                etree.SubElement(root, tag("actuated"), joint=name).set("from", "the actuated option")
+
+
+def resolve_package_uri(path: str | Path) -> Path:
+    """A file path, or a ROS-style ``package://NAME/relative/path`` resolved to an installed package's file.
+
+    Packages are looked for in the ``share/NAME`` folders of this Python
+    environment (where ``example-robot-data`` installs its robots) and in the
+    folders of ``ROS_PACKAGE_PATH``.
+    """
+    text = str(path)
+    if not text.startswith("package://"):
+        return Path(path)
+    import os
+    import site
+    import sys
+
+    name, _, relative = text[len("package://") :].partition("/")
+    roots = [Path(sys.prefix) / "share"]
+    for folder in site.getsitepackages() + [site.getusersitepackages()]:
+        roots += [Path(folder) / "cmeel.prefix" / "share"]
+    roots += [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+    for root in roots:
+        candidate = root / name / relative
+        if candidate.is_file():
+            return candidate
+    raise ModelError(f"package '{name}' has no file '{relative}' in {', '.join(str(r) for r in roots)}", text)
+
+
+def names_of(value) -> tuple[str, ...] | None:
+    if value is None:
+        return None
+    if isinstance(value, str):
+        value = value.replace(",", " ").split()
+    return tuple(str(v) for v in value)
+
+
+__all__ = ["NAMESPACE", "describe", "Overrides", "resolve_package_uri", "names_of"]
