@@ -20,17 +20,16 @@ rejected (``SolveResult.flipped``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .batch import Batch
 from .batched import cross
 from .closure import Closure, FrameRef
 from .errors import CoordinateError
 from .kinematics import FREEFLYER, PRISMATIC, Placements
 from .options import Mode
+from .poses import PoseState, SolveResult
 from .rotations import angles_from_rotation, angular_axes, rodrigues, rotation
 
 if TYPE_CHECKING:
@@ -38,46 +37,6 @@ if TYPE_CHECKING:
 
 MAX_STEP_ANGLE = 0.3  # [rad] largest change of an angle per iteration
 MAX_STEP_LENGTH = 0.3  # [length_scale] largest change of a length per iteration
-
-
-@dataclass
-class PoseState(Batch):
-    """Poses of a batch: joint values, platform placement and pose coordinates.
-
-    ``theta`` (N, ndof) [rad, m]; ``R`` (N, 3, 3) orientation of R0 in R;
-    ``p`` (N, 3) [m] position of O'; ``angles`` (N, 3) [rad] in the model's
-    orientation convention.
-    """
-
-    theta: np.ndarray
-    R: np.ndarray
-    p: np.ndarray
-    angles: np.ndarray
-
-    @property
-    def coords(self) -> np.ndarray:
-        """The six pose coordinates (N, 6): x, y, z [m] and three angles [rad]."""
-        return np.concatenate([self.p, self.angles], axis=1)
-
-
-@dataclass
-class SolveResult(Batch):
-    """A batch of solved poses: the poses, their joint placements, residuals and flags.
-
-    ``state`` the poses; ``placements`` the joint placements at them;
-    ``residual`` (N,) the largest closure residual [m or rad], ``worst`` (N,)
-    the name of the equation holding it, ``converged`` (N,) where it is below
-    the tolerance; ``iterations`` the Newton iterations the batch took.
-    """
-
-    state: PoseState
-    residual: np.ndarray
-    worst: np.ndarray
-    converged: np.ndarray
-    iterations: int
-    placements: Placements
-    limit_violation: np.ndarray | None = None  # (N,) index of a joint outside its URDF limits, or -1
-    flipped: np.ndarray | None = None  # (N,) converged only to a half-turn of an orientation constraint
 
 
 class PoseSystem:
