@@ -31,6 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
+from pkm_dhj.files import write_text
+
 MODELS = Path(__file__).resolve().parent.parent / "models"
 
 
@@ -102,7 +104,7 @@ class Urdf:
         self.parts.append("  " + text)
 
     def write(self, path: Path) -> None:
-        path.write_text("\n".join(self.parts + ["</robot>", ""]))
+        write_text(path, "\n".join(self.parts + ["</robot>", ""]))
         print(f"wrote {path}")
 
 

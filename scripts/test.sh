@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Install pkm_dhj with its test tools, the browser the viewer tests drive, and run the test suite.
+# Install pkm_dhj with its test tools and the browser the viewer tests drive; lint, type-check, and run the tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if ! command -v chromium >/dev/null 2>&1; then
@@ -10,4 +10,7 @@ if ! command -v chromium >/dev/null 2>&1; then
     fi
 fi
 python -m pip install -q -e '.[test]'
+ruff check src tests scripts
+ruff format --check src tests scripts
+mypy
 python -m pytest -q "$@"

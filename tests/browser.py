@@ -46,8 +46,15 @@ def _run(url: str, extra: list[str], budget_ms: int) -> subprocess.CompletedProc
     if binary is None:
         raise RuntimeError("no chromium binary on PATH (Debian package 'chromium')")
     with tempfile.TemporaryDirectory(prefix="pkm-chromium-") as profile:
-        cmd = [binary, *FLAGS, f"--user-data-dir={profile}", f"--window-size={WINDOW[0]},{WINDOW[1]}",
-               f"--virtual-time-budget={int(budget_ms)}", *extra, url]
+        cmd = [
+            binary,
+            *FLAGS,
+            f"--user-data-dir={profile}",
+            f"--window-size={WINDOW[0]},{WINDOW[1]}",
+            f"--virtual-time-budget={int(budget_ms)}",
+            *extra,
+            url,
+        ]
         return subprocess.run(cmd, capture_output=True, timeout=RUN_TIMEOUT, stdin=subprocess.DEVNULL)
 
 
@@ -59,8 +66,9 @@ def screenshot(url: str, png: Path, budget_ms: int = 5000) -> np.ndarray:
     png.unlink(missing_ok=True)
     done = _run(url, [f"--screenshot={png}"], budget_ms)
     if not png.exists():
-        raise RuntimeError(f"chromium wrote no screenshot (exit {done.returncode}): "
-                           f"{done.stderr.decode(errors='replace')[-3000:]}")
+        raise RuntimeError(
+            f"chromium wrote no screenshot (exit {done.returncode}): {done.stderr.decode(errors='replace')[-3000:]}"
+        )
     with Image.open(png) as image:
         return np.asarray(image.convert("RGB"))
 
@@ -69,8 +77,9 @@ def dump_dom(url: str, budget_ms: int = 5000) -> str:
     """The page's DOM after the virtual time budget, as HTML text."""
     done = _run(url, ["--dump-dom"], budget_ms)
     if done.returncode != 0:
-        raise RuntimeError(f"chromium --dump-dom failed (exit {done.returncode}): "
-                           f"{done.stderr.decode(errors='replace')[-3000:]}")
+        raise RuntimeError(
+            f"chromium --dump-dom failed (exit {done.returncode}): {done.stderr.decode(errors='replace')[-3000:]}"
+        )
     return done.stdout.decode("utf-8", errors="replace")
 
 

@@ -241,7 +241,7 @@ def test_more_user_mistakes_give_one_line(tmp_path, capsys):
     )
     capsys.readouterr()
     cases = [
-        (["plot", str(sweep_file), "-o", str(tmp_path / "p.xyz")], "unknown image format"),
+        (["plot", str(sweep_file), "-o", str(tmp_path / "p.xyz")], "unknown format 'xyz'"),
         (
             [
                 "sweep",

@@ -158,7 +158,8 @@ def test_two_closures_share_one_leg(model_text, write_urdf):
 def test_moving_joint_on_no_limb(model_text, write_urdf):
     """Without leg 3's closure, leg 3 dangles: its actuator moves without moving the platform."""
     text = edit(model_text("3rps"), CLOSURE_LEG3, "")
-    _, message = load_broken(write_urdf, "no_limb", text, MobilityError)
+    with pytest.warns(UserWarning, match=r"joints \['leg3_R', 'leg3_P'\] move branches that neither a closure"):
+        _, message = load_broken(write_urdf, "no_limb", text, MobilityError)
     assert "actuated joints ['leg3_P'] can move while the platform stays still" in message
 
 
@@ -184,8 +185,7 @@ def test_closure_with_both_frames_off_the_platform(model_text, write_urdf):
     )
     text = edit(model_text("3rps"), "<pkm:actuated", probe + "<pkm:actuated")
     _, message = load_broken(write_urdf, "both_off", text, MobilityError)
-    assert "the loops leave the platform 1 degrees of freedom, but 3 joints are declared actuated" in message
-    assert "declare 1; 2 would be redundant actuation" in message
+    assert "the platform 'platform' has 1 degree of freedom" in message and "2 to 6 degrees of freedom" in message
 
 
 def test_limb_at_a_serial_singularity_at_q0(model_text, write_urdf):

@@ -31,6 +31,7 @@ import umsgpack
 
 import pkm_dhj
 from pkm_dhj import CoordinateError, viewer
+from pkm_dhj.errors import SweepFileError
 from pkm_dhj.rotations import rotation
 from pkm_dhj.workspace import save, sweep
 
@@ -134,7 +135,7 @@ def listening_addresses(port: int) -> list[str]:
                     if len(address) == 8:
                         out.append(socket.inet_ntop(socket.AF_INET, bytes.fromhex(address)[::-1]))
                     else:
-                        raw = b"".join(bytes.fromhex(address[i:i + 8])[::-1] for i in range(0, 32, 8))
+                        raw = b"".join(bytes.fromhex(address[i : i + 8])[::-1] for i in range(0, 32, 8))
                         out.append(socket.inet_ntop(socket.AF_INET6, raw))
     return out
 
@@ -205,13 +206,16 @@ def test_sweep_scene_holds_links_points_failed_cells_and_legend(scene_3rps, mech
     scale = scene_3rps.colour_scale
     assert (scale.cmap, scale.vmin, scale.vmax, scale.log) == ("viridis", kappa[ok].min(), kappa[ok].max(), False)
     np.testing.assert_allclose(colours, scale.rgb(kappa[ok]), atol=1e-6, err_msg="point colours are not kappa's")
-    assert material["vertexColors"] is True
+    assert material["vertexColors"] in (True, 2), "points take their colours from the vertices"  # meshcat sends 2
 
     failed_positions, failed_colours, _ = points_of(scene_3rps, f"{viewer.PKM}/sweep/failed")
     assert failed_positions.shape[0] == (~ok).sum()
     np.testing.assert_allclose(failed_colours, np.tile(viewer.FAILED_RGB, ((~ok).sum(), 1)), atol=1e-6)
-    assert not np.isclose(scale.rgb(np.linspace(scale.vmin, scale.vmax, 256)), viewer.FAILED_RGB, atol=0.05).all(
-        axis=1).any(), "the failed colour must not be on the colour scale"
+    assert (
+        not np.isclose(scale.rgb(np.linspace(scale.vmin, scale.vmax, 256)), viewer.FAILED_RGB, atol=0.05)
+        .all(axis=1)
+        .any()
+    ), "the failed colour must not be on the colour scale"
 
     legend = scene_3rps.record[viewer.LEGEND]["object"]
     assert legend["images"][0]["url"].startswith("data:image/png;base64,")
@@ -230,11 +234,13 @@ def test_3rps_map_draws_the_task_coordinates(scene_3rps, sweeps):
     centre = lay.positions[cells["theta"] == 0].mean(axis=0)
     offset = lay.positions - centre
     R = np.linalg.norm(offset[:, :2], axis=1).max()
-    np.testing.assert_allclose(np.linalg.norm(offset[:, :2], axis=1), R * cells["theta"] / cells["theta"].max(),
-                               atol=1e-9)
+    np.testing.assert_allclose(
+        np.linalg.norm(offset[:, :2], axis=1), R * cells["theta"] / cells["theta"].max(), atol=1e-9
+    )
     tilted = cells["theta"] > 0
-    np.testing.assert_allclose(np.cos(np.arctan2(offset[tilted, 1], offset[tilted, 0]) - cells["psi"][tilted]), 1.0,
-                               atol=1e-9)
+    np.testing.assert_allclose(
+        np.cos(np.arctan2(offset[tilted, 1], offset[tilted, 0]) - cells["psi"][tilted]), 1.0, atol=1e-9
+    )
     heights = [offset[cells["z"] == z, 2] for z in np.unique(cells["z"])]
     assert all(np.ptp(h) < 1e-12 for h in heights) and np.all(np.diff([h[0] for h in heights]) > 0)
 
@@ -250,12 +256,46 @@ def test_tricept_points_are_at_the_platform_reference_point(scene_tricept, mecha
     assert failed.shape[0] == (~ok).sum() > 0
 
 
+def joint_value(model: pin.Model, q: np.ndarray, name: str) -> float:
+    """The value of a one-DOF joint in ``q``, read through Pinocchio's model (continuous joints: (cos, sin))."""
+    joint = model.joints[model.getJointId(name)]
+    if joint.nq == 1:
+        return float(q[joint.idx_q])
+    return math.atan2(q[joint.idx_q + 1], q[joint.idx_q])
+
+
 @pytest.mark.parametrize("name", ["3rps", "3rps_tree", "tricept"])
 def test_pinocchio_q_from_platform_pose_matches_configuration(mechanisms, name):
+    """Pinocchio's own forward kinematics of ``pinocchio_q`` puts the platform where the solved pose says.
+
+    Checked independently of the solver: the joint values read back by joint
+    name, the platform frame O' placed by ``pinocchio.forwardKinematics``, and
+    every loop closure holding in Pinocchio's kinematics (its two frames share
+    their origin, and their relative orientation for a fixed closure).
+    """
     mech = mechanisms[name]
     conf = pkm_dhj.solve_pose(mech, **POSES[name])
     q = viewer.pinocchio_q(mech, conf.theta, conf.R_world_platform, conf.p_world_Oprime)
-    np.testing.assert_allclose(q, conf.pinocchio_q(), atol=1e-12, err_msg=name)
+    model, data = mech.model, mech.model.createData()
+    assert q.shape == (model.nq,)
+    for joint, value in conf.joints.items():
+        assert joint_value(model, q, joint) == pytest.approx(value, abs=1e-12), f"{name}: joint {joint}"
+    pin.forwardKinematics(model, data, q)
+    platform = data.oMi[mech.platform.joint] * pin.SE3(mech.platform.R, mech.platform.p)
+    np.testing.assert_allclose(platform.translation, conf.p_world_Oprime, atol=1e-9, err_msg=f"{name}: O'")
+    np.testing.assert_allclose(platform.rotation, conf.R_world_platform, atol=1e-9, err_msg=f"{name}: R")
+    np.testing.assert_allclose(
+        platform.translation, [POSES[name].get(c, platform.translation[k]) for k, c in enumerate("xyz")], atol=1e-9
+    )
+    assert mech.closures, name
+    for closure in mech.closures:
+        one, two = (data.oMi[f.joint] * pin.SE3(f.R, f.p) for f in (closure.frame1, closure.frame2))
+        assert closure.position_kind == "point", closure.name
+        np.testing.assert_allclose(one.translation, two.translation, atol=1e-9, err_msg=f"{name}: {closure.name}")
+        if closure.rotation_kind == "full":
+            np.testing.assert_allclose(
+                one.rotation.T @ two.rotation, closure.R12_ref, atol=1e-9, err_msg=f"{name}: {closure.name}"
+            )
 
 
 @pytest.mark.parametrize("name", ["3rps", "3rps_tree"])
@@ -308,14 +348,56 @@ def test_pose_scene_shows_links_platform_frame_and_kappa(mechanisms, name):
         assert f"κ(J_pa) = {kappa:.5g}" in scene.legend_lines
 
 
-def test_sweep_of_another_model_is_refused(mechanisms, sweeps):
-    with pytest.raises(CoordinateError, match="another model .'3rps'"):
+def test_view_of_a_model_without_visuals_frames_the_joints(tmp_path, capsys):
+    """``pkm-dhj view`` on a URDF without <visual> elements (it crashed in _mechanism_box): the camera and the
+    floor are fitted to the joint placements, the platform frame and the sweep's points are drawn."""
+    from pkm_dhj.cli import main
+
+    text = re.sub(r"<visual>.*?</visual>", "", (MODELS / "3rps.urdf").read_text(), flags=re.S)
+    assert "<visual" not in text
+    urdf = tmp_path / "3rps_bare.urdf"
+    urdf.write_text(text)
+    html = tmp_path / "bare.html"
+    assert main(["view", str(urdf), "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--html", str(html)]) == 0
+    assert html.exists() and f"wrote {html}" in capsys.readouterr().out
+
+    mech = pkm_dhj.load(urdf)
+    assert len(viewer.geometry_model(mech).geometryObjects) == 0
+    conf = pkm_dhj.solve_pose(mech, **POSES["3rps"])
+    data = mech.model.createData()
+    pin.forwardKinematics(mech.model, data, conf.pinocchio_q())
+    joints = np.array([M.translation for M in data.oMi])
+    with viewer.show_pose(mech, conf) as scene:
+        assert not scene.objects(viewer.VISUALS)
+        assert f"{viewer.PKM}/platform_frame/z" in scene.objects()
+        assert any("no <visual>" in line for line in scene.legend_lines)
+        # the orbit target (minus the scene shift) is inside the box of the joints, the floor just below them
+        target = -np.array(scene.record[viewer.ROOT]["transform"]).reshape(4, 4).T[:3, 3]
+        pad = 0.5 * mech.length_scale
+        assert np.all(target > joints.min(axis=0) - pad) and np.all(target < joints.max(axis=0) + pad), target
+        floor = floats(geometry(scene.record[f"{viewer.PKM}/floor"]["object"])["data"]["attributes"]["position"])
+        assert np.ptp(floor[:, 2]) == 0 and joints[:, 2].min() - 0.01 < floor[0, 2] < joints[:, 2].min()
+
+    ds = sweep(mech, GRIDS["3rps_tree"])
+    with viewer.show_sweep(mech, ds, legend=False) as scene:
+        positions, _, _ = points_of(scene, f"{viewer.PKM}/sweep/points")
+        assert positions.shape[0] == ok_cells(ds).sum() > 0
+        assert scene.animation_cells.size == ok_cells(ds).sum()
+
+
+def test_sweep_of_another_model_is_refused(mechanisms, sweeps, tmp_path):
+    """A sweep made with another model is a SweepFileError naming the file (issue 12: not a CoordinateError)."""
+    with pytest.raises(SweepFileError, match="another model .'3rps'"):
         viewer.show_sweep(mechanisms["tricept"], sweeps["3rps"])
+    save(sweeps["3rps"], tmp_path / "3rps.nc")
+    with pytest.raises(SweepFileError, match="3rps.nc: the sweep was made with another model") as info:
+        viewer.build_scene(MODELS / "tricept.urdf", sweep_path=tmp_path / "3rps.nc")
+    assert info.value.path == str(tmp_path / "3rps.nc")
     # same joint names, other geometry: refused by the model digest the sweep records
     text = mechanisms["3rps"].xml.replace('xyz="0 0 0.6364"', 'xyz="0 0 0.7364"')
     taller = pkm_dhj.loads(text.replace("0.6364", "0.7364"), source="3rps_tall")
     assert taller.dof_names == mechanisms["3rps"].dof_names
-    with pytest.raises(CoordinateError, match="files differ"):
+    with pytest.raises(SweepFileError, match="files differ"):
         viewer.show_sweep(taller, sweeps["3rps"])
 
 
@@ -339,6 +421,21 @@ def test_colour_scale_and_pose_parsing(mechanisms):
     assert pose == pytest.approx({"z": 0.6364, "theta": math.radians(20), "psi": 0.5})
     with pytest.raises(CoordinateError, match="missing"):
         viewer.parse_pose(mechanisms["3rps"], {"z": 0.6})
+
+
+def test_legend_shows_row_names_as_written():
+    """J_pa rows are named ``$1,10 $1,20 ...``: an even number of ``$`` must not turn the legend into math text."""
+    import matplotlib
+    from matplotlib.text import Text
+
+    from pkm_dhj.viewer.legend import legend_figure
+
+    how = "eq12, rows $1,10 $1,20 $2,10 $2,20 $3,10 $3,20"
+    fig = legend_figure("stewart at x = 0 mm", [how], scale=viewer.colour_scale([1.0, 2.0]), big="κ(J_pa) = 2.5")
+    drawn = [t for t in fig.findobj(Text) if t.get_text()]
+    assert how in [t.get_text() for t in drawn]
+    as_math = [t.get_text() for t in drawn if t.get_parse_math() and matplotlib.cbook.is_math_text(t.get_text())]
+    assert not as_math, as_math
 
 
 # ---------------------------------------------------------------------------
@@ -434,8 +531,11 @@ def test_animation_steps_through_poses_in_chromium(html_3rps, scene_3rps, sweeps
     ds = sweeps["3rps"]
     cells = scene_3rps.animation_cells
     frames = [0, cells.size // 2, cells.size - 1]
-    probe = PROBE % {"platform": json.dumps(["meshcat", "pinocchio", "visuals", "platform_0", "<object>"]),
-                     "frames": json.dumps(frames), "fps": 4.0}
+    probe = PROBE % {
+        "platform": json.dumps(["meshcat", "pinocchio", "visuals", "platform_0", "<object>"]),
+        "frames": json.dumps(frames),
+        "fps": 4.0,
+    }
     page = tmp_path / "probe.html"
     page.write_text(html_3rps.read_text().replace("</body>", probe + "</body>"))
     dom = browser.dump_dom(page.as_uri(), budget_ms=6000)
@@ -446,8 +546,12 @@ def test_animation_steps_through_poses_in_chromium(html_3rps, scene_3rps, sweeps
     pose = np.asarray(ds["pose"].values).reshape(-1, 6)
     for k, reading in zip(frames, readings, strict=True):
         i = cells[k]
-        np.testing.assert_allclose(reading["platform_rgb"], scene_3rps.colour_scale.rgb([kappa[i]])[0], atol=1e-6,
-                                   err_msg=f"platform colour at frame {k}")
+        np.testing.assert_allclose(
+            reading["platform_rgb"],
+            scene_3rps.colour_scale.rgb([kappa[i]])[0],
+            atol=1e-6,
+            err_msg=f"platform colour at frame {k}",
+        )
         np.testing.assert_allclose(reading["marker"], scene_3rps.layout.positions[i], atol=1e-5)
         np.testing.assert_allclose(reading["frame"], pose[i, :3], atol=1e-5)
     assert not np.allclose(readings[0]["frame"], readings[-1]["frame"]), "the mechanism did not move"
@@ -458,8 +562,10 @@ def test_view_serves_the_live_page_until_interrupted(mechanisms, sweeps, tmp_pat
     need_chromium()
     nc = tmp_path / "sweep.nc"
     save(sweeps["3rps"], nc)
-    code = (f"import sys; from pkm_dhj.viewer import view; "
-            f"sys.exit(view({str(MODELS / '3rps.urdf')!r}, sweep_path={str(nc)!r}))")
+    code = (
+        f"import sys; from pkm_dhj.viewer import view; "
+        f"sys.exit(view({str(MODELS / '3rps.urdf')!r}, sweep_path={str(nc)!r}))"
+    )
     proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         url = None

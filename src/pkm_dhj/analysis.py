@@ -105,7 +105,7 @@ def attachment_points(mech: Mechanism) -> np.ndarray:
         frames += [
             FrameRef(model.names[j], j, np.eye(3), np.zeros(3))
             for j in range(1, model.njoints)
-            if model.parents[j] == body or (j == body and not mech.floating)
+            if (model.parents[j] == body and _holds_closure(mech, j)) or (j == body and not mech.floating)
         ]
     out = []
     for frame in frames:
@@ -114,6 +114,12 @@ def attachment_points(mech: Mechanism) -> np.ndarray:
         _, pw = frame.world(fk.R[:, frame.joint], fk.p[:, frame.joint])
         out.append(R.T @ (pw[0] - p))
     return np.array(out).reshape(-1, 3)
+
+
+def _holds_closure(mech: Mechanism, joint: int) -> bool:
+    """Whether a closure frame lies on the subtree of ``joint`` (the joint is part of a loop)."""
+    frames = {fr.joint for c in mech.closures for fr in (c.frame1, c.frame2)}
+    return any(joint in mech.model.supports[k] for k in frames)
 
 
 def default_points(mech: Mechanism) -> tuple[float | None, tuple[float, ...], str]:

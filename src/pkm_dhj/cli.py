@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .errors import CoordinateError, OptionError
+from .files import check_output, remove_pending
 from .units import coordinate_kind, parse_assignments, parse_kind, parse_pose
 
 if TYPE_CHECKING:
@@ -188,18 +189,6 @@ def read_poses(mech: Mechanism, path: str) -> np.ndarray:
                 f"{path}, line {number}: needs a number for each of {' '.join(mech.task)}, got {','.join(row)}"
             ) from None
     return np.array(out, float)
-
-
-def check_output(path: str, formats=None) -> None:
-    """Refuse, before any work, an output file whose folder is missing or whose format is unknown."""
-    from pathlib import Path
-
-    folder = Path(path).resolve().parent
-    if not folder.is_dir():
-        raise OptionError(f"{path}: the folder {folder} does not exist")
-    suffix = Path(path).suffix.lower().lstrip(".")
-    if formats is not None and suffix not in formats:
-        raise OptionError(f"{path}: unknown image format '{suffix}'; use one of {', '.join(sorted(formats))}")
 
 
 def _image_formats() -> set[str]:
@@ -385,7 +374,7 @@ def cmd_sweep(args) -> int:
     from .results import figures_of_merit, save
     from .workspace import CHUNK_SIZE, sweep, sweep_poses
 
-    check_output(args.output)
+    check_output(args.output, ("nc",), inputs=(args.model, args.poses))
     warn_unitless(args.grid, "grid")
     mech = load_model(args)
     spec = _spec(mech, args)
@@ -423,7 +412,7 @@ def cmd_plot(args) -> int:
     from .plots import plot_sweep
     from .results import open_sweep
 
-    check_output(args.output, formats=_image_formats())
+    check_output(args.output, _image_formats(), inputs=(args.sweep,))
     ds = open_sweep(args.sweep)
     plot_sweep(ds, args.output, panels=args.panels, radius=parse_length(args.radius, "radius"))
     print(f"wrote {args.output}")
@@ -450,23 +439,59 @@ def cmd_view(args) -> int:
 COMMANDS = {"solve": cmd_solve, "kappa": cmd_kappa, "sweep": cmd_sweep, "plot": cmd_plot, "view": cmd_view}
 
 
+class Terminated(BaseException):
+    """SIGTERM received: unwinds like Ctrl-C, so files being written are discarded, then exits with 143."""
+
+
+def _on_sigterm(signum, frame) -> None:
+    raise Terminated()
+
+
+MAX_MESSAGE = 2000  # characters of an error message printed; the rest is cut
+
+
 def main(argv=None) -> int:
+    """Run one command; errors end in one line on stderr and status 2, Ctrl-C in 130, SIGTERM in 143."""
+    import signal
+    import threading
+
     from .errors import JointLimitError, PkmError
 
     argv = sys.argv[1:] if argv is None else list(argv)
     args = get_argument_parser().parse_args(argv)
     args.argv = argv
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         return COMMANDS[args.command](args)
     except PkmError as exc:
         if isinstance(exc, JointLimitError):
             exc = exc.with_remedy("use --no-limits to ignore them")
-        text = str(exc)
-        print(f"pkm-dhj: error: {text}", file=sys.stderr)
+        _error(str(exc))
         return 2
     except OSError as exc:
-        print(f"pkm-dhj: error: {exc}", file=sys.stderr)
+        _error(str(exc))
         return 2
+    except KeyboardInterrupt:
+        remove_pending()
+        print("pkm-dhj: interrupted; no output was written or changed", file=sys.stderr)
+        return 130
+    except Terminated:
+        remove_pending()
+        print("pkm-dhj: terminated; no output was written or changed", file=sys.stderr)
+        return 143
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _error(text: str) -> None:
+    """Print an error as one line (newlines folded, long texts cut)."""
+    line = " ".join(text.split())
+    if len(line) > MAX_MESSAGE:
+        line = line[:MAX_MESSAGE] + f" ... ({len(line) - MAX_MESSAGE} more characters)"
+    print(f"pkm-dhj: error: {line}", file=sys.stderr)
 
 
 if __name__ == "__main__":

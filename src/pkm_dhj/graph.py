@@ -248,6 +248,13 @@ def loop_jacobian(mech: Mechanism, state: PoseState, fk: Placements) -> LoopJaco
         gained = _relative(s_A, f, 1.0) > RANK_TOL
         flags.append((gained, "singular-constraint", "constraint singularity: the platform gains a degree of freedom"))
         _, s_C, Vt_C = np.linalg.svd(np.concatenate([A, B], axis=1), full_matrices=True)
+        flags.append(
+            (
+                _relative(s_C, f, 1.0) > RANK_TOL,
+                "singular-limb",
+                "an idle motion of the joints moves an actuator here (the idle mobilities change)",
+            )
+        )
         keep = np.swapaxes(Vt_C[:, :f, :], 1, 2)  # (N, n_feasible, f): complement of the idle mobilities
         A, B = A @ keep, B @ keep
     U_A, s_Ap, Vt_A = np.linalg.svd(A, full_matrices=True)  # A: (N, 6, f)
@@ -373,7 +380,7 @@ def analyse_structure(mech: Mechanism, reference: SolveResult) -> LoopStructure:
     n = sys.n_unknowns
     gains = _closure_rank_gains(mech, samples[pick])
     idle = _localised(r.idle_basis, len(sys.free_dofs))
-    idle_joints = tuple(_idle_joints(mech, idle[:, k]) for k in range(idle.shape[1]))
+    idle_joints = tuple(sorted(_idle_joints(mech, idle[:, k]) for k in range(idle.shape[1])))
     return LoopStructure(
         n_rates=n,
         n_constraints=sys.n_equations,

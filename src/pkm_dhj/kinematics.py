@@ -82,7 +82,9 @@ class TreeKinematics:
             self.local_axis.append(axis)
             if kind == FREEFLYER:
                 if self.freeflyer is not None:
-                    raise ValueError("more than one floating joint")
+                    raise ValueError(
+                        f"more than one floating joint ('{model.names[self.freeflyer]}' and '{model.names[j]}')"
+                    )
                 self.freeflyer = j
                 self.dof_of_joint.append(-1)
             else:

@@ -22,6 +22,7 @@ Gepetto way are read too (:mod:`pkm_dhj.conventions`).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import replace
 from pathlib import Path
 from typing import cast
@@ -162,6 +163,18 @@ def _check_tree(root, source: str) -> None:
         )
 
 
+def dangling_joints(mech: Mechanism) -> list[str]:
+    """Moving joints whose subtree holds no closure frame and not the platform (a branch that carries nothing)."""
+    model, kin = mech.model, mech.kinematics
+    anchored = {fr.joint for c in mech.closures for fr in (c.frame1, c.frame2)} | {mech.platform.joint}
+    out = []
+    for j in kin.joint_of_dof:
+        subtree = [k for k in range(1, model.njoints) if j in model.supports[k]]
+        if not anchored.intersection(subtree):
+            out.append(str(model.names[j]))
+    return out
+
+
 class _Builder:
     """Reads the ``pkm:`` elements and assembles a Mechanism."""
 
@@ -213,7 +226,8 @@ class _Builder:
         if len(found) > 1:
             raise self.error(ModelError, f"only one <pkm:{name}> element is allowed", found[1])
         if not found and required:
-            raise ModelError(f"missing <pkm:{name}> element (namespace {NAMESPACE})", self.source)
+            option = {"platform": " or the --platform option", "task": " or the --task option"}.get(name, "")
+            raise ModelError(f"missing <pkm:{name}> element (namespace {NAMESPACE}){option}", self.source)
         return found[0] if found else None
 
     def attr(self, element, name: str, default=None):
@@ -291,6 +305,11 @@ class _Builder:
         reference = velocity.solve(velocity.reference_state(1))
         structure = analyse_structure(mech, reference)
         mech = replace(mech, _structure=structure, _reference=reference, mobility=structure.mobility)
+        if mech.topology == "limbs" and structure.idle:
+            # a limb whose joints have a motion of their own (an S-S leg's spin) has dependent screws
+            spins = "; ".join(" ".join(joints) for joints in structure.idle_joints)
+            note = f"{structure.idle} idle mobilities inside the limbs ({spins})"
+            mech = replace(mech, topology="graph", limbs=[], topology_note=note)
         self.check_structure(mech)
         return mech
 
@@ -400,6 +419,20 @@ class _Builder:
             raise self.error(ModelError, "independent must be 'translation' or 'rotation'", el)
         return JacobianSettings(method, el.get("motion"), rows, radius, angles, independent)
 
+    def check_platform_is_held(self, mech: Mechanism) -> None:
+        """A floating platform must be reached by some closure (else it floats freely)."""
+        if not mech.floating:
+            return
+        body = mech.platform.joint
+        supports = self.model.supports
+        held = any(body in supports[fr.joint] for c in mech.closures for fr in (c.frame1, c.frame2))
+        if not held:
+            raise TopologyError(
+                f"the platform '{mech.platform_link}' is on a floating joint but no closure reaches it: it floats "
+                "freely; add the closures that join the limbs to it",
+                self.source,
+            )
+
     def check_structure(self, mech: Mechanism) -> None:
         """Mobility, idle mobilities and actuation from the loop velocity equations (METHOD.md sec. 7).
 
@@ -410,6 +443,7 @@ class _Builder:
         configuration with no well-conditioned one nearby.
         """
         st = mech.structure
+        self.check_platform_is_held(mech)
         if st.reference_singular and st.conditioning < WELL_CONDITIONED:
             raise MobilityError(
                 "the reference configuration q = 0 is singular and no well-conditioned configuration was found "
@@ -429,6 +463,19 @@ class _Builder:
         if st.mobility == 0:
             raise TopologyError(
                 f"the platform '{mech.platform_link}' cannot move: the loops hold it fixed to the base", self.source
+            )
+        if st.mobility < 2:
+            raise MobilityError(
+                f"the platform '{mech.platform_link}' has {st.mobility} degree of freedom; J_pa would be 1 x 1 with "
+                "condition number 1: the method is for mechanisms of 2 to 6 degrees of freedom",
+                self.source,
+            )
+        dangling = dangling_joints(mech)
+        if dangling:
+            warnings.warn(
+                f"{self.source}: joints {dangling} move branches that neither a closure nor the platform holds; "
+                "they are counted as idle mobilities (a missing closure?)",
+                stacklevel=4,
             )
         Z, SZ = null_of_platform_map(mech, st)
         names = mech.actuator_names

@@ -5,18 +5,37 @@
   (the paper's Fig. 4).
 * :func:`plot_xy_maps`: kappa over x, y of an (x, y, z) sweep, one panel per z,
   optionally clipped to a cylinder (the paper's Fig. 6).
-* :func:`plot_sweep`: picks one of the above from the sweep's coordinates, or
-  draws 2-D slices of the first two grid axes.
+* :func:`plot_slices`: kappa over the first two coordinates that vary (the
+  first horizontal), one panel per value of the others; a line over the one
+  coordinate that varies.
+* :func:`plot_sweep`: picks one of the above from the coordinates that vary.
 
-Failed cells (status other than ok) are drawn in grey and counted in the title.
+Every panel is titled with the values of the coordinates not on its axes (a
+6-D Stewart sweep over x and y says ``z = 600 mm, roll = 0°, pitch = 0°,
+yaw = 0°``).  Positions are drawn in mm, angles in degrees.
+
+Colours come from :mod:`pkm_dhj.colours`, as in the browser viewer: the same
+colour scale (viridis, linear, or log when kappa spans more than a factor of
+100), and failed cells (status other than ok) in :data:`~pkm_dhj.colours.FAILED_RGB`,
+with a legend entry and a count in the panel titles.
+
+Texts are drawn as given: a ``$`` (the J_pa rows are named ``$1,10``) is never
+read as matplotlib math text.
 """
 
 from __future__ import annotations
 
+import functools
+import math
+
 import numpy as np
 
-FAILED_COLOUR = "#b0b0b0"
-CMAP = "viridis"
+from .colours import DEFAULT_CMAP, FAILED_RGB, ColourScale, Scale, colour_scale
+
+DPI = 130
+PANEL_SIZE = (4.2, 4.4)  # [in]
+FAILED_MARKER_SIZE = 6
+KAPPA_LABEL = "kappa(J_pa) [-]"
 
 
 def _pyplot():
@@ -28,8 +47,20 @@ def _pyplot():
     return plt
 
 
-def _panel_indices(n: int, panels: int) -> list[int]:
-    return sorted(set(np.linspace(0, n - 1, min(panels, n)).round().astype(int).tolist()))
+def _plain_text(function):
+    """Build the figure with math text off: titles and labels holding ``$`` are shown as written."""
+
+    @functools.wraps(function)
+    def wrapper(*args, **kwargs):
+        import matplotlib
+
+        with matplotlib.rc_context({"text.parse_math": False}):
+            return function(*args, **kwargs)
+
+    return wrapper
+
+
+# ----- texts -------------------------------------------------------------------
 
 
 def _title(ds) -> str:
@@ -38,160 +69,290 @@ def _title(ds) -> str:
     return f"kappa(J_pa) of {ds.attrs.get('model_name', '?')} ({how})"
 
 
-def _colour_limits(kappa: np.ndarray) -> tuple[float, float]:
+def _display(ds, name: str) -> tuple[float, str]:
+    """Factor and unit a coordinate is drawn in: m as mm, rad as degrees, others as stored."""
+    units = str(ds[name].attrs.get("units", "")) if name in ds.variables else ""
+    if units == "m":
+        return 1e3, "mm"
+    if units == "rad":
+        return 180.0 / math.pi, "deg"
+    return 1.0, units
+
+
+def _axis_label(ds, name: str) -> str:
+    unit = _display(ds, name)[1]
+    return f"{name} [{unit}]" if unit and unit != "1" else name
+
+
+def _value_text(ds, name: str, value: float) -> str:
+    """``"z = 636.4 mm"``, ``"roll = 0°"``."""
+    factor, unit = _display(ds, name)
+    shown = f"{float(value) * factor:.4g}"
+    if unit == "deg":
+        return f"{name} = {shown}°"
+    return f"{name} = {shown}" + (f" {unit}" if unit and unit != "1" else "")
+
+
+def _fixed_text(ds, names: list[str], index: tuple[int, ...]) -> str:
+    """The values of the coordinates ``names`` at ``index`` (one index per name)."""
+    return ", ".join(_value_text(ds, n, ds[n].values[i]) for n, i in zip(names, index, strict=True))
+
+
+def _panel_title(fixed: str, failed: int) -> str:
+    parts = [fixed] if fixed else []
+    if failed:
+        parts.append(f"{failed} failed")
+    text = ", ".join(parts)
+    if len(text) > 48 and fixed:  # a long list of fixed coordinates: the failed count on its own line
+        text = fixed + (f"\n{failed} failed" if failed else "")
+    return text
+
+
+# ----- panels --------------------------------------------------------------------
+
+
+class _Panels:
+    """A sweep cut into 2-D panels over ``axes`` (a, b), one panel per combination of the other coordinates."""
+
+    def __init__(self, ds, axes: tuple[str, str], panels: int):
+        dims = list(ds["kappa"].dims)
+        self.rest = [d for d in dims if d not in axes]
+        d = ds.transpose(*self.rest, *axes, ...)
+        n_a, n_b = (ds.sizes[a] for a in axes)
+        self.rest_shape = tuple(ds.sizes[r] for r in self.rest)
+        self.kappa = np.asarray(d["kappa"].values, float).reshape((-1, n_a, n_b))
+        self.status = np.asarray(d["status"].values).reshape((-1, n_a, n_b))
+        self.indices = _panel_indices(self.kappa.shape[0], panels)
+        self.ds = ds
+
+    def fixed(self, k: int) -> str:
+        """The values of the other coordinates at panel ``k``."""
+        return _fixed_text(self.ds, self.rest, tuple(int(i) for i in np.unravel_index(k, self.rest_shape)))
+
+
+def _panel_indices(n: int, panels: int) -> list[int]:
+    return sorted(set(np.linspace(0, n - 1, min(panels, n)).round().astype(int).tolist()))
+
+
+def _figure(plt, count: int, figsize):
+    return plt.subplots(
+        1,
+        count,
+        figsize=figsize or (PANEL_SIZE[0] * count + 1.2, PANEL_SIZE[1]),
+        squeeze=False,
+        constrained_layout=True,
+    )
+
+
+def _contour(ax, X, Y, kappa: np.ndarray, scale: ColourScale, clip=None) -> None:
+    """Contour lines at the colour scale's levels that fall inside this panel's values."""
     finite = kappa[np.isfinite(kappa)]
-    if finite.size == 0:
-        return 1.0, 2.0
-    lo, hi = float(finite.min()), float(finite.max())
-    return lo, hi if hi > lo else lo + 1e-9
+    if finite.size < 4:
+        return
+    levels = [v for v in scale.levels(8) if finite.min() < v < finite.max()]
+    if not levels:
+        return
+    lines = ax.contour(X, Y, np.ma.masked_invalid(kappa), levels=levels, colors="k", linewidths=0.4, alpha=0.5)
+    if clip is not None:
+        lines.set_clip_path(clip)
 
 
-def plot_tilt_disc(ds, path=None, z_panels: int = 3, figsize=None):
-    """Fig. 4 style maps of a sweep with dimensions (z, theta, psi).
+def _failed(ax, X, Y, failed: np.ndarray) -> int:
+    """Mark the failed cells of a panel; returns how many."""
+    if failed.any():
+        ax.scatter(X[failed], Y[failed], s=FAILED_MARKER_SIZE, color=FAILED_RGB, zorder=3)
+    return int(failed.sum())
+
+
+def _finish(fig, axes, mesh, scale: ColourScale, ds, any_failed: bool, path):
+    cbar = fig.colorbar(mesh, ax=list(axes), shrink=0.85)
+    label = KAPPA_LABEL if ds.attrs.get("dimensionless", 1) else f"{KAPPA_LABEL} (J_pa in {ds.attrs.get('J_pa_units')})"
+    cbar.set_label(label + (", log scale" if scale.log else ""))
+    if any_failed:
+        from matplotlib.lines import Line2D
+
+        marker = Line2D([], [], ls="none", marker="o", markersize=4, color=FAILED_RGB, label="failed cell (no kappa)")
+        fig.legend(handles=[marker], loc="outside lower left", fontsize="small", frameon=False)
+    fig.suptitle(_title(ds))
+    if path is not None:
+        fig.savefig(path, dpi=DPI)
+    return fig
+
+
+def _extra_fixed(ds, keep: set[str]):
+    """``ds`` without its single-valued dimensions outside ``keep`` (their values stay as scalar coordinates)."""
+    extra = {d: 0 for d, n in ds["kappa"].sizes.items() if d not in keep and n == 1}
+    return ds.isel(extra) if extra else ds, list(extra)
+
+
+# ----- figures ---------------------------------------------------------------------
+
+
+@_plain_text
+def plot_tilt_disc(ds, path=None, z_panels: int = 3, figsize=None, cmap: str = DEFAULT_CMAP, scale: Scale = "auto"):
+    """Fig. 4 style maps of a sweep over (z, theta, psi), one panel per z (other coordinates single-valued).
 
     Returns the matplotlib figure; saves it to ``path`` when given.
     """
     plt = _pyplot()
-    d = ds.transpose("z", "theta", "psi", ...)
-    kappa = np.asarray(d["kappa"].values, float)
-    status = np.asarray(d["status"].values)
-    theta = np.degrees(d["theta"].values)
-    psi = d["psi"].values
+    d, extra = _extra_fixed(ds, {"z", "theta", "psi"})
+    cut = _Panels(d, ("theta", "psi"), z_panels)
+    theta, psi = np.degrees(d["theta"].values), d["psi"].values
     T, P = np.meshgrid(theta, psi, indexing="ij")
     X, Y = T * np.cos(P), T * np.sin(P)
-    idx = _panel_indices(kappa.shape[0], z_panels)
-    vmin, vmax = _colour_limits(kappa[idx])
-    fig, axes = plt.subplots(
-        1, len(idx), figsize=figsize or (4.2 * len(idx) + 1.2, 4.4), squeeze=False, constrained_layout=True
-    )
-    mesh = None
-    for ax, k in zip(axes[0], idx):
-        failed = status[k] != 0
-        if failed.any():
-            ax.scatter(X[failed], Y[failed], s=6, c=FAILED_COLOUR, label="failed", zorder=3)
-        mesh = ax.pcolormesh(X, Y, np.ma.masked_invalid(kappa[k]), shading="gouraud", cmap=CMAP, vmin=vmin, vmax=vmax)
-        ax.contour(X, Y, kappa[k], levels=8, colors="k", linewidths=0.4, alpha=0.5)
+    colours = colour_scale(cut.kappa[cut.indices], cmap, scale)
+    fig, axes = _figure(plt, len(cut.indices), figsize)
+    mesh, any_failed = None, False
+    for ax, k in zip(axes[0], cut.indices, strict=True):
+        failed = _failed(ax, X, Y, cut.status[k] != 0)
+        any_failed |= failed > 0
+        mesh = ax.pcolormesh(
+            X, Y, np.ma.masked_invalid(cut.kappa[k]), shading="gouraud", cmap=colours.cmap, norm=colours.norm()
+        )
+        _contour(ax, X, Y, cut.kappa[k], colours)
         ax.set_aspect("equal")
         ax.set_xlabel("theta_x = theta cos psi [deg]")
         ax.set_ylabel("theta_y = theta sin psi [deg]")
-        z_mm = 1000 * float(d["z"].values[k])
-        ax.set_title(f"z = {z_mm:.1f} mm" + (f", {int(failed.sum())} failed" if failed.any() else ""))
-    cbar = fig.colorbar(mesh, ax=axes[0].tolist(), shrink=0.85)
-    cbar.set_label(
-        "kappa(J_pa) [-]"
-        if ds.attrs.get("dimensionless", 1)
-        else f"kappa(J_pa) [-] (J_pa in {ds.attrs.get('J_pa_units')})"
-    )
-    fig.suptitle(_title(ds))
-    if path is not None:
-        fig.savefig(path, dpi=130)
-    return fig
+        fixed = ", ".join(t for t in (cut.fixed(k), *(_value_text(d, n, d[n].values) for n in extra)) if t)
+        ax.set_title(_panel_title(fixed, failed))
+    return _finish(fig, axes[0], mesh, colours, ds, any_failed, path)
 
 
-def plot_xy_maps(ds, path=None, z_panels: int = 3, radius: float | None = None, figsize=None):
-    """Fig. 6 style maps of a sweep with dimensions (x, y, z), clipped to ``radius`` [m]."""
+@_plain_text
+def plot_xy_maps(
+    ds,
+    path=None,
+    z_panels: int = 3,
+    radius: float | None = None,
+    figsize=None,
+    cmap: str = DEFAULT_CMAP,
+    scale: Scale = "auto",
+):
+    """Fig. 6 style maps of a sweep over (x, y, z), x horizontal, clipped to ``radius`` [m].
+
+    One panel per z (and per value of any other coordinate that varies); the
+    panel titles give the values of the coordinates not on the axes.
+    """
+    from matplotlib.patches import Circle
+
     plt = _pyplot()
-    d = ds.transpose("z", "x", "y", ...)
-    kappa = np.array(d["kappa"].values, float)
-    status = np.asarray(d["status"].values)
+    d, extra = _extra_fixed(ds, {"x", "y", "z"})
+    cut = _Panels(d, ("x", "y"), z_panels)
     x_mm, y_mm = 1000 * d["x"].values, 1000 * d["y"].values
     X, Y = np.meshgrid(x_mm, y_mm, indexing="ij")
     cell = max(np.ptp(x_mm) / max(1, len(x_mm) - 1), np.ptp(y_mm) / max(1, len(y_mm) - 1))
     inside = np.ones_like(X, bool) if radius is None else np.hypot(X, Y) <= 1000 * radius + 1e-9
     near = np.ones_like(X, bool) if radius is None else np.hypot(X, Y) <= 1000 * radius + 1.5 * cell
+    kappa = cut.kappa.copy()
     kappa[:, ~near] = np.nan  # cells just outside the cylinder are kept to draw up to its edge
-    idx = _panel_indices(kappa.shape[0], z_panels)
-    vmin, vmax = _colour_limits(np.where(inside, kappa, np.nan)[idx])
-    fig, axes = plt.subplots(
-        1, len(idx), figsize=figsize or (4.2 * len(idx) + 1.2, 4.4), squeeze=False, constrained_layout=True
-    )
-    mesh = None
-    for ax, k in zip(axes[0], idx):
-        failed = (status[k] != 0) & inside
-        mesh = ax.pcolormesh(X, Y, np.ma.masked_invalid(kappa[k]), shading="gouraud", cmap=CMAP, vmin=vmin, vmax=vmax)
-        lines = ax.contour(X, Y, np.ma.masked_invalid(kappa[k]), levels=8, colors="k", linewidths=0.4, alpha=0.5)
+    colours = colour_scale(np.where(inside, kappa, np.nan)[cut.indices], cmap, scale)
+    fig, axes = _figure(plt, len(cut.indices), figsize)
+    mesh, any_failed = None, False
+    for ax, k in zip(axes[0], cut.indices, strict=True):
+        mesh = ax.pcolormesh(
+            X, Y, np.ma.masked_invalid(kappa[k]), shading="gouraud", cmap=colours.cmap, norm=colours.norm()
+        )
+        edge = None
         if radius is not None:
-            from matplotlib.patches import Circle
-
             edge = Circle((0, 0), 1000 * radius, transform=ax.transData, fill=False, color="k", lw=0.8)
             ax.add_patch(edge)
             mesh.set_clip_path(edge)
-            lines.set_clip_path(edge)
-        if failed.any():
-            ax.scatter(X[failed], Y[failed], s=6, c=FAILED_COLOUR, zorder=3)
+        _contour(ax, X, Y, kappa[k], colours, clip=edge)
+        failed = _failed(ax, X, Y, (cut.status[k] != 0) & inside)
+        any_failed |= failed > 0
         ax.set_aspect("equal")
         ax.set_xlabel("x of O' [mm]")
         ax.set_ylabel("y of O' [mm]")
-        ax.set_title(
-            f"z = {1000 * float(d['z'].values[k]):.1f} mm" + (f", {int(failed.sum())} failed" if failed.any() else "")
-        )
-    cbar = fig.colorbar(mesh, ax=axes[0].tolist(), shrink=0.85)
-    cbar.set_label("kappa(J_pa) [-]")
-    fig.suptitle(_title(ds))
-    if path is not None:
-        fig.savefig(path, dpi=130)
-    return fig
+        fixed = ", ".join(t for t in (cut.fixed(k), *(_value_text(d, n, d[n].values) for n in extra)) if t)
+        ax.set_title(_panel_title(fixed, failed))
+    return _finish(fig, axes[0], mesh, colours, ds, any_failed, path)
 
 
-def plot_slices(ds, path=None, panels: int = 3):
-    """kappa over the first two grid axes, one panel per value of the third (if any)."""
+@_plain_text
+def plot_slices(ds, path=None, panels: int = 3, cmap: str = DEFAULT_CMAP, scale: Scale = "auto"):
+    """kappa over the first two coordinates that vary (the first horizontal), one panel per value of the others.
+
+    Panels are titled with the values of the other coordinates (those that vary
+    and those held fixed).  With one coordinate varying: kappa along it.
+    """
     plt = _pyplot()
-    dims = [d for d in ds["kappa"].dims]
-    if len(dims) == 1:
-        fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
-        x = ds[dims[0]].values
-        ax.plot(x, ds["kappa"].values, ".-")
-        ax.set_xlabel(f"{dims[0]} [{ds[dims[0]].attrs.get('units', '')}]")
-        ax.set_ylabel("kappa(J_pa) [-]")
-        fig.suptitle(_title(ds))
-        if path is not None:
-            fig.savefig(path, dpi=130)
-        return fig
-    a, b = dims[:2]
-    rest = dims[2:]
-    d = ds.transpose(*(rest + [a, b]), ...)
-    kappa = np.asarray(d["kappa"].values, float).reshape((-1, len(ds[a]), len(ds[b])))
-    idx = _panel_indices(kappa.shape[0], panels)
-    vmin, vmax = _colour_limits(kappa[idx])
-    fig, axes = plt.subplots(1, len(idx), figsize=(4.2 * len(idx) + 1.2, 4.2), squeeze=False, constrained_layout=True)
-    mesh = None
-    for ax, k in zip(axes[0], idx):
+    sizes = dict(ds["kappa"].sizes)
+    varying = [n for n, s in sizes.items() if s > 1]
+    if len(varying) == 1:
+        return _plot_line(plt, ds, varying[0], path)
+    a, b = varying[:2]
+    cut = _Panels(ds, (a, b), panels)
+    (fa, _), (fb, _) = _display(ds, a), _display(ds, b)
+    A, B = np.meshgrid(fa * ds[a].values, fb * ds[b].values, indexing="ij")
+    colours = colour_scale(cut.kappa[cut.indices], cmap, scale)
+    fig, axes = _figure(plt, len(cut.indices), None)
+    mesh, any_failed = None, False
+    for ax, k in zip(axes[0], cut.indices, strict=True):
         mesh = ax.pcolormesh(
-            ds[b].values,
-            ds[a].values,
-            np.ma.masked_invalid(kappa[k]),
-            cmap=CMAP,
-            vmin=vmin,
-            vmax=vmax,
-            shading="nearest",
+            A, B, np.ma.masked_invalid(cut.kappa[k]), cmap=colours.cmap, norm=colours.norm(), shading="nearest"
         )
-        ax.set_xlabel(f"{b} [{ds[b].attrs.get('units', '')}]")
-        ax.set_ylabel(f"{a} [{ds[a].attrs.get('units', '')}]")
-        if rest:
-            ax.set_title(f"slice {k}")
-    fig.colorbar(mesh, ax=axes[0].tolist(), shrink=0.85).set_label("kappa(J_pa) [-]")
+        failed = _failed(ax, A, B, cut.status[k] != 0)
+        any_failed |= failed > 0
+        ax.set_xlabel(_axis_label(ds, a))
+        ax.set_ylabel(_axis_label(ds, b))
+        ax.set_title(_panel_title(cut.fixed(k), failed))
+    return _finish(fig, axes[0], mesh, colours, ds, any_failed, path)
+
+
+def _plot_line(plt, ds, name: str, path):
+    """kappa along the one coordinate that varies; failed cells marked on the axis."""
+    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    others = [n for n in ds["kappa"].dims if n != name]
+    d = ds.isel({n: 0 for n in others}) if others else ds
+    factor, _ = _display(ds, name)
+    x = factor * np.asarray(d[name].values, float)
+    kappa = np.asarray(d["kappa"].values, float)
+    ax.plot(x, kappa, ".-")
+    failed = np.asarray(d["status"].values) != 0
+    if failed.any():
+        low = np.nanmin(kappa) if np.isfinite(kappa).any() else 1.0
+        ax.scatter(
+            x[failed],
+            np.full(int(failed.sum()), low),
+            s=FAILED_MARKER_SIZE * 2,
+            color=FAILED_RGB,
+            zorder=3,
+            label="failed cell (no kappa)",
+        )
+        ax.legend(loc="best", fontsize="small", frameon=False)
+    ax.set_xlabel(_axis_label(ds, name))
+    ax.set_ylabel(KAPPA_LABEL)
+    ax.set_title(_panel_title(", ".join(_value_text(d, n, d[n].values) for n in others), int(failed.sum())))
     fig.suptitle(_title(ds))
     if path is not None:
-        fig.savefig(path, dpi=130)
+        fig.savefig(path, dpi=DPI)
     return fig
 
 
-def plot_sweep(ds, path=None, panels: int = 3, radius: float | None = None):
-    """The natural figure of a sweep, chosen from its dimensions.
+def plot_sweep(
+    ds, path=None, panels: int = 3, radius: float | None = None, cmap: str = DEFAULT_CMAP, scale: Scale = "auto"
+):
+    """The natural figure of a sweep, chosen from the coordinates that vary.
+
+    * theta and psi vary, and at most z besides: :func:`plot_tilt_disc`;
+    * x and y vary, and at most z besides: :func:`plot_xy_maps`;
+    * otherwise :func:`plot_slices`.
+
+    Coordinates held fixed (a single value) are named with their value in
+    every panel title.
 
     Raises:
-        OptionError: the sweep has a single pose (nothing to map).
+        OptionError: the sweep has a single pose (nothing to map), or a bad colour option.
     """
     from .errors import OptionError
 
     sizes = dict(ds["kappa"].sizes)
-    if set(sizes) == {"z", "theta", "psi"} and sizes["theta"] > 1 and sizes["psi"] > 1:
-        return plot_tilt_disc(ds, path, panels)
-    if set(sizes) == {"x", "y", "z"} and sizes["x"] > 1 and sizes["y"] > 1:
-        return plot_xy_maps(ds, path, panels, radius)
-    varying = ds.squeeze(drop=True) if any(n == 1 for n in sizes.values()) else ds
-    if varying["kappa"].ndim == 0:
+    varying = {n for n, s in sizes.items() if s > 1}
+    if not varying:
         raise OptionError("the sweep holds a single pose: there is nothing to map (use 'pkm-dhj kappa' for one pose)")
-    if varying["kappa"].ndim >= 2 and min(varying["kappa"].shape[:2]) < 2:
-        raise OptionError("a map needs at least two values along each of its first two axes")
-    return plot_slices(varying, path, panels)
+    colour_scale([], cmap, scale)  # refuse bad colour options before drawing
+    if {"theta", "psi"} <= varying <= {"z", "theta", "psi"}:
+        return plot_tilt_disc(ds, path, panels, cmap=cmap, scale=scale)
+    if {"x", "y"} <= varying <= {"x", "y", "z"}:
+        return plot_xy_maps(ds, path, panels, radius, cmap=cmap, scale=scale)
+    return plot_slices(ds, path, panels, cmap=cmap, scale=scale)

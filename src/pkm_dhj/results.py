@@ -111,8 +111,38 @@ def spec_of(mech: Mechanism, ds) -> DhjSpec:
 
 
 def save(ds, path) -> None:
-    """Write a sweep to NetCDF (netCDF4 format)."""
-    ds.to_netcdf(path, engine="netcdf4")
+    """Write a sweep to NetCDF (netCDF4 format), atomically: a previous file is replaced only by a whole new one."""
+    from .files import atomic_output
+
+    try:
+        with atomic_output(path) as temporary:
+            try:
+                ds.to_netcdf(temporary, engine="netcdf4")
+            except BaseException:
+                _close_netcdf_files()  # an interrupted write leaves its file open; closed, it can be removed
+                raise
+    except (OSError, RuntimeError, ValueError) as exc:  # netCDF4 reports a full disk as "HDF error"
+        import shutil
+
+        from .errors import SweepFileError
+
+        free = shutil.disk_usage(os.path.dirname(os.path.abspath(path))).free
+        raise SweepFileError(
+            f"cannot write the sweep ({exc}; {free / 1e6:.3g} MB free there); any previous file is unchanged",
+            str(path),
+        ) from None
+
+
+def _close_netcdf_files() -> None:
+    """Close the files xarray keeps open (an interrupted ``to_netcdf`` leaves its target among them)."""
+    import contextlib
+
+    from xarray.backends.file_manager import FILE_CACHE
+
+    for key in list(FILE_CACHE.keys()):
+        with contextlib.suppress(Exception):
+            FILE_CACHE[key].close()
+    FILE_CACHE.clear()
 
 
 def open_sweep(path):

@@ -96,6 +96,7 @@ class PoseSystem:
             )
         self.tol = 1e-12 * max(1.0, mech.length_scale)
         self._frame_cols: dict[int, tuple[list[int], list[int], list[int], list[int], bool]] = {}
+        self._full_rank: bool | None = None
 
     # ----- frames ------------------------------------------------------------
     def _support_columns(self, joint: int):
@@ -358,11 +359,31 @@ class PoseSystem:
         Square systems are solved by LU directly; over-determined ones (and
         batches with an exactly singular J) by damped normal equations.
         """
-        if J.shape[1] == J.shape[2]:
+        m, n = J.shape[1], J.shape[2]
+        if m == n and self.full_rank:
             return ("square", J)
-        if J.shape[1] < J.shape[2]:
+        if m <= n:
             return self._minimum_norm_factor(J)
         return self._normal_factor(J)
+
+    @property
+    def full_rank(self) -> bool:
+        """Whether the equations are independent and determine every unknown (at the reference configuration).
+
+        Decided once, on the Jacobian at q = 0 scaled to unit rows and step-size columns: a
+        square system with idle mobilities balancing redundant equations is
+        rank deficient, and LU would step along the idle motion; it gets the
+        damped minimum-norm step instead.
+        """
+        if self._full_rank is None:
+            state = self.reference_state(1)
+            _, fk = self.residuals(state)
+            J = self.jacobian(state, fk)[0] * self.clamp[None, :]
+            norms = np.linalg.norm(J, axis=1, keepdims=True)
+            J = J / np.where(norms > 0, norms, 1.0)  # unit rows: the rank test does not see units
+            s = np.linalg.svd(J, compute_uv=False) if J.size else np.zeros(0)
+            self._full_rank = bool(s.size == min(J.shape) and (not s.size or s[-1] > 1e-9 * s[0]))
+        return self._full_rank
 
     @staticmethod
     def _minimum_norm_factor(J: np.ndarray):

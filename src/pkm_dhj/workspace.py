@@ -263,6 +263,13 @@ def sweep(
     return make_dataset(mech, spec, axes, shape, arrays)
 
 
+def _worker_init() -> None:
+    """Workers leave Ctrl-C to the parent, which stops them (no tracebacks from the children)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _parallel(mech: Mechanism, spec, axes, chunk_size, workers, bar):
     import multiprocessing as mp
 
@@ -273,7 +280,7 @@ def _parallel(mech: Mechanism, spec, axes, chunk_size, workers, bar):
         for s in splits
     ]
     ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
-    with ctx.Pool(workers) as pool:
+    with ctx.Pool(workers, initializer=_worker_init) as pool:
         parts = []
         for part, s in zip(pool.imap(_run_block, jobs), splits):
             parts.append(part)

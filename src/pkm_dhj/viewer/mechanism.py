@@ -1,0 +1,156 @@
+"""The mechanism in the scene: its URDF visuals, the platform frame, and a camera framed on it.
+
+The visuals are placed by Pinocchio's ``MeshcatVisualizer``; a URDF without
+``<visual>`` elements shows the platform frame only, and the camera is then
+framed on the joint placements.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .objects import cylinder_along, segments, sphere
+from .scene import CAMERA, PKM, ROOT
+
+if TYPE_CHECKING:
+    from ..configuration import Configuration
+    from ..model import Mechanism
+    from .scene import Scene
+
+VISUALS = f"{ROOT}/pinocchio/visuals"
+AXIS_RGB = ((0.85, 0.1, 0.1), (0.1, 0.7, 0.1), (0.1, 0.2, 0.9))  # platform frame x, y, z
+FLOOR_RGB = (0.55, 0.57, 0.6)
+
+
+def geometry_model(mech: Mechanism, kind=None):
+    """Pinocchio visual (or collision) geometry of the mechanism's URDF, meshes found beside the file."""
+    import pinocchio as pin
+
+    kind = pin.GeometryType.VISUAL if kind is None else kind
+    dirs = [str(Path(mech.source).resolve().parent)] if Path(mech.source).exists() else []
+    return pin.buildGeomFromUrdfString(mech.model, mech.xml, kind, package_dirs=dirs)
+
+
+def pinocchio_q(mech: Mechanism, theta, R_world_platform, p_world_Oprime) -> np.ndarray:
+    """Pinocchio configuration vector from joint values and the platform pose, as stored in a sweep.
+
+    See :func:`pkm_dhj.configuration.pinocchio_configuration`.
+    """
+    from ..configuration import pinocchio_configuration
+
+    return pinocchio_configuration(mech, theta, R_world_platform, p_world_Oprime)
+
+
+def load_visuals(scene: Scene, mech: Mechanism, clear: tuple[str, ...]) -> Any:
+    """Clear ``clear`` (paths a previous drawing made) and (re)load the URDF visuals; returns the visualizer."""
+    from pinocchio.visualize import MeshcatVisualizer
+
+    for path in clear:
+        if any(p == path or p.startswith(path + "/") for p in scene.record):
+            scene.delete(path)
+    robot = MeshcatVisualizer(mech.model, None, geometry_model(mech))
+    robot.initViewer(viewer=scene.vis, open=False, loadModel=False)
+    robot.loadViewerModel(rootNodeName="pinocchio")
+    scene.robot, scene.mechanism = robot, mech
+    return robot
+
+
+def platform_visuals(mech: Mechanism, robot) -> list[str]:
+    """Scene paths of the visuals of the platform link."""
+    frames = mech.model.frames
+    return [
+        f"{VISUALS}/{g.name}"
+        for g in robot.visual_model.geometryObjects
+        if frames[g.parentFrame].name == mech.platform_link
+    ]
+
+
+def visual_placements(robot, q: np.ndarray) -> dict[str, np.ndarray]:
+    """World transforms (4, 4) of every visual at configuration q (empty without visuals)."""
+    import pinocchio as pin
+
+    pin.forwardKinematics(robot.model, robot.data, q)
+    pin.updateGeometryPlacements(robot.model, robot.data, robot.visual_model, robot.visual_data)
+    return {
+        f"{VISUALS}/{g.name}": robot.visual_data.oMg[k].homogeneous
+        for k, g in enumerate(robot.visual_model.geometryObjects)
+    }
+
+
+def joint_positions(robot, q: np.ndarray) -> np.ndarray:
+    """World positions (njoints, 3) of the joints at configuration q (the universe first) [m]."""
+    import pinocchio as pin
+
+    pin.forwardKinematics(robot.model, robot.data, q)
+    return np.array([M.translation for M in robot.data.oMi])
+
+
+def framed_points(robot, q: np.ndarray, placements: dict[str, np.ndarray]) -> np.ndarray:
+    """The points (N, 3) [m] the camera and the floor are fitted to: the visual origins, or the joints."""
+    if placements:
+        return np.array([T[:3, 3] for T in placements.values()])
+    return joint_positions(robot, q)
+
+
+def draw_platform_frame(scene: Scene, T_world_platform: np.ndarray, length: float) -> None:
+    """The axes of the platform frame O' (x red, y green, z blue) and its origin."""
+    base = f"{PKM}/platform_frame"
+    for axis, name in enumerate("xyz"):
+        scene.set_object(f"{base}/{name}", cylinder_along(axis, length, 0.04 * length, AXIS_RGB[axis]))
+    scene.set_object(f"{base}/origin", sphere(0.07 * length, (0.1, 0.1, 0.1)))
+    scene.set_transform(base, T_world_platform)
+
+
+def floor_height(points: np.ndarray) -> float:
+    """Just below the lowest point [m]."""
+    return float(np.min(points[:, 2])) - 0.006
+
+
+def mechanism_box(points: np.ndarray, length_scale: float) -> np.ndarray:
+    """The box (2, 3) [m] around ``points`` (N, 3), padded by 15 % of the mechanism's size."""
+    p = np.asarray(points, float).reshape(-1, 3)
+    if p.size == 0:
+        p = np.zeros((1, 3))
+    pad = 0.15 * max(length_scale, 1e-3)
+    return np.array([p.min(axis=0) - pad, p.max(axis=0) + pad])
+
+
+def frame_camera(scene: Scene, box: np.ndarray, ground: float) -> None:
+    """Centre the scene on the orbit target (the origin), draw a floor grid and aim the camera at ``box``.
+
+    Meshcat's own grid and axes (at the orbit target) are hidden.
+    """
+    radius = 0.5 * float(np.linalg.norm(box[1] - box[0]))
+    direction = np.array([1.0, -0.45, 0.42])
+    direction /= np.linalg.norm(direction)
+    right = np.cross(-direction, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    # the orbit target, a little above and left of the centre: the scene sits below and right of the legend
+    target = box.mean(axis=0) + radius * (0.15 * np.array([0.0, 0.0, 1.0]) - 0.12 * right)
+    shift = np.eye(4)
+    shift[:3, 3] = -target
+    scene.set_transform(ROOT, shift)
+    scene.set_property("/Grid", "visible", False)
+    scene.set_property("/Axes", "visible", False)
+    step = 10 ** math.floor(math.log10(max(radius, 1e-3) / 2))  # 0.1 m for a mechanism of about 1 m
+    lo = np.floor(box[0, :2] / step - 1) * step
+    hi = np.ceil(box[1, :2] / step + 1) * step
+    xs, ys = np.arange(lo[0], hi[0] + step / 2, step), np.arange(lo[1], hi[1] + step / 2, step)
+    lines = [[[x, ys[0], ground], [x, ys[-1], ground]] for x in xs] + [
+        [[xs[0], y, ground], [xs[-1], y, ground]] for y in ys
+    ]
+    scene.set_object(f"{PKM}/floor", segments(np.array(lines), FLOOR_RGB, opacity=0.5))
+    eye = direction * (1.15 * radius / math.sin(math.radians(37.5)))
+    # meshcat's camera lives in a frame rotated by +90 deg about x (three.js y up): local = (x, z, -y)
+    scene.set_property(CAMERA, "position", [float(eye[0]), float(eye[2]), float(-eye[1])])
+
+
+def solve_reference(mech: Mechanism) -> Configuration:
+    """The configuration at q = 0 (all actuators at zero displacement)."""
+    from ..configuration import solve_forward
+
+    return solve_forward(mech, start=None, check_limits=True, **{name: 0.0 for name in mech.actuator_names})

@@ -1,0 +1,203 @@
+"""Fault injection: interrupted, killed, crowded and starved runs never damage an existing output.
+
+A real ``pkm-dhj sweep`` process is started over an existing good output file
+and signalled either while it computes (synchronised on its progress bar) or
+while it writes (synchronised on the appearance of its temporary file in the
+output folder).  Afterwards the previous output must open and equal what it
+was, and (except after SIGKILL, which nothing can clean up after) no
+temporary file may remain.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from pkm_dhj.results import open_sweep
+
+MODEL = str(Path(__file__).resolve().parent.parent / "models" / "3rps.urdf")
+SMALL = ["--grid", "z=0.6:0.65:2", "--grid", "theta=0:10deg:2", "--grid", "psi=0:90deg:2"]
+LARGE = ["--grid", "z=536.4mm:736.4mm:41", "--grid", "theta=0:40deg:81", "--grid", "psi=0:360deg:91"]  # 302k poses
+
+
+def _run(args, **kw):
+    return subprocess.run([sys.executable, "-m", "pkm_dhj", *args], capture_output=True, text=True, timeout=600, **kw)
+
+
+def _digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@pytest.fixture
+def good_output(tmp_path):
+    """A folder with a finished small sweep ``out.nc`` and its digest."""
+    out = tmp_path / "out.nc"
+    done = _run(["sweep", MODEL, *SMALL, "-o", str(out), "--no-progress"])
+    assert done.returncode == 0, done.stderr
+    return out, _digest(out)
+
+
+def _temporaries(folder: Path) -> list[Path]:
+    return [p for p in folder.iterdir() if ".part" in p.name]
+
+
+def _start_large(out: Path, progress: bool) -> subprocess.Popen:
+    args = [sys.executable, "-m", "pkm_dhj", "sweep", MODEL, *LARGE, "-o", str(out)]
+    args.append("--progress" if progress else "--no-progress")
+    return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _wait_for_progress(proc: subprocess.Popen) -> None:
+    """Block until the sweep has reported progress on its bar (it is computing)."""
+    assert proc.stderr is not None
+    seen = ""
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        ch = proc.stderr.read(1)
+        if not ch:
+            break
+        seen += ch
+        if "pose/s" in seen or "kpose" in seen:
+            return
+    raise AssertionError(f"no progress seen: {seen[-500:]}")
+
+
+def _wait_for_write(proc: subprocess.Popen, folder: Path) -> None:
+    """Block until the sweep's temporary output file exists (it is writing)."""
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline:
+        if _temporaries(folder):
+            return
+        if proc.poll() is not None:
+            raise AssertionError("the sweep ended before its write was seen")
+        time.sleep(0.0005)
+    raise AssertionError("no write seen")
+
+
+STATUS = {signal.SIGINT: 130, signal.SIGTERM: 143, signal.SIGKILL: -signal.SIGKILL}
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL], ids=["SIGINT", "SIGTERM", "SIGKILL"])
+@pytest.mark.parametrize("when", ["computing", "writing"])
+def test_signal_leaves_the_previous_output(good_output, sig, when):
+    out, before = good_output
+    proc = _start_large(out, progress=when == "computing")
+    try:
+        if when == "computing":
+            _wait_for_progress(proc)
+        else:
+            _wait_for_write(proc, out.parent)
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        proc.kill()
+    assert proc.returncode == STATUS[sig], err[-2000:]
+    if sig != signal.SIGKILL:
+        lines = [line for line in err.replace("\r", "\n").splitlines() if line.startswith("pkm-dhj:")]
+        assert lines and ("interrupted" in lines[-1] or "terminated" in lines[-1]), err[-2000:]
+        assert "Traceback" not in err, err[-3000:]
+        assert _temporaries(out.parent) == []
+    assert _digest(out) == before
+    assert open_sweep(out)["kappa"].shape == (2, 2, 2)
+
+
+def test_workers_stop_promptly_on_ctrl_c(good_output):
+    out, before = good_output
+    args = [sys.executable, "-m", "pkm_dhj", "sweep", MODEL, *LARGE, "-o", str(out), "--progress", "--workers", "2"]
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        time.sleep(0.5)
+        started = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+        elapsed = time.monotonic() - started
+    finally:
+        proc.kill()
+    assert proc.returncode == 130, err[-2000:]
+    assert "Traceback" not in err and "BrokenPipe" not in err, err[-3000:]
+    assert elapsed < 30
+    assert _digest(out) == before
+
+
+def test_output_held_open_by_another_process(good_output):
+    """A reader keeps the old file; the new one replaces it whole."""
+    out, before = good_output
+    reader = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys, time; f = open(sys.argv[1], 'rb'); print('open', flush=True); "
+            "time.sleep(60); sys.stdout.write(str(len(f.read())))",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert reader.stdout is not None and reader.stdout.readline().strip() == "open"
+        done = _run(
+            [
+                "sweep",
+                MODEL,
+                "--grid",
+                "z=0.6:0.65:3",
+                "--grid",
+                "theta=0:10deg:2",
+                "--grid",
+                "psi=0:90deg:2",
+                "-o",
+                str(out),
+                "--no-progress",
+            ]
+        )
+        assert done.returncode == 0, done.stderr
+        assert open_sweep(out)["kappa"].shape == (3, 2, 2)
+    finally:
+        reader.kill()
+        reader.wait()
+
+
+def test_full_disk_leaves_the_previous_output(tmp_path):
+    """On a small tmpfs (root only) a sweep too big for it fails with one line; the old file stays whole."""
+    if os.geteuid() != 0 or shutil.which("mount") is None:
+        pytest.skip("needs root to mount a small tmpfs")
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", str(disk)], capture_output=True)
+    if mounted.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here: {mounted.stderr.decode().strip()}")
+    try:
+        out = disk / "out.nc"
+        done = _run(["sweep", MODEL, *SMALL, "-o", str(out), "--no-progress"])
+        assert done.returncode == 0, done.stderr
+        before = _digest(out)
+        grid = ["--grid", "z=0.6:0.65:5", "--grid", "theta=0:10deg:21", "--grid", "psi=0:90deg:21"]
+        done = _run(["sweep", MODEL, *grid, "-o", str(out), "--no-progress"])
+        assert done.returncode == 2, done.stderr
+        errors = [line for line in done.stderr.splitlines() if line.startswith("pkm-dhj: error:")]
+        assert len(errors) == 1 and "Traceback" not in done.stderr, done.stderr
+        assert _digest(out) == before and _temporaries(disk) == []
+    finally:
+        subprocess.run(["umount", str(disk)], capture_output=True)
+
+
+def test_output_naming_an_input_is_refused_before_work(tmp_path):
+    model = tmp_path / "copy.urdf"
+    shutil.copy(MODEL, model)
+    before = _digest(model)
+    done = _run(["sweep", str(model), *SMALL, "-o", str(model), "--no-progress"])
+    assert done.returncode == 2 and "unknown format 'urdf'" in done.stderr
+    assert _digest(model) == before
+    disguised = tmp_path / "model.nc"
+    shutil.copy(MODEL, disguised)
+    done = _run(["sweep", str(disguised), *SMALL, "-o", str(disguised), "--no-progress"])
+    assert done.returncode == 2 and "this is an input of the command" in done.stderr, done.stderr
+    assert _digest(disguised) == before

@@ -1,0 +1,179 @@
+"""The figures of ``pkm-dhj plot``: texts shown as written, panels titled and oriented, colours shared with the viewer.
+
+Sweeps are small real sweeps of the bundled models; the figures are read back
+through matplotlib's objects (titles, labels, the colour mesh's coordinates and
+values, the failed-cell markers) and, for the colours, from the saved PNG.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pytest
+from matplotlib.collections import PathCollection, QuadMesh
+from matplotlib.text import Text
+
+from pkm_dhj import colours, viewer
+from pkm_dhj.cli import main
+from pkm_dhj.errors import OptionError
+from pkm_dhj.plots import plot_sweep
+from pkm_dhj.workspace import save, sweep
+
+# Stewart-Gough platform, task x y z roll pitch yaw: x, y and z vary, the orientation is held (pitch tilted)
+STEWART_GRID = ["x=-50mm:50mm:5", "y=-20mm:20mm:3", "z=550mm:650mm:3", "roll=0:0:1", "pitch=0.1:0.1:1", "yaw=0:0:1"]
+# the same with roll varying too: four coordinates vary
+STEWART_ROLL_GRID = [
+    "x=-50mm:50mm:3",
+    "y=-20mm:20mm:3",
+    "z=600mm:600mm:1",
+    "roll=-0.1:0.1:3",
+    "pitch=0:0:1",
+    "yaw=0:0:1",
+]
+# 3-RPS: z = 1100 mm and part of z = 300 mm are beyond the joint limits (failed cells)
+RPS_GRID = ["z=300mm:1100mm:3", "theta=0:40deg:5", "psi=0:360deg:9"]
+
+
+@pytest.fixture(scope="module")
+def stewart_sweep(mechanisms):
+    return sweep(mechanisms["stewart"], STEWART_GRID)
+
+
+@pytest.fixture(scope="module")
+def rps_sweep(mechanisms):
+    return sweep(mechanisms["3rps"], RPS_GRID)
+
+
+def texts(fig) -> list[Text]:
+    return [t for t in fig.findobj(Text) if t.get_text()]
+
+
+def read_as_math(text: Text) -> bool:
+    """Whether matplotlib draws this text as math text (an even number of unescaped ``$``)."""
+    return bool(text.get_parse_math()) and matplotlib.cbook.is_math_text(text.get_text())
+
+
+def panels(fig) -> list:
+    """The axes that hold a colour mesh (the colour bar excluded), left to right."""
+    return [
+        ax for ax in fig.axes if any(isinstance(c, QuadMesh) for c in ax.collections) and ax.get_label() != "<colorbar>"
+    ]
+
+
+def mesh_of(ax) -> QuadMesh:
+    return next(c for c in ax.collections if isinstance(c, QuadMesh))
+
+
+def test_row_names_with_dollars_are_not_read_as_math_text(stewart_sweep, tmp_path):
+    """Six J_pa rows ``$1,10 ... $3,20`` (an even number of ``$``) were drawn as garbled math text."""
+    ds = stewart_sweep
+    assert len(ds.attrs["rows"].split()) % 2 == 0 and "$" in ds.attrs["rows"]
+    fig = plot_sweep(ds, tmp_path / "stewart.png")
+    title = fig.get_suptitle()
+    assert f"rows {ds.attrs['rows']}" in title, title
+    drawn_as_math = [t.get_text() for t in texts(fig) if read_as_math(t)]
+    assert not drawn_as_math, f"texts drawn as math text: {drawn_as_math}"
+
+
+def test_six_dimensional_sweep_titles_panels_with_the_fixed_coordinates_and_puts_x_across(stewart_sweep, tmp_path):
+    ds = stewart_sweep
+    fig = plot_sweep(ds, tmp_path / "stewart.png", panels=3)
+    axes = panels(fig)
+    assert len(axes) == 3
+    for ax, z in zip(axes, ds["z"].values, strict=True):
+        title = ax.get_title()
+        for part in (f"z = {1000 * z:.4g} mm", "roll = 0°", f"pitch = {math.degrees(0.1):.4g}°", "yaw = 0°"):
+            assert part in title, f"panel title {title!r} lacks {part!r}"
+        assert "slice" not in title
+        assert ax.get_xlabel().startswith("x") and ax.get_ylabel().startswith("y"), (ax.get_xlabel(), ax.get_ylabel())
+        # x (5 values over 100 mm) across, y (3 values over 40 mm) up, and kappa where its (x, y) is
+        mesh = mesh_of(ax)
+        xy = mesh.get_coordinates()
+        assert np.ptp(xy[..., 0]) == pytest.approx(100) and np.ptp(xy[..., 1]) == pytest.approx(40)
+        values = np.asarray(mesh.get_array()).reshape(xy.shape[:2])
+        cell = ds["kappa"].sel(z=z).squeeze()
+        for i, j in ((0, 0), (4, 0), (1, 2)):
+            at = np.argwhere(
+                np.isclose(xy[..., 0], 1000 * ds["x"].values[i]) & np.isclose(xy[..., 1], 1000 * ds["y"].values[j])
+            )
+            assert len(at) == 1
+            assert values[tuple(at[0])] == pytest.approx(float(cell.isel(x=i, y=j)), rel=1e-12)
+
+
+def test_sweep_with_four_coordinates_varying_has_a_panel_per_roll(mechanisms, tmp_path):
+    ds = sweep(mechanisms["stewart"], STEWART_ROLL_GRID)
+    nc, png = tmp_path / "roll.nc", tmp_path / "roll.png"
+    save(ds, nc)
+    assert main(["plot", str(nc), "-o", str(png)]) == 0  # as the command line draws it
+    fig = plot_sweep(ds, panels=3)
+    axes = panels(fig)
+    assert [ax.get_xlabel() for ax in axes] == ["x [mm]"] * 3 and [ax.get_ylabel() for ax in axes] == ["y [mm]"] * 3
+    for ax, roll in zip(axes, ds["roll"].values, strict=True):
+        assert f"roll = {math.degrees(roll):.4g}°" in ax.get_title()
+        assert "z = 600 mm" in ax.get_title() and "pitch = 0°" in ax.get_title()
+        xy = mesh_of(ax).get_coordinates()
+        assert np.ptp(xy[..., 0]) > np.ptp(xy[..., 1])  # x (100 mm) across, y (40 mm) up
+
+
+def test_failed_cells_and_colour_scale_are_the_viewers(rps_sweep, tmp_path):
+    """One colour for failed cells (in the markers, the legend and the saved image), one colour scale."""
+    from PIL import Image
+
+    ds = rps_sweep
+    kappa = np.asarray(ds["kappa"].values).ravel()
+    ok = (np.asarray(ds["status"].values).ravel() == 0) & np.isfinite(kappa)
+    assert 0 < ok.sum() < ok.size
+    png = tmp_path / "rps.png"
+    fig = plot_sweep(ds, png)
+    assert colours.FAILED_RGB == viewer.FAILED_RGB
+
+    markers = [c for ax in panels(fig) for c in ax.collections if isinstance(c, PathCollection)]
+    assert sum(len(c.get_offsets()) for c in markers) == (~ok).sum()
+    for c in markers:
+        face = c.get_facecolor()[:, :3]
+        np.testing.assert_allclose(face, np.broadcast_to(colours.FAILED_RGB, face.shape))
+    handles = [h for legend in fig.legends for h in legend.legend_handles]
+    assert any(np.allclose(matplotlib.colors.to_rgb(h.get_color()), colours.FAILED_RGB) for h in handles), (
+        "the legend has no entry in the failed colour"
+    )
+
+    scale = colours.colour_scale(kappa[ok])  # what the viewer colours this sweep with
+    for ax in panels(fig):
+        mesh = mesh_of(ax)
+        assert mesh.get_cmap().name == scale.cmap
+        assert (mesh.norm.vmin, mesh.norm.vmax) == pytest.approx((scale.vmin, scale.vmax))
+    with Image.open(png) as image:
+        pixels = np.asarray(image.convert("RGB")).astype(int)
+    red = (np.abs(pixels - np.round(np.array(colours.FAILED_RGB) * 255)).max(axis=-1) <= 6).sum()
+    assert red > 50, "the failed cells are not drawn in the failed colour"
+
+
+def test_colour_scale_options_are_refused_with_their_names():
+    with pytest.raises(OptionError, match="option scale"):
+        colours.colour_scale([1.0, 2.0], scale="logarithmic")
+    with pytest.raises(OptionError, match="colormap 'nope'"):
+        colours.colour_scale([1.0, 2.0], cmap="nope")
+    with pytest.raises(OptionError, match="needs kappa > 0"):
+        colours.colour_scale([1.0, 2.0], scale="log", vmin=0.0)
+    wide = colours.colour_scale([1.0, 500.0])
+    assert wide.log and (wide.norm().vmin, wide.norm().vmax) == (1.0, 500.0)
+    assert np.all(np.diff(np.log(wide.levels(4)), 2) == pytest.approx(0, abs=1e-12))  # evenly spaced on the log
+
+
+def test_single_pose_sweep_is_refused(mechanisms):
+    ds = sweep(mechanisms["tricept"], ["x=0:0:1", "y=0:0:1", "z=1.1:1.1:1"])
+    with pytest.raises(OptionError, match="single pose"):
+        plot_sweep(ds)
+
+
+def test_plot_of_the_readme_sweeps_still_draws(mechanisms, tmp_path):
+    """The paper's two figures: tilt discs of the 3-RPS, x-y maps of the tricept clipped to a cylinder."""
+    ds = sweep(mechanisms["tricept"], ["x=-500mm:500mm:5", "y=-500mm:500mm:5", "z=300mm:1200mm:3"])
+    fig = plot_sweep(ds, Path(tmp_path / "tri.png"), radius=0.5)
+    assert [ax.get_xlabel() for ax in panels(fig)] == ["x of O' [mm]"] * 3
+    assert [ax.get_title().split(",")[0] for ax in panels(fig)] == ["z = 300 mm", "z = 750 mm", "z = 1200 mm"]
+    fig = plot_sweep(sweep(mechanisms["3rps"], ["z=536.4mm:736.4mm:3", "theta=0:40deg:3", "psi=0:360deg:5"]))
+    assert [ax.get_title() for ax in panels(fig)] == ["z = 536.4 mm", "z = 636.4 mm", "z = 736.4 mm"]
