@@ -264,3 +264,96 @@ def test_detached_cycle_of_links(write_urdf):
     text = _delta_text().replace("</robot>", cycle + "</robot>")
     with pytest.raises(TopologyError, match=r"links \['loose_a', 'loose_b'\] are not connected to the base link"):
         pkm_dhj.load(write_urdf("detached", text))
+
+
+# ---------------------------------------------------------------------------
+# idle mobilities inside serial limbs, rank-deficient pose systems, refusals (review findings)
+# ---------------------------------------------------------------------------
+
+
+def _model(name: str) -> str:
+    with open(f"models/{name}.urdf") as fh:
+        return fh.read()
+
+
+def test_coaxial_revolutes_in_a_limb_go_to_the_graph(mechanisms, write_urdf):
+    """3-RPS with leg 1's R joint doubled (R-R-P-S, six joints): one idle mobility, the same kappa as the 3-RPS."""
+    text = _model("3rps")
+    old = '<joint name="leg1_P" type="prismatic">\n    <parent link="leg1_cylinder"/>'
+    assert old in text
+    dup = (
+        '<joint name="leg1_R_twin" type="revolute"><parent link="leg1_cylinder"/><child link="leg1_twin"/>'
+        '<origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0.5 0.866025403784 0"/>'
+        '<limit lower="-1.5" upper="1.5" effort="1" velocity="1"/></joint><link name="leg1_twin"/>\n  '
+    )
+    text = text.replace(old, dup + '<joint name="leg1_P" type="prismatic">\n    <parent link="leg1_twin"/>')
+    mech = pkm_dhj.load(write_urdf("twin", text))
+    assert mech.topology == "graph" and mech.idle == 1 and mech.mobility == 3
+    assert "idle" in mech.topology_note and "leg1_R" in mech.topology_note
+    pose = {"z": 0.62, "theta": 0.3, "psi": 1.0}
+    assert pkm_dhj.solve_pose(mech, **pose).dexterity().kappa == pytest.approx(
+        pkm_dhj.solve_pose(mechanisms["3rps"], **pose).dexterity().kappa, rel=1e-9
+    )
+
+
+def test_square_rank_deficient_pose_system(mechanisms, write_urdf):
+    """3-RRR with each passive joint tripled: 15 equations, 15 unknowns, rank 9; the steps must be minimum-norm."""
+    text = _model("3rrr")
+    for i in (1, 2, 3):
+        old = f'<joint name="leg{i}_R2" type="revolute">\n    <parent link="leg{i}_crank"/>\n    <child link="leg{i}_rod"/>'
+        assert old in text
+        text = text.replace(old, old.replace(f'<child link="leg{i}_rod"/>', f'<child link="leg{i}_d0"/>'))
+        chain = [f"leg{i}_d0", f"leg{i}_d1", f"leg{i}_rod"]
+        twins = f'<link name="{chain[0]}"/><link name="{chain[1]}"/>' + "".join(
+            f'<joint name="leg{i}_R2_d{k}" type="revolute"><parent link="{chain[k]}"/><child link="{chain[k + 1]}"/>'
+            '<origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>'
+            '<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>'
+            for k in (0, 1)
+        )
+        text = text.replace("</robot>", twins + "\n</robot>")
+    mech = pkm_dhj.load(write_urdf("tripled", text))
+    sys_ = mech.system("inverse")
+    assert sys_.n_equations == sys_.n_unknowns == 15 and not sys_.full_rank
+    assert mech.idle == 6 and mech.topology == "graph"
+    rng = np.random.default_rng(9)
+    for _ in range(8):
+        pose = {"x": rng.uniform(-0.04, 0.04), "y": rng.uniform(-0.04, 0.04), "yaw": rng.uniform(-0.3, 0.3)}
+        got = pkm_dhj.solve_pose(mech, **pose).dexterity().kappa
+        assert got == pytest.approx(pkm_dhj.solve_pose(mechanisms["3rrr"], **pose).dexterity().kappa, rel=1e-9)
+
+
+def test_one_dof_platform_is_refused():
+    with pytest.raises(MobilityError, match="1 degree of freedom.*2 to 6 degrees of freedom"):
+        pkm_dhj.load(UR5, platform="shoulder_link", task="yaw", orientation="rpy", actuated="shoulder_pan_joint")
+
+
+def test_floating_platform_held_by_no_closure(write_urdf):
+    text = _model("stewart")
+    import re
+
+    text = re.sub(r"<pkm:closure [^>]*/>", "", text)
+    with pytest.raises(TopologyError, match="no closure reaches it: it floats freely"):
+        pkm_dhj.load(write_urdf("free", text))
+
+
+def test_second_floating_joint_is_named(write_urdf):
+    junk = (
+        '<link name="junk"/><joint name="junk_joint" type="floating"><parent link="base"/><child link="junk"/>'
+        "</joint>\n"
+    )
+    text = _model("delta").replace("</robot>", junk + "</robot>")
+    with pytest.raises(pkm_dhj.ModelError, match="more than one floating joint \\('[a-z_]+' and '[a-z_]+'\\)"):
+        pkm_dhj.load(write_urdf("two_floating", text))
+
+
+def test_dangling_branch_is_reported(write_urdf):
+    flap = (
+        '<link name="flap"/><joint name="flap_joint" type="revolute"><parent link="platform"/><child link="flap"/>'
+        '<origin xyz="0.02 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n'
+    )
+    text = _model("delta").replace("</robot>", flap + "</robot>")
+    with pytest.warns(UserWarning, match=r"joints \['flap_joint'\] move branches that neither a closure nor the platform"):
+        mech = pkm_dhj.load(write_urdf("flap", text))
+    assert mech.idle == 7
+    # the flap is no attachment point: the default point set is that of the Delta
+    assert pkm_dhj.make_spec(mech).p == pytest.approx(pkm_dhj.make_spec(pkm_dhj.load("models/delta.urdf")).p)

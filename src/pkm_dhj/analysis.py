@@ -146,7 +146,7 @@ def default_points(mech: Mechanism) -> tuple[float | None, tuple[float, ...], st
 
 
 def permitted_twists_at_reference(mech: Mechanism) -> np.ndarray:
-    """Orthonormal basis (6, f) of the platform twists the loops permit, at O' in R0 axes.
+    """A basis (6, f) of the platform twists the loops permit, at O' in R0 axes.
 
     Taken at the reference configuration, or at the generic configuration next
     to it when the reference is singular (METHOD.md sec. 7): the range of

@@ -65,7 +65,7 @@ def get_argument_parser() -> argparse.ArgumentParser:
         p.add_argument(
             "--systematic",
             action="store_true",
-            help="choose the rows by the systematic rule (max smallest singular value at q = 0)",
+            help="choose the rows by the systematic rule (max smallest singular value at the reference)",
         )
         p.add_argument("--p", dest="p", help="size of the point set (default: the platform joint circle radius)")
         p.add_argument("--independent", choices=("translation", "rotation"), help="eq. 14: independent coordinates")

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import functools
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -175,8 +176,16 @@ def _finish(fig, axes, mesh, scale: ColourScale, ds, any_failed: bool, path):
         fig.legend(handles=[marker], loc="outside lower left", fontsize="small", frameon=False)
     fig.suptitle(_title(ds))
     if path is not None:
-        fig.savefig(path, dpi=DPI)
+        save_figure(fig, path)
     return fig
+
+
+def save_figure(fig, path) -> None:
+    """Write a figure atomically (the format from the file's suffix): an old image is replaced only whole."""
+    from .files import atomic_output
+
+    with atomic_output(path) as temporary:
+        fig.savefig(temporary, dpi=DPI, format=Path(path).suffix.lstrip(".").lower() or None)
 
 
 def _extra_fixed(ds, keep: set[str]):
@@ -325,7 +334,7 @@ def _plot_line(plt, ds, name: str, path):
     ax.set_title(_panel_title(", ".join(_value_text(d, n, d[n].values) for n in others), int(failed.sum())))
     fig.suptitle(_title(ds))
     if path is not None:
-        fig.savefig(path, dpi=DPI)
+        save_figure(fig, path)
     return fig
 
 

@@ -171,10 +171,11 @@ class Scene:
     def save_html(self, path) -> Path:
         """Write :meth:`html` to ``path``; returns the path."""
         from ..errors import ViewerError
+        from ..files import write_text
 
         path = Path(path)
         try:
-            path.write_text(self.html(), encoding="utf-8")
+            write_text(path, self.html())
         except OSError as exc:
             raise ViewerError(f"{path}: cannot write the HTML page (option --html): {exc.strerror or exc}") from None
         return path
