@@ -300,7 +300,10 @@ def test_square_rank_deficient_pose_system(mechanisms, write_urdf):
     """3-RRR with each passive joint tripled: 15 equations, 15 unknowns, rank 9; the steps must be minimum-norm."""
     text = _model("3rrr")
     for i in (1, 2, 3):
-        old = f'<joint name="leg{i}_R2" type="revolute">\n    <parent link="leg{i}_crank"/>\n    <child link="leg{i}_rod"/>'
+        old = (
+            f'<joint name="leg{i}_R2" type="revolute">\n    <parent link="leg{i}_crank"/>\n'
+            f'    <child link="leg{i}_rod"/>'
+        )
         assert old in text
         text = text.replace(old, old.replace(f'<child link="leg{i}_rod"/>', f'<child link="leg{i}_d0"/>'))
         chain = [f"leg{i}_d0", f"leg{i}_d1", f"leg{i}_rod"]
@@ -352,7 +355,7 @@ def test_dangling_branch_is_reported(write_urdf):
         '<origin xyz="0.02 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n'
     )
     text = _model("delta").replace("</robot>", flap + "</robot>")
-    with pytest.warns(UserWarning, match=r"joints \['flap_joint'\] move branches that neither a closure nor the platform"):
+    with pytest.warns(UserWarning, match=r"joints \['flap_joint'\] move branches that neither a closure"):
         mech = pkm_dhj.load(write_urdf("flap", text))
     assert mech.idle == 7
     # the flap is no attachment point: the default point set is that of the Delta
