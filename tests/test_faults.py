@@ -114,7 +114,12 @@ def test_workers_stop_promptly_on_ctrl_c(good_output):
     args = [sys.executable, "-m", "pkm_dhj", "sweep", MODEL, *LARGE, "-o", str(out), "--progress", "--workers", "2"]
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        time.sleep(0.5)
+        assert proc.stderr is not None
+        seen = ""
+        while "sweep 3rps" not in seen:  # the bar is up: the workers are being started
+            ch = proc.stderr.read(1)
+            assert ch, seen
+            seen += ch
         started = time.monotonic()
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=60)

@@ -67,7 +67,7 @@ def atomic_output(path: str | os.PathLike) -> Iterator[Path]:
     folder = target.resolve().parent
     temporary: Path | None = None
     try:
-        with _signals_held():  # a Ctrl-C cannot fall between creating the file and knowing its name
+        with signals_held():  # a Ctrl-C cannot fall between creating the file and knowing its name
             fd, name = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=f".part{target.suffix}", dir=folder)
             os.close(fd)
             temporary = Path(name)
@@ -113,7 +113,7 @@ atexit.register(remove_pending)
 
 
 @contextlib.contextmanager
-def _signals_held() -> Iterator[None]:
+def signals_held() -> Iterator[None]:
     """Hold SIGINT and SIGTERM back (delivered on exit) while a few steps must not be split."""
     import signal
 
@@ -140,4 +140,4 @@ def _fsync_folder(folder: Path) -> None:
             os.close(fd)
 
 
-__all__ = ["atomic_output", "check_output", "remove_pending", "write_text"]
+__all__ = ["atomic_output", "check_output", "remove_pending", "signals_held", "write_text"]

@@ -26,6 +26,7 @@ import numpy as np
 
 from .analysis import DhjSpec, evaluate, make_spec
 from .errors import CoordinateError
+from .files import signals_held
 from .grid import Axis, check_axes, parse_axis
 from .results import coordinate_attrs, figures_of_merit, make_dataset, open_sweep, save, spec_of
 from .rotations import rodrigues, rotation, vee_antisym
@@ -264,10 +265,12 @@ def sweep(
 
 
 def _worker_init() -> None:
-    """Workers leave Ctrl-C to the parent, which stops them (no tracebacks from the children)."""
+    """Workers leave Ctrl-C to the parent, which stops them with SIGTERM (no tracebacks from the children)."""
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # forked children inherit the command line's handler
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})  # ... and the mask held while the pool starts
 
 
 def _parallel(mech: Mechanism, spec, axes, chunk_size, workers, bar):
@@ -280,7 +283,9 @@ def _parallel(mech: Mechanism, spec, axes, chunk_size, workers, bar):
         for s in splits
     ]
     ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
-    with ctx.Pool(workers, initializer=_worker_init) as pool:
+    with signals_held():  # a Ctrl-C while the workers are being forked would hang the pool's shutdown
+        pool = ctx.Pool(workers, initializer=_worker_init)
+    with pool:
         parts = []
         for part, s in zip(pool.imap(_run_block, jobs), splits):
             parts.append(part)
