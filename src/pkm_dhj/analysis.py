@@ -48,6 +48,7 @@ STATUS = (
     "singular-actuation",
     "singular-points",
     "joint-limit",
+    "mode-change",
 )
 
 
@@ -256,6 +257,7 @@ class DhjBatch:
     code: np.ndarray
     reasons: dict
     jacobian: GeneralizedJacobian | None = None
+    mode: np.ndarray | None = None  # (N,) mode code (see evaluate), -1 where not ok or undetermined
 
     @property
     def status(self) -> np.ndarray:
@@ -331,12 +333,24 @@ def evaluate(
     want_J_pa: bool = True,
     check_limits: bool = True,
     derivation: Derivation | None = None,
+    reference_mode: int | None = None,
 ) -> DhjBatch:
     """J_pa (eq. 12 or 14), singular values, kappa and status at solved poses.
 
     With ``want_J_pa=False`` only the singular values and kappa are computed
     (J_pa is left NaN), which is what sweeps store.  ``derivation`` chooses how
     J is formed (:func:`pkm_dhj.jacobian.jacobian_at`).
+
+    The working / assembly mode of each pose (``DhjBatch.mode``, a code) is
+    read from signs that change only across singularities: the sign of
+    det(J_pa), which flips across a serial or an actuation singularity and
+    does not depend on the arbitrary bases (METHOD.md sec. 4), and, for
+    serial limbs, each limb's branch sign (:func:`pkm_dhj.jacobian.limb_mode_matrix`:
+    an elbow up or down), so that a flip of one limb is seen even when det(J_pa)
+    keeps its sign.  With ``reference_mode`` (see :func:`reference_mode`) a
+    pose of another mode is flagged ``mode-change``: it was reached only in
+    another mode than the reference configuration's.  -1 means undetermined
+    (a sign was zero); such poses are not flagged.
     """
     n = solved.state.theta.shape[0]
     f = mech.f
@@ -378,6 +392,7 @@ def evaluate(
     J_pa = np.full((n, f, f), np.nan)
     sv = np.full((n, f), np.nan)
     kappa = np.full(n, np.nan)
+    mode = np.full(n, -1, np.int64)
     if ok.any():
         sel = slice(None) if ok.all() else ok  # avoid copies in the common all-ok case
         if spec.method == "eq12":
@@ -388,6 +403,7 @@ def evaluate(
             if want_J_pa:
                 J_ok[good] = np.linalg.inv(M[good])
             s_ok = 1.0 / s_m[:, ::-1]
+            sign = np.sign(np.linalg.det(M)).astype(np.int8)
         else:
             if J.shape[1] != 6:
                 raise OptionError(f"eq. 14 needs a square J; {mech.name} has {J.shape[1]} rows (use eq12)")
@@ -399,16 +415,57 @@ def evaluate(
             s_ok = np.full((int(ok.sum()), f), np.nan)
             s_ok[invertible] = singular_values(J_ok[invertible])
             good = invertible & (s_ok[:, -1] > s_ok[:, 0] / KAPPA_MAX)
+            sign = np.zeros(int(ok.sum()), np.int8)
+            sign[invertible] = np.sign(np.linalg.det(J_ok[invertible])).astype(np.int8)
         idx = np.flatnonzero(ok)
+        code_ok = _mode_code(sign, [b.mode[sel] if b.mode is not None else None for b in gj.limbs])
+        mode[idx[good]] = code_ok[good]
+        other = np.zeros(len(idx), bool)
+        if reference_mode is not None and reference_mode >= 0:
+            other = good & (code_ok >= 0) & (code_ok != reference_mode)
+            flag(idx[other], "mode-change", MODE_CHANGE)
+            good = good & ~other
         J_pa[idx[good]] = J_ok[good]
         sv[idx[good]] = s_ok[good]
         kappa[idx[good]] = s_ok[good, 0] / s_ok[good, -1]
         if spec.method == "eq12":
-            flag(idx[~good], "singular-points", "the chosen point rows cannot measure the platform motion here")
+            flag(
+                idx[~good & ~other], "singular-points", "the chosen point rows cannot measure the platform motion here"
+            )
         else:
             flag(
-                idx[~good],
+                idx[~good & ~other],
                 "singular-actuation",
                 "J_ww (or J_vv) is singular: the chosen coordinates are not independent here",
             )
-    return DhjBatch(J_pa, sv, kappa, code, reasons, gj if keep_jacobian else None)
+    return DhjBatch(J_pa, sv, kappa, code, reasons, gj if keep_jacobian else None, mode)
+
+
+MODE_CHANGE = (
+    "reached only in another working or assembly mode than the reference configuration's "
+    "(det J_pa has the other sign: the path crosses a singularity)"
+)
+
+
+def _mode_code(det_sign: np.ndarray, limb_signs: list) -> np.ndarray:
+    """One integer per pose from the sign of det(J_pa) and the limbs' branch signs; -1 if any sign is 0."""
+    code = (det_sign < 0).astype(np.int64)
+    undetermined = det_sign == 0
+    bit = 2
+    for signs in limb_signs:
+        if signs is None:
+            continue
+        code += bit * (signs < 0)
+        undetermined |= signs == 0
+        bit *= 2
+    return np.where(undetermined, -1, code)
+
+
+def reference_mode(mech: Mechanism, spec: DhjSpec, derivation: Derivation | None = None) -> int:
+    """The mode code (see :func:`evaluate`) at the reference configuration (at the generic one next to it if
+    q = 0 is singular); -1 when neither gives a regular J_pa (no mode check is then made)."""
+    for solved in (mech.reference, mech.structure.sample):
+        batch = evaluate(mech, spec, solved, want_J_pa=False, check_limits=False, derivation=derivation)
+        if batch.code[0] == 0 and batch.mode is not None and batch.mode[0] >= 0:
+            return int(batch.mode[0])
+    return -1

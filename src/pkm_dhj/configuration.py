@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
-from .analysis import DhjSpec, evaluate, make_spec
-from .errors import CoordinateError, JointLimitError, SingularityError, UnreachablePoseError
+from .analysis import DhjSpec, evaluate, make_spec, reference_mode
+from .errors import CoordinateError, JointLimitError, ModeChangeError, SingularityError, UnreachablePoseError
 from .options import Derivation, Method, Mode
 from .solve import PoseState, SolveResult, system, task_array
 
@@ -54,8 +54,9 @@ class Configuration:
     :func:`solve_forward` (actuator values -> pose).
     """
 
-    def __init__(self, mech: Mechanism, result: SolveResult, index: int = 0):
+    def __init__(self, mech: Mechanism, result: SolveResult, index: int = 0, from_reference: bool = False):
         self.mechanism = mech
+        self.from_reference = from_reference  # reached by continuation from q = 0 (its mode is checked)
         self._result = result
         self._index = index
         state = result.state
@@ -116,13 +117,22 @@ class Configuration:
         ``derivation`` (``"limbs"`` or ``"graph"``) chooses how J is formed
         (default: the mechanism's own, see :meth:`generalized_jacobian`).
 
+        A configuration solved from task coordinates by continuation from
+        q = 0 must lie in the reference configuration's working and assembly
+        mode (as in sweeps); one started from a given configuration, or solved
+        from actuator values, keeps its own.
+
         Raises:
             SingularityError: the pose is singular; ``kind`` says which.
+            ModeChangeError: the pose was reached only in another mode than the reference's.
         """
         mech = self.mechanism
         spec = spec or make_spec(mech, **options)
-        batch = evaluate(mech, spec, self._one(), check_limits=False, derivation=derivation)
+        mode = reference_mode(mech, spec, derivation) if self.from_reference else None
+        batch = evaluate(mech, spec, self._one(), check_limits=False, derivation=derivation, reference_mode=mode)
         status = batch.status[0]
+        if status == "mode-change":
+            raise ModeChangeError(f"{mech.name}: at {self._describe()} the pose is {batch.reasons[0]}")
         if status != "ok":
             raise SingularityError(f"{mech.name}: {batch.reasons[0]} at {self._describe()}", status.split("-")[-1])
         return Dexterity(batch.J_pa[0], batch.singular_values[0], float(batch.kappa[0]), spec.rows, spec.method, spec)
@@ -229,7 +239,8 @@ def _solve_one(mech: Mechanism, mode: Mode, values: np.ndarray, start, what: str
         sys.set_targets(state, values)
         result = sys.solve(state)
     _raise_unreachable(mech, result, what, check_limits)
-    return Configuration(mech, result)
+    # the working mode is checked for cold inverse solves; forward ones are pinned by the given actuator values
+    return Configuration(mech, result, from_reference=start is None and mode == "inverse")
 
 
 def _state_of(conf: Configuration) -> PoseState:

@@ -97,6 +97,15 @@ class JointLimitError(UnreachablePoseError):
         return JointLimitError(self.problem, self.joint, self.value, self.lower, self.upper, remedy)
 
 
+class ModeChangeError(PkmError):
+    """A pose solved from q = 0 lies in another working or assembly mode than the reference configuration's.
+
+    The sign of det(J_pa) differs from the reference's, so the path from the
+    reference crosses a singularity; no number is returned for it (a sweep
+    flags such cells ``mode-change``).
+    """
+
+
 class SingularityError(PkmError):
     """The pose is (numerically) singular; no Jacobian inverse is returned.
 

@@ -48,6 +48,7 @@ if TYPE_CHECKING:
     from .mechanism import Mechanism
 
 RANK_TOL = 1e-9  # relative singular value (unit-free) below which a direction is taken as lost
+SERIAL_TOL = 1e-4  # the same for the serial test (as jacobian.LIMB_TOL: a fold is met only to ~1e-5)
 WELL_CONDITIONED = 1e-4  # relative singular value a generic sample must keep to be called well conditioned
 N_SAMPLES = 6  # configurations near the reference examined for the generic ranks
 SAMPLE_STEP = 0.1  # size of the random feasible motion to each sample [rad, or L for lengths]
@@ -260,7 +261,7 @@ def loop_jacobian(mech: Mechanism, state: PoseState, fk: Placements) -> LoopJaco
     U_A, s_Ap, Vt_A = np.linalg.svd(A, full_matrices=True)  # A: (N, 6, f)
     flags.append(
         (
-            _relative(s_Ap, f - 1, 1.0) < RANK_TOL,
+            _relative(s_Ap, f - 1, 1.0) < SERIAL_TOL,
             "singular-limb",
             "serial singularity: an actuator can move while the platform stays still",
         )

@@ -22,7 +22,11 @@ if TYPE_CHECKING:
     from .mechanism import Mechanism
     from .solve import SolveResult
 
-LIMB_TOL = 1e-9  # relative singular value below which a limb's screws are dependent
+# Rank measure of a limb's (column-normalised) screw system below which it is called singular.  At a
+# fold of the limb (a leg stretched out) the solved configuration is only determined to about the square
+# root of the solver tolerance (1e-12 for single poses, 1e-10 in sweeps), so the measure there is about
+# 1e-6 to 1e-5, never 0: 1e-4 catches it in both.
+LIMB_TOL = 1e-4
 
 
 @dataclass
@@ -46,6 +50,7 @@ class LimbBases:
     Tc: np.ndarray | None  # None when computed without twists
     Wa: np.ndarray | None
     conditioning: np.ndarray
+    mode: np.ndarray | None = None  # (N,) working mode of the limb: the sign of det(basis^T M), 0 where undefined
 
 
 @dataclass
@@ -120,12 +125,53 @@ def limb_bases(mech: Mechanism, limb, fk: Placements, origin: np.ndarray, with_t
     if S_tree.shape[-1] > m:
         raise ValueError(f"limb '{limb.name}' has {S_tree.shape[-1] + 6 - m} joints; at most 6 are supported")
     Wc, Wa, conditioning = reciprocal_bases(W_closure, S_tree, limb.actuated)
+    mode = None
+    if limb.mode_basis is not None and S_tree.shape[-1]:
+        M = limb_mode_matrix(W_closure, S_tree, fk, mech)
+        mode = np.sign(np.linalg.det(limb.mode_basis.T @ M)).astype(np.int8)
     Ta = Tc = None
     if with_twists:
         Ta = limb_screws(mech, limb, fk, origin)
         gram = np.swapaxes(Wc, 1, 2) @ Wc
         Tc = Wc @ np.linalg.inv(gram) if Wc.shape[-1] else Wc
-    return LimbBases(limb.name, Ta, Wc, Tc, Wa, conditioning)
+    return LimbBases(limb.name, Ta, Wc, Tc, Wa, conditioning, mode)
+
+
+def limb_mode_matrix(W_closure: np.ndarray | None, S_tree: np.ndarray, fk: Placements, mech: Mechanism) -> np.ndarray:
+    """``M = W^T S`` (N, m, n_t): the limb's tree joint screws against its closure's constraint wrenches.
+
+    The wrenches are along the closure frame's own axes, so M is in
+    limb-local coordinates; a limb without a closure (it carries the
+    platform) uses its screws in platform axes.  The limb's branches (an
+    elbow up or down, a knee in or out) are told apart by the sign of
+    ``det(B^T M)``, B a fixed basis of M's columns at the reference: it is
+    zero only where M loses rank, at a serial singularity of the limb.
+    """
+    if W_closure is not None:
+        return np.swapaxes(W_closure, 1, 2) @ S_tree
+    plat = mech.platform
+    R, _ = plat.world(fk.R[:, plat.joint], fk.p[:, plat.joint])
+    Rt = np.swapaxes(R, 1, 2)
+    return np.concatenate([Rt @ S_tree[:, :3], Rt @ S_tree[:, 3:]], axis=1)
+
+
+def limb_mode_bases(mech: Mechanism, solved: SolveResult) -> list[np.ndarray | None]:
+    """Per limb, the basis B (m, n_t) of M's column space at a (reference) configuration; None for no joints."""
+    origin = solved.state.p
+    out: list[np.ndarray | None] = []
+    for limb in mech.limbs:
+        S_tree = tree_screws(mech, limb, solved.placements, origin)
+        if not S_tree.shape[-1]:
+            out.append(None)
+            continue
+        W = None
+        if limb.closure is not None:
+            R1, R2, p2 = _closure_frames(limb, solved.placements)
+            W = limb.closure.wrenches(R1, R2, p2, origin)
+        M = limb_mode_matrix(W, S_tree, solved.placements, mech)[0]
+        U, _, _ = np.linalg.svd(M, full_matrices=False)
+        out.append(U)
+    return out
 
 
 def generalized_jacobian(

@@ -8,7 +8,7 @@ the tree, with at most one actuator, J comes from the limbs' screw systems
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
@@ -30,6 +30,9 @@ class Limb:
             that carries the platform in the tree layout).
         actuated: position of the actuated joint in ``dofs`` or None (passive).
         attachment: frame whose origin is the limb's joint centre on the platform.
+        mode_basis: (m, n_t) fixed basis, set by the loader at the reference
+            configuration, on which the limb's working mode is read (see
+            :func:`pkm_dhj.jacobian.limb_mode_matrix`); None until then.
     """
 
     name: str
@@ -38,6 +41,7 @@ class Limb:
     closure: Closure | None
     actuated: int | None
     attachment: FrameRef | None
+    mode_basis: np.ndarray | None = field(default=None, compare=False, repr=False)
 
     @property
     def connectivity(self) -> int:

@@ -35,6 +35,7 @@ from .closure import CLOSURE_TYPES, Closure, FrameRef, perpendiculars
 from .conventions import adopt as adopt_conventions
 from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError
 from .graph import WELL_CONDITIONED, analyse_structure, null_of_platform_map
+from .jacobian import limb_mode_bases
 from .kinematics import PRISMATIC, REVOLUTE, TreeKinematics
 from .limbs import Limb, NotSerial, serial_limbs
 from .mechanism import POSITION_NAMES, JacobianSettings, Mechanism
@@ -305,6 +306,10 @@ class _Builder:
         reference = velocity.solve(velocity.reference_state(1))
         structure = analyse_structure(mech, reference)
         mech = replace(mech, _structure=structure, _reference=reference, mobility=structure.mobility)
+        if mech.topology == "limbs":  # the bases on which each limb's working mode is read
+            at = structure.sample if structure.reference_singular else reference
+            bases = limb_mode_bases(mech, at)
+            mech = replace(mech, limbs=[replace(limb, mode_basis=b) for limb, b in zip(mech.limbs, bases)])
         if mech.topology == "limbs" and structure.idle:
             # a limb whose joints have a motion of their own (an S-S leg's spin) has dependent screws
             spins = "; ".join(" ".join(joints) for joints in structure.idle_joints)

@@ -98,7 +98,12 @@ def reciprocal_bases(closure_wrenches: np.ndarray | None, tree_screws: np.ndarra
     Y = apply_q(V, beta, X)
     WY = Y if closure_wrenches is None else closure_wrenches @ Y
     Wa = WY[:, :, -1] if actuated is not None else None
-    return WY[:, :, : m - n], Wa, diagonal_ratio(R) if n else np.ones(N)
+    if not n:
+        return WY[:, :, : m - n], Wa, np.ones(N)
+    # R of the column-normalised M is R D (D = 1 / column norms): a rank measure free of the unit of length
+    norms = np.linalg.norm(M, axis=1)
+    scaled = R / np.where(norms > 0, norms, 1.0)[:, None, :]
+    return WY[:, :, : m - n], Wa, diagonal_ratio(scaled)
 
 
 def _three_row_bases(M: np.ndarray, actuated: int | None):

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .analysis import DhjSpec, evaluate, make_spec
+from .analysis import DhjSpec, evaluate, make_spec, reference_mode
 from .errors import CoordinateError
 from .files import signals_held
 from .grid import Axis, check_axes, parse_axis
@@ -58,6 +58,7 @@ class _Sweeper:
         self.poses = poses  # an explicit list of task poses (P, f) instead of the grid of ``axes``
         self.tol = SWEEP_TOL * max(1.0, mech.length_scale) if tol is None else tol
         self.sys = system(mech, "inverse")
+        self.mode = reference_mode(mech, spec)  # sign of det(J_pa) in the reference configuration's mode
         self.chunk_size = chunk_size
         self.progress = progress
         shape = tuple(len(a.values) for a in axes)
@@ -138,6 +139,15 @@ class _Sweeper:
         result = SolveResult.concatenate([r for _, r in self._pending])
         self._pending, self._pending_size = [], 0
         batch = evaluate(self.mech, self.spec, result, want_J_pa=False)
+        if self.mode >= 0:  # cells found in another mode: redone from the reference; still other: mode-change
+            assert batch.mode is not None
+            other = np.flatnonzero((batch.code == 0) & (batch.mode >= 0) & (batch.mode != self.mode))
+            if other.size:
+                redo = self.sys.solve_from_reference(self.task_values(cells[other]), tol=self.tol)
+                result.put(other, redo)
+                again = evaluate(self.mech, self.spec, redo, want_J_pa=False, reference_mode=self.mode)
+                for name in ("kappa", "singular_values", "code", "mode"):
+                    getattr(batch, name)[other] = getattr(again, name)
         self.kappa[cells] = batch.kappa
         self.sv[cells] = batch.singular_values
         self.status[cells] = batch.code
