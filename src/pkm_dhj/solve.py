@@ -37,6 +37,7 @@ if TYPE_CHECKING:
 
 MAX_STEP_ANGLE = 0.3  # [rad] largest change of an angle per iteration
 MAX_STEP_LENGTH = 0.3  # [length_scale] largest change of a length per iteration
+MAX_CONTINUATION_STEPS = 200  # continuation steps at most (30 deg or 10 % of the model size each)
 
 
 class PoseSystem:
@@ -440,7 +441,9 @@ class PoseSystem:
         assembly mode of the starting poses.
         """
         delta = values - start
-        steps = max(1, int(np.ceil(np.max(np.abs(delta) / self.continuation_scale, initial=0.0))))
+        ratio = np.max(np.abs(delta) / self.continuation_scale, initial=0.0)
+        # bounded: targets far outside the model's scale are not walked to (they end unconverged, quickly)
+        steps = max(1, min(MAX_CONTINUATION_STEPS, int(np.ceil(ratio)) if np.isfinite(ratio) else 1))
         state = state.take(slice(None))
         result: SolveResult | None = None
         for k in range(1, steps + 1):

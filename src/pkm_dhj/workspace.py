@@ -20,6 +20,7 @@ the batch; the result arrays take about ``8 (f + ndof + 9)`` bytes per pose.
 
 from __future__ import annotations
 
+import os
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -260,7 +261,8 @@ def sweep(
         raise CoordinateError(f"chunk_size and workers must be positive, got {chunk_size} and {workers}")
     spec = spec or make_spec(mech)
     shape = tuple(len(a.values) for a in axes)
-    n = int(np.prod(shape))
+    n = int(np.prod([float(s) for s in shape]))
+    check_memory(mech, n)
     workers = max(1, min(int(workers), len(axes[-1].values)))
     bar = _progress_bar(n, progress, f"sweep {mech.name}")
     if workers == 1:
@@ -309,6 +311,26 @@ def _parallel(mech: Mechanism, spec, axes, chunk_size, workers, bar):
         joined = np.concatenate(blocks, axis=len(shape_head))
         out.append(joined.reshape((-1,) + tail))
     return tuple(out)
+
+
+RESULT_BYTES_PER_POSE = 8 * 9 + 1  # residual, six pose coordinates, kappa, a spare; the status byte
+MEMORY_SHARE = 0.5  # largest share of the available memory a sweep's results may take
+
+
+def check_memory(mech: Mechanism, n_poses: int) -> None:
+    """Refuse, before allocating, a sweep whose result arrays would not fit in memory (with the figures)."""
+    per_pose = RESULT_BYTES_PER_POSE + 8 * (mech.f + mech.kinematics.ndof)
+    needed = float(n_poses) * per_pose
+    try:
+        available = float(os.sysconf("SC_AVPHYS_PAGES")) * float(os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):
+        return
+    if needed > MEMORY_SHARE * available:
+        raise CoordinateError(
+            f"{mech.name}: a sweep of {n_poses:,} poses needs about {needed / 2**30:.3g} GiB for its results "
+            f"({per_pose} bytes a pose) and {available / 2**30:.3g} GiB are available; use a smaller grid, or "
+            "split it into several sweeps"
+        )
 
 
 def _progress_bar(total: int, progress: bool | None, desc: str):
