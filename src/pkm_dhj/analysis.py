@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .batched import det
 from .closure import FrameRef
 from .errors import ModelError, OptionError
 from .homogeneous import (
@@ -403,7 +404,7 @@ def evaluate(
             if want_J_pa:
                 J_ok[good] = np.linalg.inv(M[good])
             s_ok = 1.0 / s_m[:, ::-1]
-            sign = np.sign(np.linalg.det(M)).astype(np.int8)
+            sign = np.sign(det(M)).astype(np.int8)
         else:
             if J.shape[1] != 6:
                 raise OptionError(f"eq. 14 needs a square J; {mech.name} has {J.shape[1]} rows (use eq12)")
@@ -416,7 +417,7 @@ def evaluate(
             s_ok[invertible] = singular_values(J_ok[invertible])
             good = invertible & (s_ok[:, -1] > s_ok[:, 0] / KAPPA_MAX)
             sign = np.zeros(int(ok.sum()), np.int8)
-            sign[invertible] = np.sign(np.linalg.det(J_ok[invertible])).astype(np.int8)
+            sign[invertible] = np.sign(det(J_ok[invertible])).astype(np.int8)
         idx = np.flatnonzero(ok)
         code_ok = _mode_code(sign, [b.mode[sel] if b.mode is not None else None for b in gj.limbs])
         mode[idx[good]] = code_ok[good]

@@ -18,10 +18,12 @@ B = TypeVar("B", bound="Batch")
 
 
 def _take(value: Any, idx, n: int) -> Any:
+    if isinstance(value, np.ndarray):
+        if value.ndim and value.shape[0] == n:
+            return value[idx].copy() if isinstance(idx, slice) else value[idx]
+        return value
     if isinstance(value, Batch):
         return value.take(idx)
-    if isinstance(value, np.ndarray) and value.ndim and value.shape[0] == n:
-        return value[idx].copy() if isinstance(idx, slice) else value[idx]
     if isinstance(value, tuple):
         return tuple(_take(v, idx, n) for v in value)
     return value

@@ -29,6 +29,18 @@ def cross(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
     return np.moveaxis(out, 0, axis)
 
 
+def det(M: np.ndarray) -> np.ndarray:
+    """Determinants of square matrices M (N, k, k): closed forms for k <= 3, LAPACK above."""
+    k = M.shape[-1]
+    if k == 1:
+        return M[:, 0, 0].copy()
+    if k == 2:
+        return M[:, 0, 0] * M[:, 1, 1] - M[:, 0, 1] * M[:, 1, 0]
+    if k == 3:
+        return np.einsum("ni,ni->n", M[:, 0], cross(M[:, 1], M[:, 2]))
+    return np.linalg.det(M)
+
+
 def row_of_inverse_upper(R: np.ndarray, row: int) -> np.ndarray:
     """Row ``row`` of the inverse of upper-triangular matrices R (N, n, n) -> (N, n).
 

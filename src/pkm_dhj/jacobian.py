@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .batched import det
 from .kinematics import PRISMATIC, Placements
 from .options import Derivation
 from .screws import prismatic_screw, reciprocal_bases, revolute_screw
@@ -124,11 +125,12 @@ def limb_bases(mech: Mechanism, limb, fk: Placements, origin: np.ndarray, with_t
     m = 6 if W_closure is None else W_closure.shape[-1]
     if S_tree.shape[-1] > m:
         raise ValueError(f"limb '{limb.name}' has {S_tree.shape[-1] + 6 - m} joints; at most 6 are supported")
-    Wc, Wa, conditioning = reciprocal_bases(W_closure, S_tree, limb.actuated)
+    M = np.swapaxes(W_closure, 1, 2) @ S_tree if W_closure is not None else None
+    Wc, Wa, conditioning = reciprocal_bases(W_closure, S_tree, limb.actuated, M)
     mode = None
     if limb.mode_basis is not None and S_tree.shape[-1]:
-        M = limb_mode_matrix(W_closure, S_tree, fk, mech)
-        mode = np.sign(np.linalg.det(limb.mode_basis.T @ M)).astype(np.int8)
+        M_local = M if M is not None else limb_mode_matrix(None, S_tree, fk, mech)
+        mode = np.sign(det(limb.mode_basis.T @ M_local)).astype(np.int8)
     Ta = Tc = None
     if with_twists:
         Ta = limb_screws(mech, limb, fk, origin)

@@ -55,7 +55,12 @@ def to_platform_axes(twist_world_axes: np.ndarray, R_world_platform: np.ndarray)
     return np.concatenate([Rt @ twist_world_axes[:, :3], Rt @ twist_world_axes[:, 3:]], axis=1)
 
 
-def reciprocal_bases(closure_wrenches: np.ndarray | None, tree_screws: np.ndarray, actuated: int | None = None):
+def reciprocal_bases(
+    closure_wrenches: np.ndarray | None,
+    tree_screws: np.ndarray,
+    actuated: int | None = None,
+    M: np.ndarray | None = None,
+):
     """Constraint wrenches and actuation wrench of a limb (METHOD.md sec. 2, paper eq. 8).
 
     The limb's wrenches reciprocal to its implicit closure joint are the
@@ -83,7 +88,8 @@ def reciprocal_bases(closure_wrenches: np.ndarray | None, tree_screws: np.ndarra
         M in [0, 1], zero where the limb's joint screws are dependent.
     """
     N, _, n = tree_screws.shape
-    M = tree_screws if closure_wrenches is None else np.swapaxes(closure_wrenches, 1, 2) @ tree_screws
+    if M is None:  # the caller may pass M = W^T S when it has it
+        M = tree_screws if closure_wrenches is None else np.swapaxes(closure_wrenches, 1, 2) @ tree_screws
     m = M.shape[1]
     if closure_wrenches is not None and m == 3 and n in (2, 3):  # a spherical closure: closed forms of 3 x n
         Y, Wa_y, conditioning = _three_row_bases(M, actuated)
