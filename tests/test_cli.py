@@ -288,4 +288,5 @@ def test_unitless_angle_beyond_a_turn_warns(capsys):
     assert main(["kappa", RPS, "--pose", "z=0.5364", "theta=33", "psi=335deg", "--no-limits", "--json"]) == 0
     captured = capsys.readouterr()
     assert "did you mean 33deg" in captured.err
-    assert json.loads(captured.out)["pose"]["theta"] == pytest.approx(33.0)
+    # read as 33 rad, the same orientation as 33 rad less five whole turns, to which it is reduced
+    assert json.loads(captured.out)["pose"]["theta"] == pytest.approx(33.0 - 5 * 2 * np.pi)  # 90.76 deg

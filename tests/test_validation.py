@@ -418,7 +418,7 @@ def test_unreachable_forward_problem(mechanisms):
     assert exc.closure in {"leg1_S", "leg2_S", "leg3_S"}
     assert exc.residual > 0.1  # metres: the legs miss the platform by a lot
     assert f"closure '{exc.closure}'" in message and f"{exc.residual:.3g}" in message
-    assert message.startswith("3rps:") and "leg1_P=3" in message
+    assert "3rps" in message and mech.source in message and "leg1_P=3" in message
 
 
 @pytest.fixture

@@ -43,6 +43,12 @@ def get_argument_parser() -> argparse.ArgumentParser:
         )
         g.add_argument("--orientation", choices=("zxz", "rpy"), help="orientation angles of the task")
         g.add_argument("--actuated", metavar="J1,J2,...", help="the actuated joints, in actuator order")
+        g.add_argument(
+            "--arg",
+            action="append",
+            metavar="NAME=VALUE",
+            help="a design argument of a .xacro model, e.g. a=250mm (repeatable)",
+        )
 
     def pose_args(p, required_pose: bool = False):
         g = p.add_mutually_exclusive_group(required=required_pose)
@@ -69,6 +75,10 @@ def get_argument_parser() -> argparse.ArgumentParser:
         )
         p.add_argument("--p", dest="p", help="size of the point set (default: the platform joint circle radius)")
         p.add_argument("--independent", choices=("translation", "rotation"), help="eq. 14: independent coordinates")
+
+    p = sub.add_parser("describe", help="what was read: topology, closures, actuators, mobility, idle mobilities")
+    model_arg(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("solve", help="solve one pose (task coordinates or actuator values)")
     model_arg(p)
@@ -136,6 +146,16 @@ def model_options(args) -> dict:
     for name in ("task", "actuated"):
         if getattr(args, name, None):
             out[name] = tuple(t for t in args.__dict__[name].replace(",", " ").split())
+    if getattr(args, "arg", None):
+        design: dict[str, str] = {}
+        for item in args.arg:
+            name, sep, value = item.partition("=")
+            if not sep or not name.strip() or not value.strip():
+                raise OptionError(f"--arg '{item}' must look like NAME=VALUE, e.g. a=250mm")
+            if name.strip() in design:
+                raise OptionError(f"--arg {name.strip()} is given twice")
+            design[name.strip()] = value.strip()
+        out["args"] = design
     return out
 
 
@@ -160,35 +180,93 @@ def parse_length(text: str | None, what: str) -> float | None:
         raise OptionError(str(exc)) from None
 
 
+MAX_CSV_FIELD = 128 * 1024  # characters in one field of a pose file (the csv module's own limit)
+
+
 def read_poses(mech: Mechanism, path: str) -> np.ndarray:
-    """Task poses (P, f) from a CSV file whose header names the task coordinates (values in SI)."""
+    """Task poses (P, f) from a CSV file whose header names the task coordinates (values in SI).
+
+    The file is UTF-8 (a byte-order mark is allowed).  Values must be finite
+    and within the model's scale (see :func:`pkm_dhj.configuration.checked_task`);
+    angles beyond a full turn draw the warning a bare number on ``--pose`` draws
+    and are reduced modulo a turn.
+
+    Raises:
+        CoordinateError: naming the file (and the line) and the problem.
+    """
     import csv
+    import io
+
+    from .sources import not_utf8
+    from .units import ANGLE_LIMIT, LENGTH_LIMIT, reduce_angle, value_problem
 
     try:
-        with open(path, newline="") as handle:
-            rows = list(csv.reader(handle))
+        with open(path, "rb") as handle:
+            data = handle.read()
     except OSError as exc:
         raise CoordinateError(f"{path}: cannot read the pose file ({exc.strerror})") from None
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise CoordinateError(f"{path}: {not_utf8(data, exc)}") from None
+    reader = csv.reader(io.StringIO(text, newline=""))
+    previous = csv.field_size_limit(MAX_CSV_FIELD)
+    try:
+        rows = list(reader)
+    except csv.Error as exc:
+        raise CoordinateError(f"{path}, line {reader.line_num}: cannot read it as CSV ({exc})") from None
+    finally:
+        csv.field_size_limit(previous)
     if not rows:
         raise CoordinateError(f"{path}: empty pose file")
     header = [h.strip() for h in rows[0]]
     missing = [c for c in mech.task if c not in header]
     if missing:
+        shown = ",".join(h[:40] for h in header[:20])
         raise CoordinateError(
-            f"{path}: the header must name the task coordinates {' '.join(mech.task)}; missing {' '.join(missing)}"
+            f"{path}: the header must name the task coordinates {' '.join(mech.task)}; missing {' '.join(missing)} "
+            f"(the header is '{shown[:200]}')"
         )
+    twice = [c for c in mech.task if header.count(c) > 1]
+    if twice:
+        raise CoordinateError(f"{path}: the header names {' '.join(twice)} more than once")
     columns = [header.index(c) for c in mech.task]
-    out = []
+    out, lines = [], []
     for number, row in enumerate(rows[1:], start=2):
         if not row:
             continue
         try:
             out.append([float(row[k]) for k in columns])
         except (ValueError, IndexError):
+            shown = ",".join(row)
+            shown = shown if len(shown) <= 200 else shown[:200] + " ..."
             raise CoordinateError(
-                f"{path}, line {number}: needs a number for each of {' '.join(mech.task)}, got {','.join(row)}"
+                f"{path}, line {number}: needs a number for each of {' '.join(mech.task)}, got {shown}"
             ) from None
-    return np.array(out, float)
+        lines.append(number)
+    poses = np.array(out, float).reshape(-1, len(mech.task))
+    for k, name in enumerate(mech.task):
+        kind = coordinate_kind(name)
+        limit = LENGTH_LIMIT * mech.length_scale if kind == "length" else ANGLE_LIMIT
+        bad = np.flatnonzero(~(np.abs(poses[:, k]) <= limit))  # NaN too
+        if bad.size:
+            problem = value_problem(float(poses[bad[0], k]), kind, mech.length_scale)
+            raise CoordinateError(f"{path}, line {lines[bad[0]]}: {name}: {problem} (model {mech.source})")
+    for k, name in enumerate(mech.task):  # warnings once every value is known to be accepted
+        kind = coordinate_kind(name)
+        if kind == "angle":
+            beyond = np.flatnonzero(np.abs(poses[:, k]) > 2 * math.pi)
+            if beyond.size:
+                first = float(poses[beyond[0], k])
+                more = f" ({beyond.size - 1} more values of {name} beyond a turn)" if beyond.size > 1 else ""
+                print(
+                    f"pkm-dhj: warning: {path}, line {lines[beyond[0]]}: {name}: {first:g} has no unit and is read as "
+                    f"{first:g} rad (pose files are in SI units); did you mean {first:g}deg = "
+                    f"{math.radians(first):.6g} rad?{more}",
+                    file=sys.stderr,
+                )
+                poses[:, k] = [reduce_angle(float(v)) for v in poses[:, k]]
+    return poses
 
 
 def _image_formats() -> set[str]:
@@ -202,6 +280,8 @@ def _image_formats() -> set[str]:
 
 def warn_unitless(items, what: str) -> None:
     """Warn about bare numbers that are probably missing a unit (angles beyond a turn)."""
+    from .units import ANGLE_LIMIT
+
     for item in items or ():
         name, _, text = str(item).partition("=")
         if coordinate_kind(name.strip()) != "angle":
@@ -211,7 +291,7 @@ def warn_unitless(items, what: str) -> None:
                 number = float(value)
             except ValueError:
                 continue
-            if abs(number) > 2 * math.pi:
+            if 2 * math.pi < abs(number) <= ANGLE_LIMIT:  # beyond the limit the value is refused anyway
                 print(
                     f"pkm-dhj: warning: {what} {name.strip()}: {value} has no unit and is read as {value} rad; "
                     f"did you mean {value}deg?",
@@ -239,8 +319,16 @@ def _solve(mech: Mechanism, args):
     check = not args.no_limits
     warn_unitless(args.pose, "pose")
     if args.pose:
-        return solve_pose(mech, None, check, **parse_pose(args.pose))
-    return solve_forward(mech, None, check, **parse_values(mech, args.actuators))
+        return solve_pose(mech, None, check, **_in_file(mech.source, parse_pose, args.pose))
+    return solve_forward(mech, None, check, **_in_file(mech.source, parse_values, mech, args.actuators))
+
+
+def _in_file(path: str, parse, *items):
+    """``parse(*items)``, its CoordinateError or OptionError naming the model file ``path``."""
+    try:
+        return parse(*items)
+    except (CoordinateError, OptionError) as exc:
+        raise type(exc)(f"{path}: {exc}") from None
 
 
 def _spec_options(args) -> dict:
@@ -265,8 +353,14 @@ def _split_rows(text: str) -> list[str]:
 
 def _spec(mech: Mechanism, args):
     from .analysis import make_spec
+    from .units import value_problem
 
-    return make_spec(mech, systematic=getattr(args, "systematic", False), **_spec_options(args))
+    options = _in_file(mech.source, _spec_options, args)
+    if options.get("p") is not None:
+        problem = value_problem(options["p"], "length", mech.length_scale)
+        if problem is not None:
+            raise OptionError(f"{mech.source}: the size of the point set (option --p): {problem}")
+    return make_spec(mech, systematic=getattr(args, "systematic", False), **options)
 
 
 def solution_fields(conf) -> dict:
@@ -307,6 +401,14 @@ def _pose_rows(conf) -> list[tuple[str, str]]:
 
 
 # ----- commands ---------------------------------------------------------------
+
+
+def cmd_describe(args) -> int:
+    from . import describe
+
+    mech = load_model(args)
+    print(json.dumps(describe.report(mech), indent=2) if args.json else describe.text(mech))
+    return 0
 
 
 def cmd_solve(args) -> int:
@@ -371,10 +473,12 @@ def cmd_kappa(args) -> int:
 
 
 def cmd_sweep(args) -> int:
+    from .grid import parse_axis
     from .results import figures_of_merit, save
     from .workspace import CHUNK_SIZE, sweep, sweep_poses
 
     check_output(args.output, ("nc",), inputs=(args.model, args.poses))
+    axes = [_in_file(args.model, parse_axis, text) for text in args.grid] if args.grid else None
     warn_unitless(args.grid, "grid")
     mech = load_model(args)
     spec = _spec(mech, args)
@@ -383,9 +487,7 @@ def cmd_sweep(args) -> int:
             mech, read_poses(mech, args.poses), spec, chunk_size=args.chunk or CHUNK_SIZE, progress=args.progress
         )
     else:
-        ds = sweep(
-            mech, args.grid, spec, chunk_size=args.chunk or CHUNK_SIZE, workers=args.workers, progress=args.progress
-        )
+        ds = sweep(mech, axes, spec, chunk_size=args.chunk or CHUNK_SIZE, workers=args.workers, progress=args.progress)
     ds.attrs["command"] = "pkm-dhj " + " ".join(args.argv)
     save(ds, args.output)
     merit = figures_of_merit(ds)
@@ -425,7 +527,7 @@ def cmd_view(args) -> int:
     return (
         viewer.view(
             args.model,
-            pose=parse_pose(args.pose) if args.pose else None,
+            pose=_in_file(args.model, parse_pose, args.pose) if args.pose else None,
             sweep_path=args.sweep,
             html=args.html,
             open_browser=args.open,
@@ -436,7 +538,14 @@ def cmd_view(args) -> int:
     )
 
 
-COMMANDS = {"solve": cmd_solve, "kappa": cmd_kappa, "sweep": cmd_sweep, "plot": cmd_plot, "view": cmd_view}
+COMMANDS = {
+    "describe": cmd_describe,
+    "solve": cmd_solve,
+    "kappa": cmd_kappa,
+    "sweep": cmd_sweep,
+    "plot": cmd_plot,
+    "view": cmd_view,
+}
 
 
 class Terminated(BaseException):
@@ -454,6 +563,7 @@ def main(argv=None) -> int:
     """Run one command; errors end in one line on stderr and status 2, Ctrl-C in 130, SIGTERM in 143."""
     import signal
     import threading
+    import warnings
 
     from .errors import JointLimitError, PkmError
 
@@ -461,6 +571,8 @@ def main(argv=None) -> int:
     args = get_argument_parser().parse_args(argv)
     args.argv = argv
     previous = None
+    shown = warnings.showwarning
+    warnings.showwarning = _warning_line
     if threading.current_thread() is threading.main_thread():
         previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
@@ -482,8 +594,17 @@ def main(argv=None) -> int:
         print("pkm-dhj: terminated; no output was written or changed", file=sys.stderr)
         return 143
     finally:
+        warnings.showwarning = shown
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+
+
+def _warning_line(message, category, filename, lineno, file=None, line=None) -> None:
+    """A Python warning (the loader's, the URDF parser's) as one line ``pkm-dhj: warning: ...`` on stderr."""
+    text = " ".join(str(message).split())
+    if len(text) > MAX_MESSAGE:
+        text = text[:MAX_MESSAGE] + f" ... ({len(text) - MAX_MESSAGE} more characters)"
+    print(f"pkm-dhj: warning: {text}", file=sys.stderr)
 
 
 def _error(text: str) -> None:

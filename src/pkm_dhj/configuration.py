@@ -163,6 +163,11 @@ def pinocchio_configuration(mech: Mechanism, theta, R_world_platform, p_world_Op
     return kin.pin_configuration(np.asarray(theta, float), freeflyer)
 
 
+def _model(mech: Mechanism) -> str:
+    """``3rps (models/3rps.urdf)``: the model's name, then its file, for messages."""
+    return mech.name if mech.source in ("", mech.name) else f"{mech.name} ({mech.source})"
+
+
 def _raise_unreachable(mech: Mechanism, result: SolveResult, what: str, check_limits: bool = True) -> None:
     if result.converged[0] and check_limits and result.limit_violation is not None and result.limit_violation[0] >= 0:
         d = int(result.limit_violation[0])
@@ -186,7 +191,7 @@ def _raise_unreachable(mech: Mechanism, result: SolveResult, what: str, check_li
     if not result.converged[0]:
         closure, residual = str(result.worst[0]), float(result.residual[0])
         raise UnreachablePoseError(
-            f"{mech.name}: cannot reach {what}: closure '{closure}' keeps a residual of {residual:.3g} "
+            f"{mech.name}: cannot reach {what} ({mech.source}): closure '{closure}' keeps a residual of {residual:.3g} "
             f"(m or rad) after {result.iterations} iterations; the pose is outside the workspace or the "
             "starting configuration is too far from it",
             closure,
@@ -206,8 +211,62 @@ def solve_pose(mech: Mechanism, start: Configuration | None = None, check_limits
         UnreachablePoseError: no configuration closes the loops (names the closure).
         JointLimitError: one does, but a joint leaves its URDF limits.
     """
+    task = checked_task(mech, task, "pose")
     text = ", ".join(f"{k}={v:.6g}" for k, v in task.items())
     return _solve_one(mech, "inverse", task_array(mech, task), start, text, check_limits)
+
+
+def _number(mech: Mechanism, name: str, value, what: str) -> float:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise CoordinateError(f"{mech.source}: {what} {name}={value!r:.40} is not a number") from None
+
+
+def checked_task(mech: Mechanism, task, what: str = "pose") -> dict:
+    """Task coordinates [m, rad] checked against the model's scale, orientation angles reduced modulo a turn.
+
+    Lengths beyond :data:`~pkm_dhj.units.LENGTH_LIMIT` times ``mech.length_scale``
+    and angles beyond :data:`~pkm_dhj.units.ANGLE_LIMIT_TURNS` turns are refused
+    (CoordinateError naming the coordinate and the model file); an orientation
+    angle beyond a full turn is the same orientation as that angle less whole
+    turns, and is reduced so, to [-180 deg, 180 deg] (370 deg -> 10 deg, see
+    :func:`~pkm_dhj.units.reduce_angle`).  Names that are not task coordinates
+    are passed on unchanged (for the caller to refuse).
+    """
+    from .units import coordinate_kind, reduce_angle, value_problem
+
+    out = {}
+    for name, raw in task.items():
+        if name not in mech.task:
+            out[name] = raw
+            continue
+        value = _number(mech, name, raw, what)
+        kind = coordinate_kind(name)
+        problem = value_problem(value, kind, mech.length_scale)
+        if problem is not None:
+            raise CoordinateError(f"{mech.source}: {what} {name}: {problem}")
+        out[name] = reduce_angle(value) if kind == "angle" else value
+    return out
+
+
+def checked_actuators(mech: Mechanism, actuators, what: str = "actuator value") -> dict:
+    """Actuator values checked as :func:`checked_task` checks task coordinates (revolute ones reduced modulo a turn)."""
+    from .units import reduce_angle, value_problem
+
+    kinds = dict(zip(mech.actuator_names, mech.actuator_kinds))
+    out = {}
+    for name, raw in actuators.items():
+        if name not in kinds:
+            out[name] = raw
+            continue
+        value = _number(mech, name, raw, what)
+        kind = "length" if kinds[name] == "prismatic" else "angle"
+        problem = value_problem(value, kind, mech.length_scale)
+        if problem is not None:
+            raise CoordinateError(f"{mech.source}: {what} {name}: {problem}")
+        out[name] = reduce_angle(value) if kind == "angle" else value
+    return out
 
 
 def solve_forward(
@@ -218,13 +277,14 @@ def solve_forward(
     Actuator values are displacements from q = 0, keyed by joint name.
     """
     names = mech.actuator_names
+    actuators = checked_actuators(mech, actuators)
     missing = [n for n in names if n not in actuators]
     extra = [n for n in actuators if n not in names]
     if missing or extra:
-        raise CoordinateError(f"{mech.name}: actuators are {' '.join(names)}; missing {missing}, unknown {extra}")
+        raise CoordinateError(f"{_model(mech)}: actuators are {' '.join(names)}; missing {missing}, unknown {extra}")
     values = np.array([[float(actuators[n]) for n in names]])
     if not np.all(np.isfinite(values)):
-        raise CoordinateError(f"{mech.name}: actuator values must be finite, got {actuators}")
+        raise CoordinateError(f"{_model(mech)}: actuator values must be finite, got {actuators}")
     text = "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items())
     return _solve_one(mech, "forward", values, start, text, check_limits)
 

@@ -57,46 +57,115 @@ def onshape_closures(root) -> int:
     return added
 
 
+MAX_YAML_BYTES = 2**20  # a robot.yaml larger than 1 MiB is refused
+MAX_YAML_ALIASES = 20  # aliases (*name) in a robot.yaml: enough for hand-written files, too few for an alias bomb
+MAX_YAML_DEPTH = 20  # nesting of lists and mappings in a robot.yaml
+MAX_YAML_ENTRIES = 1000  # entries of closed_loop, type or name_mot
+
+
+def _short(value) -> str:
+    """A value for a message, cut to 60 characters."""
+    import reprlib
+
+    short = reprlib.Repr()  # keyword arguments only from Python 3.12
+    short.maxstring, short.maxother, short.maxlist, short.maxdict, short.maxlevel = 40, 40, 4, 4, 2
+    shown = short.repr(value)
+    return shown if len(shown) <= 60 else shown[:57] + "..."
+
+
+def _read_yaml(path: Path):
+    """The data of a robot.yaml, read with size, alias and nesting limits (ModelError naming the file)."""
+    import yaml
+
+    from .sources import read_limited
+
+    text = read_limited(path, MAX_YAML_BYTES)
+
+    class Limited(yaml.SafeLoader):
+        aliases = 0
+        depth = 0
+
+        def compose_node(self, parent, index):
+            if self.check_event(yaml.AliasEvent):
+                self.aliases += 1
+                if self.aliases > MAX_YAML_ALIASES:
+                    raise ModelError(f"more than {MAX_YAML_ALIASES} aliases (*name): refused", str(path))
+            self.depth += 1
+            try:
+                if self.depth > MAX_YAML_DEPTH:
+                    raise ModelError(f"lists or mappings nested more than {MAX_YAML_DEPTH} deep: refused", str(path))
+                return super().compose_node(parent, index)
+            finally:
+                self.depth -= 1
+
+    loader = Limited(text)
+    try:
+        return loader.get_single_data()
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or (str(exc).splitlines() or ["invalid"])[0]
+        raise ModelError(f"cannot read it as YAML{where}: {str(problem)[:200]}", str(path)) from None
+    except RecursionError:
+        raise ModelError("cannot read it as YAML: nested too deep", str(path)) from None
+    finally:
+        loader.dispose()
+
+
+def _names(value, what: str, path: Path) -> list[str]:
+    """A YAML list of names (text or whole numbers), or ModelError naming ``what``."""
+    if not isinstance(value, list):
+        raise ModelError(f"'{what}' must be a list of names, got {_short(value)}", str(path))
+    if len(value) > MAX_YAML_ENTRIES:
+        raise ModelError(f"'{what}' has {len(value)} entries; at most {MAX_YAML_ENTRIES} are read", str(path))
+    for k, item in enumerate(value, start=1):
+        if isinstance(item, bool) or not isinstance(item, (str, int)):
+            raise ModelError(f"'{what}' entry {k} must be a name, got {_short(item)}", str(path))
+    return [str(item) for item in value]
+
+
 def gepetto_yaml(root, source: str) -> Path | None:
-    """Read ``robot.yaml`` next to ``source`` (if any) into ``pkm:closure`` / ``pkm:actuated`` elements."""
+    """Read ``robot.yaml`` next to ``source`` (if any) into ``pkm:closure`` / ``pkm:actuated`` elements.
+
+    The file is UTF-8 of at most 1 MiB, with at most 20 aliases and 20 levels
+    of nesting; ``closed_loop`` is a list of pairs of frame names, ``type`` a
+    list of ``3d`` / ``6d`` (one per pair) and ``name_mot`` a list of joint
+    names.  Anything else is refused with a ModelError naming the file.
+    """
     path = Path(source).resolve().parent / "robot.yaml" if Path(source).is_file() else None
     if path is None or not path.is_file():
         return None
-    import yaml
-
-    try:
-        data = yaml.safe_load(path.read_text()) or {}
-    except (OSError, yaml.YAMLError) as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ModelError(f"cannot read it as YAML{where}: {problem}", str(path)) from None
+    data = _read_yaml(path)
+    data = {} if data is None else data
     if not isinstance(data, dict):
-        raise ModelError("expected a mapping with closed_loop, type and name_mot", str(path))
-    loops = data.get("closed_loop") or []
-    types = data.get("type") or ["3d"] * len(loops)
-    if len(types) != len(loops):
-        raise ModelError(f"'type' has {len(types)} entries for {len(loops)} closed_loop pairs", str(path))
+        raise ModelError(f"expected a mapping with closed_loop, type and name_mot, got {_short(data)}", str(path))
+    loops = data.get("closed_loop")
+    loops = [] if loops is None else loops
+    if not isinstance(loops, list):
+        raise ModelError(f"'closed_loop' must be a list of pairs of frame names, got {_short(loops)}", str(path))
+    if len(loops) > MAX_YAML_ENTRIES:
+        raise ModelError(f"'closed_loop' has {len(loops)} entries; at most {MAX_YAML_ENTRIES} are read", str(path))
+    pairs = []
+    for k, pair in enumerate(loops, start=1):
+        if not (isinstance(pair, list) and len(pair) == 2):
+            raise ModelError(f"closed_loop entry {k} must be a pair of frame names, got {_short(pair)}", str(path))
+        pairs.append(_names(pair, f"closed_loop entry {k}", path))
+    types = data.get("type")
+    types = ["3d"] * len(pairs) if types is None or types == [] else _names(types, "type", path)
+    if len(types) != len(pairs):
+        raise ModelError(f"'type' has {len(types)} entries for {len(pairs)} closed_loop pairs", str(path))
+    motors = data.get("name_mot")
+    motors = [] if motors is None else _names(motors, "name_mot", path)
     declared = _declared_pairs(root)
-    for k, (pair, kind) in enumerate(zip(loops, types), start=1):
-        if not (isinstance(pair, (list, tuple)) and len(pair) == 2):
-            raise ModelError(f"closed_loop entry {k} must be a pair of frame names, got {pair!r}", str(path))
-        if str(kind) not in GEPETTO_TYPES:
-            raise ModelError(f"type entry {k} is '{kind}'; expected '3d' or '6d'", str(path))
-        if frozenset(map(str, pair)) in declared:
+    for k, (pair, kind) in enumerate(zip(pairs, types), start=1):
+        if kind not in GEPETTO_TYPES:
+            raise ModelError(f"type entry {k} is '{_short(kind)}'; expected '3d' or '6d'", str(path))
+        if frozenset(pair) in declared:
             continue
-        _add(
-            root,
-            "closure",
-            path.name,
-            name=f"loop{k}",
-            type=GEPETTO_TYPES[str(kind)],
-            frame1=str(pair[0]),
-            frame2=str(pair[1]),
-        )
-    if data.get("name_mot") and not root.findall(f"{{{NAMESPACE}}}actuated"):
-        for joint in data["name_mot"]:
-            _add(root, "actuated", path.name, joint=str(joint))
+        _add(root, "closure", path.name, name=f"loop{k}", type=GEPETTO_TYPES[kind], frame1=pair[0], frame2=pair[1])
+    if motors and not root.findall(f"{{{NAMESPACE}}}actuated"):
+        for joint in motors:
+            _add(root, "actuated", path.name, joint=joint)
     return path
 
 

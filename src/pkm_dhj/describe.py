@@ -110,25 +110,20 @@ def text(mech: Mechanism) -> str:
     ref = r["reference"]
     where = "singular; mobility judged next to it" if s["reference_singular"] else "regular"
     lines.append(
-        f"  reference     q = 0, {where}; closure residual {ref['residual']:.3g}; "
-        f"conditioning {s['conditioning']:.3g}"
+        f"  reference     q = 0, {where}; closure residual {ref['residual']:.3g}; conditioning {s['conditioning']:.3g}"
     )
-    pose = ref["pose"]
-    lines.append(
-        "    pose        "
-        + "  ".join(
-            f"{k}={v * 1000:.6g} mm" if k in ("x", "y", "z") else f"{k}={np.degrees(v):.6g} deg" for k, v in pose.items()
-        )
-    )
+    shown = [
+        f"{k}={v * 1000 + 0.0:.6g} mm" if k in ("x", "y", "z") else f"{k}={np.degrees(v) + 0.0:.6g} deg"
+        for k, v in ref["pose"].items()
+    ]
+    lines.append("    pose        " + "  ".join(shown))
     jac = r["jacobian"]
     if "error" in jac:
         lines.append(f"  J_pa          {jac['error']}")
     else:
         rows = f", rows {' '.join(jac['rows'])} ({jac['rows_chosen_by']})" if jac["method"] == "eq12" else ""
         lines.append(f"  J_pa          {jac['method']}{rows}, p = {jac['p'] * 1000:.6g} mm, units {jac['units']}")
-        lines.append(
-            "    beta        " + "  ".join(f"{b:.6g}" for b in jac["beta_deg"]) + f" deg ({jac['beta_from']})"
-        )
+        lines.append("    beta        " + "  ".join(f"{b:.6g}" for b in jac["beta_deg"]) + f" deg ({jac['beta_from']})")
     return "\n".join(lines)
 
 

@@ -8,10 +8,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .errors import CoordinateError
-from .units import coordinate_kind, parse_kind, parse_quantity, unit_of
+from .units import coordinate_kind, parse_kind, parse_quantity, unit_of, value_problem
 
 if TYPE_CHECKING:
     from .mechanism import Mechanism
+
+MAX_AXIS_VALUES = 1_000_000  # values on one grid axis (the whole grid is bounded by the sweep's memory estimate)
 
 
 @dataclass(frozen=True)
@@ -45,9 +47,14 @@ def parse_axis(text: str) -> Axis:
                 raise ValueError(f"COUNT must be a whole number, got '{parts[2]}'") from None
             if count < 1:
                 raise ValueError("COUNT must be at least 1")
+            if count > MAX_AXIS_VALUES:
+                raise ValueError(f"COUNT {count} is more than {MAX_AXIS_VALUES:,} values on one axis")
             values = np.linspace(start, stop, count)
         else:
-            values = np.array(_values(name, spec.split(",")))
+            items = spec.split(",")
+            if len(items) > MAX_AXIS_VALUES:
+                raise ValueError(f"{len(items)} values are more than {MAX_AXIS_VALUES:,} on one axis")
+            values = np.array(_values(name, items))
     except ValueError as exc:
         raise CoordinateError(f"grid '{text}': {exc}") from None
     return Axis(name, values)
@@ -70,10 +77,26 @@ def _values(name: str, items: list[str]) -> list[float]:
 
 
 def check_axes(mech: Mechanism, axes: list[Axis]) -> None:
+    """One axis per task coordinate, each of finite values within the model's scale.
+
+    Raises:
+        CoordinateError: naming the axis, the value and the model file (lengths
+            beyond :data:`~pkm_dhj.units.LENGTH_LIMIT` times ``mech.length_scale``,
+            angles beyond :data:`~pkm_dhj.units.ANGLE_LIMIT_TURNS` turns; grid values
+            label the sweep, so angles are not reduced modulo a turn).
+    """
     names = [a.name for a in axes]
     for a in axes:
         if a.values.ndim != 1 or a.values.size == 0 or not np.all(np.isfinite(a.values)):
-            raise CoordinateError(f"{mech.name}: grid axis '{a.name}' needs at least one finite value")
+            raise CoordinateError(f"{mech.source}: grid axis '{a.name}' needs at least one value, all finite")
+        if a.values.size > MAX_AXIS_VALUES:
+            raise CoordinateError(f"{mech.source}: grid axis '{a.name}' has more than {MAX_AXIS_VALUES:,} values")
+        if a.name in mech.task:
+            kind = coordinate_kind(a.name)
+            worst = float(a.values[np.argmax(np.abs(a.values))])
+            problem = value_problem(worst, kind, mech.length_scale)
+            if problem is not None:
+                raise CoordinateError(f"{mech.source}: grid axis {a.name}: {problem}")
     if sorted(names) != sorted(mech.task):
         raise CoordinateError(
             f"{mech.name}: a sweep grid needs one axis for each task coordinate ({' '.join(mech.task)}); "

@@ -22,6 +22,12 @@ Gepetto way are read too (:mod:`pkm_dhj.conventions`).
 
 from __future__ import annotations
 
+import contextlib
+import math
+import os
+import re
+import sys
+import tempfile
 import warnings
 from dataclasses import replace
 from pathlib import Path
@@ -41,8 +47,14 @@ from .limbs import Limb, NotSerial, serial_limbs
 from .mechanism import POSITION_NAMES, JacobianSettings, Mechanism
 from .options import Orientation, Topology
 from .rotations import ORIENTATIONS
-from .sources import NAMESPACE, Overrides, describe, names_of, resolve_package_uri, tag
-from .units import parse_quantity
+from .sources import NAMESPACE, Overrides, describe, names_of, not_utf8, read_limited, resolve_package_uri, tag
+from .units import ANGLE_LIMIT_TURNS, parse_kind, value_problem
+from .xacro_models import expand, is_xacro
+
+MAX_MODEL_BYTES = 64 * 2**20  # a model file larger than this is refused
+MAX_TREE_DEPTH = 500  # joints from the base link to the farthest link (Pinocchio's parser recurses, and crashes
+#                       on chains of a few thousand)
+MIN_AXIS_NORM = 1e-9  # a joint or closure axis shorter than this is refused as zero; others are normalised
 
 # ---------------------------------------------------------------------------
 # loading
@@ -57,6 +69,7 @@ def load(
     task=None,
     orientation: str | None = None,
     actuated=None,
+    args=None,
 ) -> Mechanism:
     """Load and validate a mechanism from a URDF file with ``pkm:`` elements.
 
@@ -64,13 +77,17 @@ def load(
     URDF written by someone else loads unedited: ``platform`` (link) and
     ``reference`` (frame O'), ``task`` (coordinate names, e.g. ``"x y z"`` or a
     sequence), ``orientation`` (``"zxz"`` or ``"rpy"``) and ``actuated`` (joint
-    names in actuator order).
+    names in actuator order).  A ``*.xacro`` file is expanded first with the
+    design arguments ``args`` (name -> number [SI] or text with a unit, see
+    :mod:`pkm_dhj.xacro_models`).
     """
     path = resolve_package_uri(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ModelError(f"cannot read the file ({exc.strerror})", str(path)) from exc
+    if is_xacro(path):
+        text = expand(path, args)
+    elif args:
+        raise ModelError(f"design arguments {sorted(args)} are for .xacro models; this is a plain URDF", str(path))
+    else:
+        text = read_limited(path, MAX_MODEL_BYTES)
     return loads(
         text,
         source=str(path),
@@ -83,7 +100,7 @@ def load(
 
 
 def loads(
-    xml: str,
+    xml: str | bytes,
     source: str = "<string>",
     *,
     platform: str | None = None,
@@ -92,32 +109,118 @@ def loads(
     orientation: str | None = None,
     actuated=None,
 ) -> Mechanism:
-    """Load and validate a mechanism from URDF text (keyword arguments as for :func:`load`)."""
+    """Load and validate a mechanism from URDF text, or UTF-8 bytes (keyword arguments as for :func:`load`)."""
+    xml = _text_of(xml, source)
     root = _parse_xml(xml, source)
     _check_tree(root, source)
+    _check_joints(root, source)
     adopt_conventions(root, source)
     overrides = Overrides(platform, reference, names_of(task), orientation, names_of(actuated))
     overrides.apply(root)
-    try:
-        model = pin.buildModelFromXML(xml)
-    except Exception as exc:  # pinocchio raises RuntimeError/ValueError with its own text
-        raise ModelError(f"Pinocchio could not build the model: {exc}", source) from exc
+    model = _pinocchio_model(xml, source)
     return _Builder(root, xml, source, model, overrides).build()
+
+
+def _text_of(xml, source: str) -> str:
+    """The model text: ``str``, or UTF-8 ``bytes``; at most :data:`MAX_MODEL_BYTES`."""
+    if isinstance(xml, (bytes, bytearray)):
+        data = bytes(xml)
+        try:
+            xml = data.decode("utf-8-sig")
+        except UnicodeDecodeError as exc:
+            raise ModelError(not_utf8(data, exc), source) from None
+    if not isinstance(xml, str):
+        raise ModelError(f"a model is URDF text, not {type(xml).__name__}", source)
+    if len(xml) > MAX_MODEL_BYTES:
+        raise ModelError(f"the model is larger than {MAX_MODEL_BYTES / 2**20:g} MiB, the limit for a model", source)
+    return xml
 
 
 def _parse_xml(xml: str, source: str):
     parser = etree.XMLParser(resolve_entities=False, no_network=True, remove_comments=True)
     try:
-        root = etree.fromstring(xml.encode() if isinstance(xml, str) else xml, parser)
-    except etree.XMLSyntaxError as exc:
-        raise ModelError(f"not well-formed XML: {exc}", source) from exc
+        root = etree.fromstring(xml.encode("utf-8"), parser)
+    except UnicodeEncodeError as exc:
+        raise ModelError(f"not valid text: {exc.reason} at character {exc.start}", source) from None
+    except (etree.LxmlError, ValueError, LookupError) as exc:  # LookupError: an unknown declared encoding
+        raise ModelError(f"not well-formed XML: {exc}", source) from None
+    if root is None:
+        raise ModelError("not well-formed XML: no root element", source)
     if etree.QName(root).localname != "robot":
         raise ModelError("the root element must be <robot>", source, describe(root))
     return root
 
 
+def _pinocchio_model(xml: str, source: str) -> pin.Model:
+    """Pinocchio's model of the URDF; what its URDF parser (urdfdom) prints on stderr is folded into the error."""
+    failure: Exception | None = None
+    with _captured_stderr() as said:
+        try:
+            model = pin.buildModelFromXML(xml)
+        except Exception as exc:  # pinocchio raises RuntimeError/ValueError with its own text
+            failure = exc
+    errors, others = _parser_messages(said.text)
+    if failure is not None:
+        why = (
+            f"not a valid URDF: the URDF parser says: {errors}"
+            if errors
+            else f"Pinocchio could not build the model: {failure}"
+        )
+        raise ModelError(why, source) from None
+    if errors or others:  # the model was built all the same (e.g. a visual element was skipped): kept, said once
+        warnings.warn(f"{source}: the URDF parser says: {'; '.join(m for m in (errors, others) if m)}", stacklevel=3)
+    return model
+
+
+class _Captured:
+    text = ""
+
+
+@contextlib.contextmanager
+def _captured_stderr():
+    """Capture what C and C++ code writes to file descriptor 2 (``said.text`` after the block)."""
+    said = _Captured()
+    try:
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except (OSError, ValueError, AttributeError):  # no usable stderr: nothing to capture
+        yield said
+        return
+    with tempfile.TemporaryFile() as log:
+        os.dup2(log.fileno(), 2)
+        try:
+            yield said
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            log.seek(0)
+            said.text = log.read(1 << 16).decode("utf-8", "replace")
+
+
+def _parser_messages(text: str) -> tuple[str, str]:
+    """The errors and the other messages of urdfdom's console output, each as one line (source lines dropped)."""
+    errors: list[str] = []
+    others: list[str] = []
+    for line in re.sub(r"\x1b\[[0-9;]*m", "", text).splitlines():
+        line = line.strip()
+        if not line or re.match(r"^at line \d+ in ", line):
+            continue
+        kind, sep, message = line.partition(":")
+        target = errors if sep and kind.strip().lower() == "error" else others
+        message = " ".join((message if sep and kind.strip().lower() in ("error", "warning", "info") else line).split())
+        if message and message not in target:
+            target.append(message)
+    return "; ".join(errors)[:1000], "; ".join(others)[:1000]
+
+
 def _check_tree(root, source: str) -> None:
-    """Names exist and every link has at most one parent (Pinocchio does not check)."""
+    """Names exist, every link has at most one parent, one tree of bounded depth (Pinocchio does not check)."""
+    for el in root.findall("link"):
+        if not (el.get("name") or "").strip():
+            raise ModelError("a <link> has no name (attribute name=...)", source, describe(el))
+    for el in root.findall("joint"):
+        if not (el.get("name") or "").strip():
+            raise ModelError("a <joint> has no name (attribute name=...)", source, describe(el))
     links = [el.get("name") for el in root.findall("link")]
     link_set = set(links)
     seen = set()
@@ -125,6 +228,11 @@ def _check_tree(root, source: str) -> None:
         if name in seen:
             raise TopologyError(f"link '{name}' is defined twice", source, describe(el))
         seen.add(name)
+    joints_seen: set[str] = set()
+    for el in root.findall("joint"):
+        if el.get("name") in joints_seen:
+            raise TopologyError(f"joint '{el.get('name')}' is defined twice", source, describe(el))
+        joints_seen.add(el.get("name"))
     parent_of: dict[str, str] = {}
     for joint in root.findall("joint"):
         jname = joint.get("name")
@@ -149,12 +257,21 @@ def _check_tree(root, source: str) -> None:
     children: dict[str, list[str]] = {}
     for joint in root.findall("joint"):
         children.setdefault(joint.find("parent").get("link"), []).append(joint.find("child").get("link"))
-    reached, todo = {roots[0]}, [roots[0]]
+    depth = {roots[0]: 0}
+    todo = [roots[0]]
     while todo:
-        for child in children.get(todo.pop(), []):
-            if child not in reached:
-                reached.add(child)
+        link = todo.pop()
+        for child in children.get(link, []):
+            if child not in depth:
+                depth[child] = depth[link] + 1
+                if depth[child] > MAX_TREE_DEPTH:
+                    raise TopologyError(
+                        f"the tree is more than {MAX_TREE_DEPTH} joints deep (at link '{child}'); the limit is "
+                        f"{MAX_TREE_DEPTH} joints from the base link to any link",
+                        source,
+                    )
                 todo.append(child)
+    reached = set(depth)
     detached = [name for name in links if name not in reached]
     if detached:
         raise TopologyError(
@@ -162,6 +279,52 @@ def _check_tree(root, source: str) -> None:
             "of their own); a URDF must be one tree",
             source,
         )
+
+
+def _numbers(text: str | None) -> list[float] | None:
+    """The numbers of an attribute such as ``xyz="0 0 1"``, or None when it is missing or unreadable."""
+    if text is None:
+        return None
+    try:
+        return [float(t) for t in text.split()]
+    except ValueError:
+        return None  # the URDF parser reports it, with its own words
+
+
+def _check_joints(root, source: str) -> None:
+    """What Pinocchio accepts but would compute wrongly: mimic joints, zero or non-finite axes, reversed limits."""
+    for joint in root.findall("joint"):
+        name, kind = joint.get("name"), joint.get("type")
+        where = describe(joint)
+        if joint.find("mimic") is not None:
+            raise ModelError(
+                f"joint '{name}' has a <mimic> element: mimic joints are not supported (their coupling would be "
+                "ignored); model the coupling with a closure, or remove the element",
+                source,
+                where,
+            )
+        if kind not in ("revolute", "continuous", "prismatic"):
+            continue
+        axis_el = joint.find("axis")
+        axis = _numbers(axis_el.get("xyz")) if axis_el is not None else None
+        if axis is not None and len(axis) == 3:
+            norm = float(np.linalg.norm(axis)) if np.all(np.isfinite(axis)) else math.nan
+            if not norm >= MIN_AXIS_NORM:
+                raise ModelError(
+                    f"joint '{name}' has the axis xyz='{axis_el.get('xyz')}': an axis must be a non-zero 3-vector of "
+                    "finite numbers (it is normalised)",
+                    source,
+                    where,
+                )
+        limit = joint.find("limit")
+        if limit is not None and kind != "continuous":
+            lower, upper = _numbers(limit.get("lower")), _numbers(limit.get("upper"))
+            if lower and upper and len(lower) == len(upper) == 1 and lower[0] > upper[0]:
+                raise ModelError(
+                    f"joint '{name}' has reversed limits: lower {lower[0]:g} is above upper {upper[0]:g} (swap them)",
+                    source,
+                    where,
+                )
 
 
 def dangling_joints(mech: Mechanism) -> list[str]:
@@ -279,9 +442,9 @@ class _Builder:
         except NotSerial as exc:
             limbs, topology, note = [], "graph", str(exc)
         task, orientation = self.task()
-        jac = self.jacobian_settings()
         positions = [np.asarray(self.data.oMi[j].translation) for j in range(1, self.model.njoints)]
         scale = max([1e-3] + [float(np.linalg.norm(p)) for p in positions])
+        jac = self.jacobian_settings(scale)
         mech = Mechanism(
             name=self.root.get("name", Path(self.source).stem),
             source=self.source,
@@ -370,9 +533,11 @@ class _Builder:
             v = np.array([float(t) for t in text.split()])
         except ValueError:
             v = np.zeros(0)
-        if v.shape != (3,) or np.linalg.norm(v) < 1e-12:
-            raise self.error(ClosureError, f"attribute {name}='{text}' must be a non-zero 3-vector", el)
-        return v / np.linalg.norm(v)
+        if v.shape != (3,) or not np.all(np.isfinite(v)) or not np.linalg.norm(v) >= MIN_AXIS_NORM:
+            raise self.error(
+                ClosureError, f"attribute {name}='{text}' must be a non-zero 3-vector of finite numbers", el
+            )
+        return v / np.linalg.norm(v)  # a non-unit axis is normalised
 
     def actuated(self) -> dict[int, int]:
         """Actuated joints: {order of declaration: dof index}."""
@@ -406,7 +571,8 @@ class _Builder:
             )
         return coords, cast(Orientation, orientation)
 
-    def jacobian_settings(self) -> JacobianSettings:
+    def jacobian_settings(self, scale: float) -> JacobianSettings:
+        """The ``<pkm:jacobian>`` settings; ``scale`` is the model size [m] that bounds the radius."""
         el = self.one("jacobian", required=False)
         if el is None:
             return JacobianSettings()
@@ -415,10 +581,21 @@ class _Builder:
             raise self.error(ModelError, f"method '{method}' must be 'eq12' or 'eq14'", el)
         rows = tuple(el.get("rows").split()) if el.get("rows") else None
         try:
-            radius = parse_quantity(el.get("radius")) if el.get("radius") else None
-            angles = tuple(parse_quantity(t) for t in el.get("angles").split()) if el.get("angles") else None
+            radius = parse_kind(el.get("radius"), "length", "radius") if el.get("radius") else None
+            angles = (
+                tuple(parse_kind(t, "angle", "angles") for t in el.get("angles").split()) if el.get("angles") else None
+            )
         except ValueError as exc:
-            raise self.error(ModelError, str(exc), el) from exc
+            raise self.error(ModelError, str(exc), el) from None
+        if radius is not None:
+            problem = "must be positive" if radius <= 0 else value_problem(radius, "length", scale)
+            if problem is not None:
+                raise self.error(ModelError, f"radius={el.get('radius')}: the size of the point set {problem}", el)
+        for text, angle in zip(el.get("angles", "").split(), angles or ()):
+            if value_problem(angle, "angle", scale) is not None:
+                raise self.error(
+                    ModelError, f"angles: {text} is more than {ANGLE_LIMIT_TURNS} turns (or not finite)", el
+                )
         independent = el.get("independent", "translation")
         if independent not in ("translation", "rotation"):
             raise self.error(ModelError, "independent must be 'translation' or 'rotation'", el)

@@ -146,19 +146,171 @@ def _close_netcdf_files() -> None:
 
 
 def open_sweep(path):
-    """Open a saved sweep as an ``xarray.Dataset`` (loaded into memory)."""
+    """Open a saved sweep as an ``xarray.Dataset`` (loaded into memory), checked by :func:`check_sweep`.
+
+    Raises:
+        SweepFileError: naming the file: missing, unreadable, not a sweep, or damaged.
+    """
     import xarray as xr
 
-    from .errors import SweepFileError
+    from .errors import PkmError, SweepFileError
 
+    if not os.path.exists(path):
+        raise SweepFileError("no such sweep file", str(path))
+    crashed = _read_in_a_child(path)
+    if crashed is not None:
+        raise SweepFileError(f"cannot read it as a sweep: the file is damaged ({crashed})", str(path))
     try:
         with xr.open_dataset(path, engine="netcdf4") as ds:
-            return ds.load()
+            ds = ds.load()
     except FileNotFoundError:
         raise SweepFileError("no such sweep file", str(path)) from None
-    except (OSError, ValueError) as exc:
-        message = f"cannot read it as a sweep (NetCDF written by 'pkm-dhj sweep'): {exc}"
+    except PkmError:
+        raise
+    except Exception as exc:  # netCDF4 and xarray raise many kinds on a file that is not theirs
+        text = " ".join(str(exc).split())[:300] or type(exc).__name__
+        message = f"cannot read it as a sweep (NetCDF written by 'pkm-dhj sweep'): {text}"
         raise SweepFileError(message, str(path)) from None
+    check_sweep(ds, str(path))
+    return ds
+
+
+READ_TIMEOUT = 120.0  # [s] a sweep file whose reading takes longer is taken for damaged
+
+
+def _read_in_a_child(path, timeout: float = READ_TIMEOUT) -> str | None:
+    """Read the file once in a forked child: None when that ends, else why not (a crash or a hang).
+
+    The HDF5 library under netCDF4 can crash or loop on a damaged file; the
+    child takes that risk instead of the command.  Python errors are left to
+    the caller's own read, which reports them.  Without ``os.fork`` nothing is checked.
+    """
+    if not hasattr(os, "fork"):
+        return None
+    import signal
+    import time
+
+    import xarray as xr
+
+    pid = os.fork()
+    if pid == 0:  # the child: read, and leave at once whatever happens
+        try:
+            import faulthandler
+
+            faulthandler.disable()  # a crash of the child is the parent's to report
+            quiet = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(quiet, 1)
+            os.dup2(quiet, 2)
+            with xr.open_dataset(path, engine="netcdf4") as ds:
+                ds.load()
+        except BaseException:
+            pass
+        os._exit(0)
+    deadline, pause, done, status = time.monotonic() + timeout, 0.001, 0, 0
+    try:
+        while True:
+            done, status = os.waitpid(pid, os.WNOHANG)
+            if done:
+                break
+            if time.monotonic() > deadline:
+                return f"reading it did not end within {timeout:g} s"
+            time.sleep(pause)
+            pause = min(2 * pause, 0.05)
+    finally:
+        if not done:
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+    if os.WIFSIGNALED(status):
+        return f"the NetCDF library crashed reading it, signal {os.WTERMSIG(status)}"
+    return None
+
+
+SWEEP_VARIABLES = ("kappa", "singular_values", "status", "residual", "joints", "pose")
+
+
+def check_sweep(ds, path: str | None = None) -> None:
+    """Refuse a dataset that is not a whole, consistent sweep: nothing is drawn from a foreign or tampered file.
+
+    Checked: the variables of :func:`make_dataset` and their dimensions, a
+    finite coordinate for every dimension and task coordinate, integer status
+    codes of :data:`~pkm_dhj.analysis.STATUS`, finite kappa >= 1, singular
+    values, joints and pose in every ok cell, and the attributes a reader uses
+    (``model_sha256``, ``task_coordinates``, ``orientation``, ``method``, ``p``, ``beta``).
+
+    Raises:
+        SweepFileError: naming the file and the first problem found.
+    """
+    from .errors import SweepFileError
+    from .rotations import ORIENTATIONS
+
+    def refuse(problem: str):
+        return SweepFileError(f"not a pkm-dhj sweep, or a damaged one: {problem}", path)
+
+    missing = [v for v in SWEEP_VARIABLES if v not in ds.data_vars]
+    if missing:
+        raise refuse(f"it has no variable {', '.join(missing)}")
+    kappa = ds["kappa"]
+    dims = tuple(str(d) for d in kappa.dims)
+    if not dims or kappa.size == 0:
+        raise refuse("kappa has no cells")
+    inner = {"singular_values": "singular_value", "joints": "joint", "pose": "pose_coordinate"}
+    for name in SWEEP_VARIABLES:
+        want = dims + ((inner[name],) if name in inner else ())
+        got = tuple(str(d) for d in ds[name].dims)
+        if got != want:
+            raise refuse(f"variable {name} has the dimensions ({', '.join(got)}), expected ({', '.join(want)})")
+        if name != "status" and ds[name].dtype.kind != "f":
+            raise refuse(f"variable {name} is of type {ds[name].dtype}, not floating point")
+    if ds["pose"].sizes["pose_coordinate"] != 6:
+        raise refuse("variable pose needs 6 pose coordinates")
+    if ds["singular_values"].sizes["singular_value"] < 1:
+        raise refuse("there are no singular values")
+    for name in dims + ("joint", "pose_coordinate"):
+        if name not in ds.coords:
+            raise refuse(f"it has no coordinate {name}")
+    names = str(ds.attrs.get("task_coordinates", " ".join(dims))).split()
+    for name in [d for d in dims if d != "sample"] + [n for n in names if n not in dims]:
+        if name not in ds.coords:
+            raise refuse(f"it has no coordinate {name}")
+        values = ds.coords[name]
+        if not set(values.dims) <= set(dims) or values.dtype.kind not in "fiu":
+            raise refuse(f"coordinate {name} is not a number along the sweep's dimensions")
+        if not np.all(np.isfinite(np.asarray(values.values, float))):
+            raise refuse(f"coordinate {name} has values that are not finite")
+    status = ds["status"]
+    if status.dtype.kind not in "iu":
+        raise refuse(f"variable status is of type {status.dtype}, not integer codes")
+    codes = np.asarray(status.values)
+    if codes.min() < 0 or codes.max() >= len(STATUS):
+        raise refuse(f"variable status has codes outside 0 to {len(STATUS) - 1} ({', '.join(STATUS)})")
+    ok = codes == 0
+    k = np.asarray(kappa.values)[ok]
+    if not np.all(np.isfinite(k) & (k >= 1.0 - 1e-12)):
+        bad = k[~(np.isfinite(k) & (k >= 1.0 - 1e-12))][0]
+        raise refuse(f"a cell of status ok has kappa {bad}, not a condition number (finite, at least 1)")
+    for name in ("singular_values", "joints", "pose"):
+        values = np.asarray(ds[name].values)[ok]
+        if not np.all(np.isfinite(values)):
+            raise refuse(f"a cell of status ok has {name} that are not finite")
+    if not np.all(np.asarray(ds["singular_values"].values)[ok] >= 0):
+        raise refuse("a cell of status ok has a negative singular value")
+    attrs = ds.attrs
+    digest = str(attrs.get("model_sha256", ""))
+    if len(digest) != 64 or any(c not in "0123456789abcdef" for c in digest):
+        raise refuse("it has no model_sha256 attribute (the SHA-256 of the model it was made with)")
+    if str(attrs.get("orientation", "zxz")) not in ORIENTATIONS:
+        raise refuse(
+            f"attribute orientation is '{str(attrs.get('orientation'))[:40]}', not one of {sorted(ORIENTATIONS)}"
+        )
+    if str(attrs.get("method", "eq12")) not in ("eq12", "eq14"):
+        raise refuse(f"attribute method is '{str(attrs.get('method'))[:40]}', not eq12 or eq14")
+    try:
+        p = float(attrs["p"]) if "p" in attrs else 1.0
+        beta = np.asarray(attrs["beta"], float).ravel() if "beta" in attrs else np.zeros(3)
+    except (TypeError, ValueError):
+        raise refuse("attribute p or beta is not a number") from None
+    if not (math.isfinite(p) and p > 0) or beta.shape != (3,) or not np.all(np.isfinite(beta)):
+        raise refuse("attribute p must be a positive length and beta three finite angles")
 
 
 def figures_of_merit(ds) -> dict[str, float]:
@@ -190,4 +342,4 @@ def figures_of_merit(ds) -> dict[str, float]:
     }
 
 
-__all__ = ["coordinate_attrs", "make_dataset", "spec_of", "save", "open_sweep", "figures_of_merit"]
+__all__ = ["coordinate_attrs", "make_dataset", "spec_of", "save", "open_sweep", "check_sweep", "figures_of_merit"]

@@ -104,6 +104,35 @@ def resolve_package_uri(path: str | Path) -> Path:
     raise ModelError(f"package '{name}' has no file '{relative}' in {', '.join(str(r) for r in roots)}", text)
 
 
+def not_utf8(data: bytes, exc: UnicodeDecodeError) -> str:
+    """``not UTF-8 text: byte 0xe9 at line 3, column 7 ...``: the problem of a failed decoding of ``data``."""
+    line = data.count(b"\n", 0, exc.start) + 1
+    column = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+    return (
+        f"not UTF-8 text: byte 0x{data[exc.start]:02x} at line {line}, column {column} cannot be decoded "
+        "(save the file as UTF-8)"
+    )
+
+
+def read_limited(path: Path, limit: int, error=ModelError) -> str:
+    """The text of a UTF-8 file (a byte-order mark allowed) of at most ``limit`` bytes.
+
+    Raises:
+        error: naming the file: unreadable, too large, or not UTF-8.
+    """
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read(limit + 1)
+    except OSError as exc:
+        raise error(f"cannot read the file ({exc.strerror})", str(path)) from None
+    if len(data) > limit:
+        raise error(f"the file is larger than {limit / 2**20:g} MiB, the limit for this kind of file", str(path))
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise error(not_utf8(data, exc), str(path)) from None
+
+
 def names_of(value) -> tuple[str, ...] | None:
     if value is None:
         return None
@@ -112,4 +141,4 @@ def names_of(value) -> tuple[str, ...] | None:
     return tuple(str(v) for v in value)
 
 
-__all__ = ["NAMESPACE", "describe", "Overrides", "resolve_package_uri", "names_of"]
+__all__ = ["NAMESPACE", "describe", "Overrides", "resolve_package_uri", "names_of", "not_utf8", "read_limited"]

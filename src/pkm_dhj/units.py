@@ -15,6 +15,11 @@ _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-z
 ANGLE_UNITS = {"deg", "rad"}
 LENGTH_UNITS = {"m", "mm", "cm"}
 
+TURN = 2.0 * math.pi
+LENGTH_LIMIT = 1e5  # lengths (task positions, prismatic actuators, p, radius) up to this many model sizes
+ANGLE_LIMIT_TURNS = 100  # angles up to this many turns; beyond, a value means nothing (and would not end)
+ANGLE_LIMIT = ANGLE_LIMIT_TURNS * TURN  # [rad]
+
 
 def parse_quantity(text: str) -> float:
     """Value in SI units (m or rad) of ``text`` such as ``"636.4mm"`` or ``"20deg"``."""
@@ -55,18 +60,51 @@ def coordinate_kind(name: str) -> str:
 
 
 def parse_assignments(items, what: str) -> dict[str, str]:
-    """``["z=636.4mm", ...]`` (or one string of them) -> {"z": "636.4mm", ...}."""
+    """``["z=636.4mm", ...]`` (or one string of them) -> {"z": "636.4mm", ...}.
+
+    Raises:
+        CoordinateError: an item is not NAME=VALUE, or a name is given twice.
+    """
     from .errors import CoordinateError
 
     if isinstance(items, str):
         items = items.replace(",", " ").split()
-    out = {}
+    out: dict[str, str] = {}
     for item in items or ():
         name, sep, value = str(item).partition("=")
         if not sep:
             raise CoordinateError(f"{what} '{item}' must look like NAME=VALUE, e.g. z=636.4mm or theta=20deg")
-        out[name.strip()] = value.strip()
+        name = name.strip()
+        if name in out:
+            raise CoordinateError(f"{what} {name} is given twice ({name}={out[name]} and {name}={value.strip()})")
+        out[name] = value.strip()
     return out
+
+
+def value_problem(value: float, kind: str, length_scale: float) -> str | None:
+    """Why a value is refused (not finite, or far outside the model's scale), or None when it is acceptable.
+
+    ``kind`` is ``"length"`` [m] (limit: :data:`LENGTH_LIMIT` times ``length_scale``,
+    the model size) or ``"angle"`` [rad] (limit: :data:`ANGLE_LIMIT_TURNS` turns).
+    """
+    if not math.isfinite(value):
+        return f"{value} is not a finite number"
+    if kind == "length":
+        limit = LENGTH_LIMIT * length_scale
+        if abs(value) > limit:
+            return (
+                f"{value:.6g} m is far outside the model: lengths are limited to {LENGTH_LIMIT:g} times the "
+                f"model size ({length_scale:.4g} m), i.e. to +-{limit:.4g} m"
+            )
+    elif abs(value) > ANGLE_LIMIT:
+        return f"{value:.6g} rad is more than {ANGLE_LIMIT_TURNS} turns: angles are limited to +-{ANGLE_LIMIT:.6g} rad"
+    return None
+
+
+def reduce_angle(value: float) -> float:
+    """An angle beyond a full turn, reduced modulo a turn to [-180 deg, 180 deg] (370 deg -> 10 deg, 710 deg -> -10
+    deg); an angle within a turn is left as it is (200 deg stays 200 deg)."""
+    return math.remainder(value, TURN) if abs(value) > TURN else value
 
 
 def parse_pose(items) -> dict[str, float]:
@@ -81,6 +119,6 @@ def parse_pose(items) -> dict[str, float]:
     for name, text in texts.items():
         try:
             out[name] = parse_kind(text, coordinate_kind(name), name) if isinstance(text, str) else float(text)
-        except ValueError as exc:
-            raise CoordinateError(str(exc)) from None
+        except (TypeError, ValueError) as exc:
+            raise CoordinateError(f"{name}: {exc}" if isinstance(exc, TypeError) else str(exc)) from None
     return out

@@ -35,6 +35,7 @@ class Server:
     def __init__(self, port: int | None = None):
         cmd = [sys.executable, "-u", "-m", "pkm_dhj.viewer", "--serve"]
         if port is not None:
+            check_port(int(port))
             cmd += ["--port", str(int(port))]
         env = dict(os.environ)
         src = str(Path(__file__).resolve().parents[2])  # the directory holding the pkm_dhj package
@@ -81,10 +82,9 @@ class Server:
             from ..errors import ViewerError
 
             where = f" on port {port} (option --port)" if port is not None else ""
-            raise ViewerError(
-                f"the meshcat server did not start{where} (exit code {self.proc.returncode}): "
-                f"{self._stderr.text().strip()[-2000:] or 'no message'}"
-            )
+            told = [line.strip() for line in self._stderr.text().splitlines() if line.strip()]
+            said = told[-1][-500:] if told else "no message"  # the child's last line says why
+            raise ViewerError(f"the meshcat server did not start{where} (exit code {self.proc.returncode}): {said}")
         return urls["zmq_url"], urls["web_url"]
 
     @property
@@ -112,6 +112,26 @@ class Server:
                 with contextlib.suppress(OSError, ValueError):
                     stream.close()
         self._stderr.close()
+
+
+def check_port(port: int) -> None:
+    """Refuse a web port that is already taken on 127.0.0.1 (ViewerError naming --port), before any child starts."""
+    import errno
+    import socket
+
+    from ..errors import ViewerError
+
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as the web server binds it
+        try:
+            probe.bind((LOCALHOST, port))
+        except OSError as exc:
+            if exc.errno == errno.EADDRINUSE:
+                raise ViewerError(
+                    f"port {port} (option --port) is already in use on {LOCALHOST}: choose another port, or leave "
+                    "out --port to take a free one"
+                ) from None
+            raise ViewerError(f"cannot listen on port {port} (option --port): {exc.strerror}") from None
 
 
 class _TempLog:
@@ -170,7 +190,11 @@ def serve(argv=None) -> None:
                 pass
         os._exit(0)
 
-    bridge = LoopbackBridge(host=LOCALHOST, port=args.port)
+    try:
+        bridge = LoopbackBridge(host=LOCALHOST, port=args.port)
+    except OSError as exc:  # one line for the parent's message, not a traceback
+        print(f"cannot listen on {LOCALHOST} port {args.port}: {exc.strerror or exc}", file=sys.stderr, flush=True)
+        raise SystemExit(3) from None
     threading.Thread(target=watchdog, daemon=True).start()
     print(f"zmq_url={bridge.zmq_url}", flush=True)
     print(f"web_url={bridge.web_url}", flush=True)

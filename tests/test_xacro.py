@@ -1,0 +1,58 @@
+"""Parametric models with xacro: the expanded defaults equal the bundled URDFs; arguments reach the geometry."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import pkm_dhj
+from pkm_dhj.workspace import sweep
+
+GRIDS = {
+    "3rps": ["z=536.4mm:736.4mm:5", "theta=0:40deg:5", "psi=0:360deg:9"],
+    "tricept": ["x=-0.5:0.5:5", "y=-0.5:0.5:5", "z=1.0:1.2:3"],
+}
+
+
+@pytest.mark.parametrize("name", sorted(GRIDS))
+def test_expanded_defaults_equal_the_bundled_model(mechanisms, name):
+    mech = pkm_dhj.load(f"models/{name}.urdf.xacro")
+    a = sweep(mech, GRIDS[name], progress=False)
+    b = sweep(mechanisms[name], GRIDS[name], progress=False)
+    np.testing.assert_array_equal(a["status"].values, b["status"].values)
+    ok = a["status"].values == 0
+    assert ok.any()
+    np.testing.assert_allclose(a["kappa"].values[ok], b["kappa"].values[ok], rtol=1e-12, atol=0)
+
+
+def test_arguments_with_units_reach_the_geometry():
+    """a = 300 mm: the platform joint circle is wider, so the point set p (its radius) follows."""
+    wide = pkm_dhj.load("models/3rps.urdf.xacro", args={"a": "300mm"})
+    assert pkm_dhj.make_spec(wide).p == pytest.approx(0.3, rel=1e-12)
+    same = pkm_dhj.load("models/3rps.urdf.xacro", args={"a": 0.25})
+    assert pkm_dhj.make_spec(same).p == pytest.approx(0.25, rel=1e-12)
+
+
+def test_undeclared_argument_is_refused():
+    with pytest.raises(pkm_dhj.ModelError, match=r"xacro arguments \['radius'\] are not declared.*a \(default 0.25\)"):
+        pkm_dhj.load("models/3rps.urdf.xacro", args={"radius": 0.3})
+
+
+def test_cli_arg_option(capsys):
+    import json
+
+    from pkm_dhj.cli import main
+
+    argv = [
+        "kappa",
+        "models/3rps.urdf.xacro",
+        "--arg",
+        "a=300mm",
+        "--pose",
+        "z=636.4mm",
+        "theta=10deg",
+        "psi=0",
+        "--json",
+    ]
+    assert main(argv) == 0
+    assert json.loads(capsys.readouterr().out)["p"] == pytest.approx(0.3)
