@@ -14,9 +14,19 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .cli_inputs import (  # noqa: F401
+    MAX_CSV_FIELD,
+    _image_formats,
+    parse_length,
+    parse_values,
+    port_number,
+    positive_int,
+    read_poses,
+    warn_unitless,
+)
 from .errors import CoordinateError, OptionError
 from .files import check_output, remove_pending
-from .units import coordinate_kind, parse_assignments, parse_kind, parse_pose
+from .units import coordinate_kind, parse_pose
 
 if TYPE_CHECKING:
     from .mechanism import Mechanism
@@ -157,160 +167,6 @@ def model_options(args) -> dict:
             design[name.strip()] = value.strip()
         out["args"] = design
     return out
-
-
-def parse_values(mech: Mechanism, items) -> dict[str, float]:
-    """Actuator values, in m for prismatic and rad for revolute actuators."""
-    kinds = dict(zip(mech.actuator_names, mech.actuator_kinds))
-    out = {}
-    for name, text in parse_assignments(items, "actuator value").items():
-        try:
-            out[name] = parse_kind(text, "length" if kinds.get(name) == "prismatic" else "angle", name)
-        except ValueError as exc:
-            raise CoordinateError(str(exc)) from None
-    return out
-
-
-def parse_length(text: str | None, what: str) -> float | None:
-    if text is None:
-        return None
-    try:
-        return parse_kind(text, "length", what)
-    except ValueError as exc:
-        raise OptionError(str(exc)) from None
-
-
-MAX_CSV_FIELD = 128 * 1024  # characters in one field of a pose file (the csv module's own limit)
-
-
-def read_poses(mech: Mechanism, path: str) -> np.ndarray:
-    """Task poses (P, f) from a CSV file whose header names the task coordinates (values in SI).
-
-    The file is UTF-8 (a byte-order mark is allowed).  Values must be finite
-    and within the model's scale (see :func:`pkm_dhj.configuration.checked_task`);
-    angles beyond a full turn draw the warning a bare number on ``--pose`` draws
-    and are reduced modulo a turn.
-
-    Raises:
-        CoordinateError: naming the file (and the line) and the problem.
-    """
-    import csv
-    import io
-
-    from .sources import not_utf8
-    from .units import ANGLE_LIMIT, LENGTH_LIMIT, reduce_angle, value_problem
-
-    try:
-        with open(path, "rb") as handle:
-            data = handle.read()
-    except OSError as exc:
-        raise CoordinateError(f"{path}: cannot read the pose file ({exc.strerror})") from None
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise CoordinateError(f"{path}: {not_utf8(data, exc)}") from None
-    reader = csv.reader(io.StringIO(text, newline=""))
-    previous = csv.field_size_limit(MAX_CSV_FIELD)
-    try:
-        rows = list(reader)
-    except csv.Error as exc:
-        raise CoordinateError(f"{path}, line {reader.line_num}: cannot read it as CSV ({exc})") from None
-    finally:
-        csv.field_size_limit(previous)
-    if not rows:
-        raise CoordinateError(f"{path}: empty pose file")
-    header = [h.strip() for h in rows[0]]
-    missing = [c for c in mech.task if c not in header]
-    if missing:
-        shown = ",".join(h[:40] for h in header[:20])
-        raise CoordinateError(
-            f"{path}: the header must name the task coordinates {' '.join(mech.task)}; missing {' '.join(missing)} "
-            f"(the header is '{shown[:200]}')"
-        )
-    twice = [c for c in mech.task if header.count(c) > 1]
-    if twice:
-        raise CoordinateError(f"{path}: the header names {' '.join(twice)} more than once")
-    columns = [header.index(c) for c in mech.task]
-    out, lines = [], []
-    for number, row in enumerate(rows[1:], start=2):
-        if not row:
-            continue
-        try:
-            out.append([float(row[k]) for k in columns])
-        except (ValueError, IndexError):
-            shown = ",".join(row)
-            shown = shown if len(shown) <= 200 else shown[:200] + " ..."
-            raise CoordinateError(
-                f"{path}, line {number}: needs a number for each of {' '.join(mech.task)}, got {shown}"
-            ) from None
-        lines.append(number)
-    poses = np.array(out, float).reshape(-1, len(mech.task))
-    for k, name in enumerate(mech.task):
-        kind = coordinate_kind(name)
-        limit = LENGTH_LIMIT * mech.length_scale if kind == "length" else ANGLE_LIMIT
-        bad = np.flatnonzero(~(np.abs(poses[:, k]) <= limit))  # NaN too
-        if bad.size:
-            problem = value_problem(float(poses[bad[0], k]), kind, mech.length_scale)
-            raise CoordinateError(f"{path}, line {lines[bad[0]]}: {name}: {problem} (model {mech.source})")
-    for k, name in enumerate(mech.task):  # warnings once every value is known to be accepted
-        kind = coordinate_kind(name)
-        if kind == "angle":
-            beyond = np.flatnonzero(np.abs(poses[:, k]) > 2 * math.pi)
-            if beyond.size:
-                first = float(poses[beyond[0], k])
-                more = f" ({beyond.size - 1} more values of {name} beyond a turn)" if beyond.size > 1 else ""
-                print(
-                    f"pkm-dhj: warning: {path}, line {lines[beyond[0]]}: {name}: {first:g} has no unit and is read as "
-                    f"{first:g} rad (pose files are in SI units); did you mean {first:g}deg = "
-                    f"{math.radians(first):.6g} rad?{more}",
-                    file=sys.stderr,
-                )
-                poses[:, k] = [reduce_angle(float(v)) for v in poses[:, k]]
-    return poses
-
-
-def _image_formats() -> set[str]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib.backend_bases import FigureCanvasBase
-
-    return set(FigureCanvasBase.get_supported_filetypes())
-
-
-def warn_unitless(items, what: str) -> None:
-    """Warn about bare numbers that are probably missing a unit (angles beyond a turn)."""
-    from .units import ANGLE_LIMIT
-
-    for item in items or ():
-        name, _, text = str(item).partition("=")
-        if coordinate_kind(name.strip()) != "angle":
-            continue
-        for value in text.replace(",", ":").split(":")[:2]:
-            try:
-                number = float(value)
-            except ValueError:
-                continue
-            if 2 * math.pi < abs(number) <= ANGLE_LIMIT:  # beyond the limit the value is refused anyway
-                print(
-                    f"pkm-dhj: warning: {what} {name.strip()}: {value} has no unit and is read as {value} rad; "
-                    f"did you mean {value}deg?",
-                    file=sys.stderr,
-                )
-
-
-def port_number(text: str) -> int:
-    value = int(text)
-    if not 1 <= value <= 65535:
-        raise argparse.ArgumentTypeError(f"a port is a number from 1 to 65535, got {text}")
-    return value
-
-
-def positive_int(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text}")
-    return value
 
 
 def _solve(mech: Mechanism, args):

@@ -1,0 +1,231 @@
+"""Checks of a model's text and URDF tree before Pinocchio sees it: encoding, size, well-formed XML, one connected
+tree of named links, sane joints (limits, axes, no mimic), a bounded depth, and urdfdom's own messages folded in.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import re
+import sys
+import tempfile
+import warnings
+
+import numpy as np
+import pinocchio as pin
+from lxml import etree
+
+from .errors import ModelError, NameNotFound, TopologyError
+from .sources import describe, not_utf8
+
+MAX_MODEL_BYTES = 64 * 2**20  # a model file larger than this is refused
+MAX_TREE_DEPTH = 500  # joints from the base link to the farthest link (Pinocchio's parser recurses, and crashes
+#                       on chains of a few thousand)
+MIN_AXIS_NORM = 1e-9  # a joint or closure axis shorter than this is refused as zero; others are normalised
+
+
+def _text_of(xml, source: str) -> str:
+    """The model text: ``str``, or UTF-8 ``bytes``; at most :data:`MAX_MODEL_BYTES`."""
+    if isinstance(xml, (bytes, bytearray)):
+        data = bytes(xml)
+        try:
+            xml = data.decode("utf-8-sig")
+        except UnicodeDecodeError as exc:
+            raise ModelError(not_utf8(data, exc), source) from None
+    if not isinstance(xml, str):
+        raise ModelError(f"a model is URDF text, not {type(xml).__name__}", source)
+    if len(xml) > MAX_MODEL_BYTES:
+        raise ModelError(f"the model is larger than {MAX_MODEL_BYTES / 2**20:g} MiB, the limit for a model", source)
+    return xml
+
+
+def _parse_xml(xml: str, source: str):
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, remove_comments=True)
+    try:
+        root = etree.fromstring(xml.encode("utf-8"), parser)
+    except UnicodeEncodeError as exc:
+        raise ModelError(f"not valid text: {exc.reason} at character {exc.start}", source) from None
+    except (etree.LxmlError, ValueError, LookupError) as exc:  # LookupError: an unknown declared encoding
+        raise ModelError(f"not well-formed XML: {exc}", source) from None
+    if root is None:
+        raise ModelError("not well-formed XML: no root element", source)
+    if etree.QName(root).localname != "robot":
+        raise ModelError("the root element must be <robot>", source, describe(root))
+    return root
+
+
+def _pinocchio_model(xml: str, source: str) -> pin.Model:
+    """Pinocchio's model of the URDF; what its URDF parser (urdfdom) prints on stderr is folded into the error."""
+    failure: Exception | None = None
+    with _captured_stderr() as said:
+        try:
+            model = pin.buildModelFromXML(xml)
+        except Exception as exc:  # pinocchio raises RuntimeError/ValueError with its own text
+            failure = exc
+    errors, others = _parser_messages(said.text)
+    if failure is not None:
+        why = (
+            f"not a valid URDF: the URDF parser says: {errors}"
+            if errors
+            else f"Pinocchio could not build the model: {failure}"
+        )
+        raise ModelError(why, source) from None
+    if errors or others:  # the model was built all the same (e.g. a visual element was skipped): kept, said once
+        warnings.warn(f"{source}: the URDF parser says: {'; '.join(m for m in (errors, others) if m)}", stacklevel=3)
+    return model
+
+
+class _Captured:
+    text = ""
+
+
+@contextlib.contextmanager
+def _captured_stderr():
+    """Capture what C and C++ code writes to file descriptor 2 (``said.text`` after the block)."""
+    said = _Captured()
+    try:
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except (OSError, ValueError, AttributeError):  # no usable stderr: nothing to capture
+        yield said
+        return
+    with tempfile.TemporaryFile() as log:
+        os.dup2(log.fileno(), 2)
+        try:
+            yield said
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            log.seek(0)
+            said.text = log.read(1 << 16).decode("utf-8", "replace")
+
+
+def _parser_messages(text: str) -> tuple[str, str]:
+    """The errors and the other messages of urdfdom's console output, each as one line (source lines dropped)."""
+    errors: list[str] = []
+    others: list[str] = []
+    for line in re.sub(r"\x1b\[[0-9;]*m", "", text).splitlines():
+        line = line.strip()
+        if not line or re.match(r"^at line \d+ in ", line):
+            continue
+        kind, sep, message = line.partition(":")
+        target = errors if sep and kind.strip().lower() == "error" else others
+        message = " ".join((message if sep and kind.strip().lower() in ("error", "warning", "info") else line).split())
+        if message and message not in target:
+            target.append(message)
+    return "; ".join(errors)[:1000], "; ".join(others)[:1000]
+
+
+def _check_tree(root, source: str) -> None:
+    """Names exist, every link has at most one parent, one tree of bounded depth (Pinocchio does not check)."""
+    for el in root.findall("link"):
+        if not (el.get("name") or "").strip():
+            raise ModelError("a <link> has no name (attribute name=...)", source, describe(el))
+    for el in root.findall("joint"):
+        if not (el.get("name") or "").strip():
+            raise ModelError("a <joint> has no name (attribute name=...)", source, describe(el))
+    links = [el.get("name") for el in root.findall("link")]
+    link_set = set(links)
+    seen = set()
+    for name, el in zip(links, root.findall("link")):
+        if name in seen:
+            raise TopologyError(f"link '{name}' is defined twice", source, describe(el))
+        seen.add(name)
+    joints_seen: set[str] = set()
+    for el in root.findall("joint"):
+        if el.get("name") in joints_seen:
+            raise TopologyError(f"joint '{el.get('name')}' is defined twice", source, describe(el))
+        joints_seen.add(el.get("name"))
+    parent_of: dict[str, str] = {}
+    for joint in root.findall("joint"):
+        jname = joint.get("name")
+        for role in ("parent", "child"):
+            el = joint.find(role)
+            if el is None or el.get("link") is None:
+                raise ModelError(f"joint '{jname}' has no <{role} link=...>", source, describe(joint))
+            if el.get("link") not in link_set:
+                raise NameNotFound("link", el.get("link"), link_set, source, describe(joint))
+        child = joint.find("child").get("link")
+        if child in parent_of:
+            raise TopologyError(
+                f"link '{child}' has two parent joints, '{parent_of[child]}' and '{jname}'. A URDF must be a "
+                "tree: describe the second connection as a <pkm:closure> between two frames instead",
+                source,
+                describe(joint),
+            )
+        parent_of[child] = jname
+    roots = [name for name in links if name not in parent_of]
+    if len(roots) != 1:
+        raise TopologyError(f"the URDF must have exactly one root link; it has {roots}", source)
+    children: dict[str, list[str]] = {}
+    for joint in root.findall("joint"):
+        children.setdefault(joint.find("parent").get("link"), []).append(joint.find("child").get("link"))
+    depth = {roots[0]: 0}
+    todo = [roots[0]]
+    while todo:
+        link = todo.pop()
+        for child in children.get(link, []):
+            if child not in depth:
+                depth[child] = depth[link] + 1
+                if depth[child] > MAX_TREE_DEPTH:
+                    raise TopologyError(
+                        f"the tree is more than {MAX_TREE_DEPTH} joints deep (at link '{child}'); the limit is "
+                        f"{MAX_TREE_DEPTH} joints from the base link to any link",
+                        source,
+                    )
+                todo.append(child)
+    reached = set(depth)
+    detached = [name for name in links if name not in reached]
+    if detached:
+        raise TopologyError(
+            f"links {detached} are not connected to the base link '{roots[0]}' (their joints form a cycle "
+            "of their own); a URDF must be one tree",
+            source,
+        )
+
+
+def _numbers(text: str | None) -> list[float] | None:
+    """The numbers of an attribute such as ``xyz="0 0 1"``, or None when it is missing or unreadable."""
+    if text is None:
+        return None
+    try:
+        return [float(t) for t in text.split()]
+    except ValueError:
+        return None  # the URDF parser reports it, with its own words
+
+
+def _check_joints(root, source: str) -> None:
+    """What Pinocchio accepts but would compute wrongly: mimic joints, zero or non-finite axes, reversed limits."""
+    for joint in root.findall("joint"):
+        name, kind = joint.get("name"), joint.get("type")
+        where = describe(joint)
+        if joint.find("mimic") is not None:
+            raise ModelError(
+                f"joint '{name}' has a <mimic> element: mimic joints are not supported (their coupling would be "
+                "ignored); model the coupling with a closure, or remove the element",
+                source,
+                where,
+            )
+        if kind not in ("revolute", "continuous", "prismatic"):
+            continue
+        axis_el = joint.find("axis")
+        axis = _numbers(axis_el.get("xyz")) if axis_el is not None else None
+        if axis is not None and len(axis) == 3:
+            norm = float(np.linalg.norm(axis)) if np.all(np.isfinite(axis)) else math.nan
+            if not norm >= MIN_AXIS_NORM:
+                raise ModelError(
+                    f"joint '{name}' has the axis xyz='{axis_el.get('xyz')}': an axis must be a non-zero 3-vector of "
+                    "finite numbers (it is normalised)",
+                    source,
+                    where,
+                )
+        limit = joint.find("limit")
+        if limit is not None and kind != "continuous":
+            lower, upper = _numbers(limit.get("lower")), _numbers(limit.get("upper"))
+            if lower and upper and len(lower) == len(upper) == 1 and lower[0] > upper[0]:
+                raise ModelError(
+                    f"joint '{name}' has reversed limits: lower {lower[0]:g} is above upper {upper[0]:g} (swap them)",
+                    source,
+                    where,
+                )
