@@ -31,3 +31,8 @@ def test_continuation_to_a_far_target_is_bounded(mechanisms):
 def test_sweep_too_big_for_memory_is_refused_before_allocating(mechanisms):
     with pytest.raises(pkm_dhj.CoordinateError, match=r"1,000,000,000 poses needs about 135 GiB .* smaller grid"):
         sweep(mechanisms["3rps"], ["z=0.5:0.7:1000", "theta=0:0.5:1000", "psi=0:6:1000"])
+
+
+def test_absurd_point_set_size_is_refused_in_the_python_api(mechanisms):
+    with pytest.raises(pkm_dhj.OptionError, match="the size p = 1e\\+300 m of the point set is beyond"):
+        pkm_dhj.make_spec(mechanisms["3rps"], p=1e300)

@@ -206,6 +206,13 @@ def make_spec(
         )
     if not (np.isfinite(p) and p > 0):
         raise OptionError(f"the size p of the point set must be a positive length, got {p}")
+    from .units import LENGTH_LIMIT
+
+    if p > LENGTH_LIMIT * mech.length_scale:
+        raise OptionError(
+            f"the size p = {p:.3g} m of the point set is beyond {LENGTH_LIMIT:.0e} times the model size "
+            f"({mech.length_scale:.3g} m) of {mech.name}"
+        )
     beta_from = "user" if beta is not None else "model file" if settings.angles is not None else beta_note
     beta = tuple(beta) if beta is not None else settings.angles if settings.angles is not None else beta_default
     if len(beta) != 3 or not np.all(np.isfinite(beta)):
