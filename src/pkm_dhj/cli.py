@@ -7,6 +7,7 @@ are accepted: ``--pose z=636.4mm theta=20deg psi=30deg``.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import sys
@@ -438,6 +439,12 @@ def main(argv=None) -> int:
             exc = exc.with_remedy("use --no-limits to ignore them")
         _error(str(exc))
         return 2
+    except BrokenPipeError:  # the reader went away (``pkm-dhj ... | head``): stop quietly
+        import os
+
+        with contextlib.suppress(OSError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
     except OSError as exc:
         _error(str(exc))
         return 2
