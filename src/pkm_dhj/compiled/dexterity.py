@@ -332,7 +332,14 @@ def limb_rows(lt, R, p, axis, R_p, origin, w) -> int:
 
 @njit(**JIT)
 def singularity(f, m_J, L, w) -> int:
-    """OK, or the kind of singularity of J (w.J, m_J x 6) at a pose (``analysis._maybe_singular``, then which)."""
+    """OK, or the kind of singularity of J (w.J, m_J x 6) at a pose (:func:`classify`'s first value)."""
+    return classify(f, m_J, L, w)[0]
+
+
+@njit(**JIT)
+def classify(f, m_J, L, w) -> tuple[int, bool]:
+    """OK, or the kind of singularity of J (w.J, m_J x 6) at a pose (``analysis._maybe_singular``, then which),
+    and whether w.A and w.piv hold the LU factors of a square J (for :func:`eq12_factored`)."""
     J, Jn, Gram, A, piv, work, s = w.J, w.Jn, w.Gram, w.A, w.piv, w.work, w.s
     six = J.shape[1]  # a variable, not the literal 6: a literal argument would compile the helpers again
     if m_J == 6:
@@ -345,17 +352,20 @@ def singularity(f, m_J, L, w) -> int:
                 w2 += J[a, 3 + k] * J[a, 3 + k]
             norm = math.sqrt(L**2 * r2 + w2)
             prod *= norm if norm > 0.0 else 1.0
-        measure = abs(det(J, six, A, piv)) * L**3 / prod
+        determinant = det(J, six, A, piv)
+        factored = determinant != 0.0  # (det is 0 where the LU met a zero pivot)
+        measure = abs(determinant) * L**3 / prod
     else:
+        factored = False
         unit_free(J, m_J, L, Jn)
         gram(Jn, m_J, six, Gram)
         measure = math.sqrt(abs(det(Gram, six, A, piv)))
     if not measure < 1e3 * SINGULAR_TOL * m_J**3:
-        return OK
+        return OK, factored
     unit_free(J, m_J, L, Jn)
     k_s = singular_values(Jn, m_J, six, work, s)
     if not s[k_s - 1] < SINGULAR_TOL * s[0]:
-        return OK
+        return OK, factored
     lost = False
     rc = 6 - f
     n_c_rows = m_J - f
@@ -363,23 +373,33 @@ def singularity(f, m_J, L, w) -> int:
         unit_free(J[f:], n_c_rows, L, Jn)
         k_c = singular_values(Jn, n_c_rows, six, work, s)
         lost = s[min(rc, k_c) - 1] / s[0] < SINGULAR_TOL
-    return SINGULAR_CONSTRAINT if lost else SINGULAR_ACTUATION
+    return (SINGULAR_CONSTRAINT if lost else SINGULAR_ACTUATION), factored
 
 
 @njit(**JIT)
 def eq12(J_pa0, f, m_J, R_p, want_J_pa, w) -> tuple[bool, int]:
+    """Eq. 12 at a pose (:func:`eq12_factored` without J's factors at hand)."""
+    return eq12_factored(J_pa0, f, m_J, R_p, want_J_pa, False, w)
+
+
+@njit(**JIT)
+def eq12_factored(J_pa0, f, m_J, R_p, want_J_pa, factored, w) -> tuple[bool, int]:
     """Eq. 12 at a pose: M = J_pa0 Ad^T (J^T J)^-1 J_a^T, its singular values (w.s_ok, those of J_pa)
-    and J_pa = M^-1 (w.Mm, when wanted); returns whether J_pa is regular and the sign of det(M)."""
+    and J_pa = M^-1 (w.Mm, when wanted); returns whether J_pa is regular and the sign of det(M).
+
+    ``factored``: w.A and w.piv hold the LU factors of the square J already (:func:`singularity`'s).
+    """
     J, A, piv, rhs, G, D = w.J, w.A, w.piv, w.rhs, w.G, w.D
     Mm, Gram, work, s, s_ok, Dw = w.Mm, w.Gram, w.work, w.s, w.s_ok, w.Dw
     six = A.shape[0]  # 6, as a variable (see singularity)
-    if m_J == 6:
-        for a in range(6):
-            for b in range(6):
-                A[a, b] = J[a, b]
-    else:
-        gram(J, m_J, six, A)
-    lu_factor(A, six, piv)
+    if not factored:
+        if m_J == 6:
+            for a in range(6):
+                for b in range(6):
+                    A[a, b] = J[a, b]
+        else:
+            gram(J, m_J, six, A)
+        lu_factor(A, six, piv)
     for col in range(f):
         for a in range(6):
             rhs[a] = (1.0 if a == col else 0.0) if m_J == 6 else J[col, a]
@@ -492,13 +512,13 @@ def evaluate_limbs(lt, fk, R_s, p_s, code, out, want_J_pa, ref_mode) -> None:
             code[i] = SINGULAR_LIMB
             which[i] = limb
             continue
-        kind = singularity(f, m_J, L, w)
+        kind, factored = classify(f, m_J, L, w)
         if kind != OK:
             code[i] = kind
             which[i] = 0
             continue
         if method == 0:
-            good, sign = eq12(J_pa0, f, m_J, R_s[i], want_J_pa, w)
+            good, sign = eq12_factored(J_pa0, f, m_J, R_s[i], want_J_pa, factored, w)
         else:
             good, sign = eq14(f, independent, w)
         mc = mode_code(sign, l_ptr, l_has_mode, limb_sign)

@@ -270,31 +270,126 @@ def gram(M, m, n, out) -> None:
 
 @njit(**JIT)
 def sym_eigvals(A, n, out) -> None:
-    """Eigenvalues of the symmetric ``A[:n, :n]`` (destroyed), descending, by cyclic Jacobi rotations."""
-    for _sweep in range(60):
-        off = 0.0
-        scale = 0.0
-        for i in range(n):
-            scale += A[i, i] * A[i, i]
-            for j in range(i + 1, n):
-                off += A[i, j] * A[i, j]
-        if off <= 1e-36 * scale or off == 0.0:
-            break
-        for p in range(n - 1):
-            for q in range(p + 1, n):
-                apq = A[p, q]
-                if apq == 0.0:
-                    continue
-                c, s = jacobi_rotation((A[q, q] - A[p, p]) / (2.0 * apq))
-                rotate_columns(A, n, p, q, c, s)
-                for k in range(n):
-                    apk = A[p, k]
-                    aqk = A[q, k]
-                    A[p, k] = c * apk - s * aqk
-                    A[q, k] = s * apk + c * aqk
+    """Eigenvalues of the symmetric ``A[:n, :n]`` (destroyed), descending.
+
+    Householder reduction to tridiagonal form, then implicit QL iterations
+    with Wilkinson shifts (the eigenvalues of ``np.linalg.eigvalsh`` to
+    rounding: an absolute error of a few eps ||A||).  A is scaled to a largest
+    entry of one first, so that the squares the iterations form neither overflow
+    nor underflow.
+    """
+    scale = 0.0
     for i in range(n):
-        out[i] = A[i, i]
+        for j in range(n):
+            scale = max(scale, abs(A[i, j]))
+    if scale == 0.0 or scale != scale:
+        for i in range(n):
+            out[i] = A[i, i]
+        return
+    inverse = 1.0 / scale
+    for i in range(n):
+        for j in range(n):
+            A[i, j] *= inverse
+    tridiagonal(A, n, out)
+    tridiagonal_eigvals(A, n, out)
+    for i in range(n):
+        out[i] *= scale
     sort_descending(out, n)
+
+
+@njit(**JIT)
+def tridiagonal(A, n, d) -> None:
+    """Reduce the symmetric ``A[:n, :n]`` to tridiagonal form by Householder reflections H A H.
+
+    Leaves the diagonal in ``d[:n]`` and the subdiagonal in ``A[k + 1, k]`` (k < n - 1); the rest of A is
+    work space.  Each reflection H = I - b v v^T (b = 2 / v^T v) updates the trailing block as
+    ``A - v q^T - q v^T`` with p = b A v and q = p - (b v^T p / 2) v.
+    """
+    for k in range(n - 2):
+        norm2 = 0.0
+        for i in range(k + 1, n):
+            norm2 += A[i, k] * A[i, k]
+        d[k] = A[k, k]
+        if norm2 == 0.0:
+            continue
+        alpha = math.sqrt(norm2)
+        if A[k + 1, k] > 0.0:
+            alpha = -alpha
+        # v = x - alpha e_1 is kept in column k below the diagonal; the subdiagonal becomes alpha
+        A[k + 1, k] -= alpha
+        vv = 0.0
+        for i in range(k + 1, n):
+            vv += A[i, k] * A[i, k]
+        b = 2.0 / vv
+        vp = 0.0
+        for i in range(k + 1, n):  # p = b A v into row k (its entries right of the diagonal are free)
+            acc = 0.0
+            for j in range(k + 1, n):
+                acc += A[i, j] * A[j, k]
+            A[k, i] = b * acc
+            vp += A[i, k] * A[k, i]
+        half = 0.5 * b * vp
+        for i in range(k + 1, n):
+            A[k, i] -= half * A[i, k]  # q
+        for i in range(k + 1, n):
+            for j in range(k + 1, n):
+                A[i, j] -= A[i, k] * A[k, j] + A[k, i] * A[j, k]
+        A[k + 1, k] = alpha
+    if n >= 2:
+        d[n - 2] = A[n - 2, n - 2]
+    if n >= 1:
+        d[n - 1] = A[n - 1, n - 1]
+
+
+@njit(**JIT)
+def tridiagonal_eigvals(A, n, d) -> None:
+    """Eigenvalues (into ``d[:n]``, unsorted) of the tridiagonal matrix of :func:`tridiagonal`.
+
+    Implicit QL with Wilkinson shifts on the diagonal ``d`` and the subdiagonal,
+    copied to ``A[0, :n]`` (e_i couples d_i and d_i+1; e_(n-1) = 0).
+    """
+    e = A[0]
+    for i in range(n - 1):
+        e[i] = A[i + 1, i]
+    if n >= 1:
+        e[n - 1] = 0.0
+    for lo in range(n):
+        for _iteration in range(60):
+            m = lo
+            while m < n - 1:
+                scale = abs(d[m]) + abs(d[m + 1])
+                if abs(e[m]) <= 2.2e-16 * scale:
+                    break
+                m += 1
+            if m == lo:
+                break
+            g = (d[lo + 1] - d[lo]) / (2.0 * e[lo])
+            r = math.sqrt(g * g + 1.0)
+            g = d[m] - d[lo] + e[lo] / (g + (r if g >= 0.0 else -r))
+            s, c, p = 1.0, 1.0, 0.0
+            deflated = False
+            for i in range(m - 1, lo - 1, -1):
+                f = s * e[i]
+                b = c * e[i]
+                r = math.sqrt(f * f + g * g)
+                e[i + 1] = r
+                if r == 0.0:  # an underflow: the split is at i + 1
+                    d[i + 1] -= p
+                    e[m] = 0.0
+                    deflated = True
+                    break
+                s = f / r
+                c = g / r
+                g = d[i + 1] - p
+                r = (d[i] - g) * s + 2.0 * c * b
+                p = s * r
+                d[i + 1] = g + p
+                g = c * r - b
+            if deflated:
+                continue
+            d[lo] -= p
+            e[lo] = g
+            e[m] = 0.0
 
 
 @njit(**INLINE)

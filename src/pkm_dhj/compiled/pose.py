@@ -37,7 +37,7 @@ REVOLUTE, PRISMATIC, FREEFLYER = 0, 1, 2
 POINT, LINE, PLANE = 0, 1, 2
 ROT_NONE, ROT_FULL, ROT_AXIS, ROT_NORMAL = 0, 1, 2, 3
 # factor kinds of the Newton step
-SQUARE, NORMAL, MINNORM = 0, 1, 2
+SQUARE, NORMAL, MINNORM, BLOCK = 0, 1, 2, 3
 
 
 @njit(**INLINE)
@@ -285,6 +285,19 @@ def frame_twists(
     ``joint`` is the frame's joint (< 0: the pose itself), ``s_lo:s_hi`` its support entries.
     """
     out[:, :] = 0.0
+    support_twists(
+        joint, with_platform, s_lo, s_hi, s_joint, s_col, s_kind, pos_coord, pos_cols, rot_cols, point, p_state, p,
+        axis, waxes, linear_only, out,
+    )  # fmt: skip
+
+
+@njit(**JIT)
+def support_twists(
+    joint, with_platform, s_lo, s_hi, s_joint, s_col, s_kind, pos_coord, pos_cols, rot_cols, point, p_state, p, axis,
+    waxes, linear_only, out,
+) -> None:  # fmt: skip
+    """:func:`frame_twists` in the columns of the unknowns that move the frame only (the others are left
+    as they are: the caller zeroes those it reads)."""
     if joint < 0:
         with_platform = True
     else:
@@ -341,33 +354,41 @@ def rotation_axes(t, angles, w) -> None:
 def jacobian(t, R_state, p_state, angles, R, p, axis, J, w) -> None:
     """Derivatives J (m, n_unknowns) of the residuals of one pose (``PoseSystem.jacobian``)."""
     rotation_axes(t, angles, w)
-    nu = J.shape[1]
     t1, t2, waxes = w.t1, w.t2, w.waxes
     e_frame1, e_frame2, e_pos, e_rot, e_row = t.e_frame1, t.e_frame2, t.e_pos, t.e_rot, t.e_row
     e_u, e_v, e_axis, e_axis2, e_R12, e_b0 = t.e_u, t.e_v, t.e_axis, t.e_axis2, t.e_R12, t.e_b0
     f_joint, f_R, f_p, f_with = t.f_joint, t.f_R, t.f_p, t.f_with_platform
     s_ptr, s_joint, s_col, s_kind = t.s_ptr, t.s_joint, t.s_col, t.s_kind
     pos_coord, pos_cols, rot_cols = t.pos_coord, t.pos_cols, t.rot_cols
+    e_ptr, e_cols = t.e_ptr, t.e_cols
     R1, p1, R2, p2, d, v3, b3, A3, B3, C3 = w.R1, w.p1, w.R2, w.p2, w.d3, w.v3, w.b3, w.A3, w.B3, w.C3
     bu, bv, dp, wr = w.bu, w.bv, w.dp, w.wr
+    J[:, :] = 0.0
     for e in range(e_frame1.shape[0]):
         f1, f2 = e_frame1[e], e_frame2[e]
         frame_world(f_joint[f1], f_R[f1], f_p[f1], R, p, R_state, p_state, R1, p1)
         frame_world(f_joint[f2], f_R[f2], f_p[f2], R, p, R_state, p_state, R2, p2)
         pos, rot = e_pos[e], e_rot[e]
         linear = rot == ROT_NONE and pos == POINT
-        frame_twists(
+        lo, hi = e_ptr[e], e_ptr[e + 1]  # the unknowns that move either frame: the row's support
+        for kk in range(lo, hi):
+            k = e_cols[kk]
+            for a in range(6):
+                t1[a, k] = 0.0
+                t2[a, k] = 0.0
+        support_twists(
             f_joint[f1], f_with[f1], s_ptr[f1], s_ptr[f1 + 1], s_joint, s_col, s_kind, pos_coord, pos_cols, rot_cols,
             p1, p_state, p, axis, waxes, linear, t1,
         )  # fmt: skip
-        frame_twists(
+        support_twists(
             f_joint[f2], f_with[f2], s_ptr[f2], s_ptr[f2 + 1], s_joint, s_col, s_kind, pos_coord, pos_cols, rot_cols,
             p2, p_state, p, axis, waxes, linear, t2,
         )  # fmt: skip
         row = e_row[e]
         if linear:
-            for a in range(3):
-                for k in range(nu):
+            for kk in range(lo, hi):
+                k = e_cols[kk]
+                for a in range(3):
                     J[row + a, k] = t2[a, k] - t1[a, k]
             continue
         for a in range(3):
@@ -386,7 +407,8 @@ def jacobian(t, R_state, p_state, angles, R, p, axis, J, w) -> None:
         elif rot == ROT_NORMAL:
             matvec3(A3, e_axis2[e], b3)
             cross3(b3, e_axis[e], bu)
-        for k in range(nu):
+        for kk in range(lo, hi):
+            k = e_cols[kk]
             # relative velocity of frame2's origin and relative angular velocity, frame1 axes
             w1x, w1y, w1z = t1[3, k], t1[4, k], t1[5, k]
             v3[0] = t2[0, k] - t1[0, k] - (w1y * d[2] - w1z * d[1])
@@ -480,6 +502,13 @@ def newton_step(kind, J, A, piv, r, clamp, step, y) -> None:
             for q in range(m):
                 s += J[q, i] * y[q]
             step[i] = s
+    limited_step(step, clamp)
+
+
+@njit(**JIT)
+def limited_step(step, clamp) -> None:
+    """``step = -step``, scaled down where an entry exceeds its step limit (``PoseSystem._step``)."""
+    n = step.shape[0]
     ratio = 0.0
     for i in range(n):
         step[i] = -step[i]
@@ -489,6 +518,41 @@ def newton_step(kind, J, A, piv, r, clamp, step, y) -> None:
     limit = max(1.0, ratio) if ratio == ratio else ratio
     for i in range(n):
         step[i] = step[i] / limit
+
+
+@njit(**JIT)
+def block_factor(b_ptr, b_rows, b_cols, J, Ab, pivb) -> bool:
+    """LU of each diagonal block ``J[rows_b][:, cols_b]`` into ``Ab[b]``; False on an exactly singular block.
+
+    The blocks (:func:`pkm_dhj.compiled.tables._blocks`) are the equations that
+    share unknowns: J is block diagonal up to a permutation, and the Newton
+    step is the solution of each block's system (as the whole LU's, to rounding).
+    """
+    for b in range(b_ptr.shape[0] - 1):
+        lo, hi = b_ptr[b], b_ptr[b + 1]
+        nb = hi - lo
+        A = Ab[b]
+        for i in range(nb):
+            row = b_rows[lo + i]
+            for j in range(nb):
+                A[i, j] = J[row, b_cols[lo + j]]
+        if not lu_factor(A, nb, pivb[b]):
+            return False
+    return True
+
+
+@njit(**JIT)
+def block_step(b_ptr, b_rows, b_cols, Ab, pivb, r, clamp, step, y) -> None:
+    """The Newton step from :func:`block_factor`'s blocks, clamped as :func:`newton_step`'s."""
+    for b in range(b_ptr.shape[0] - 1):
+        lo, hi = b_ptr[b], b_ptr[b + 1]
+        nb = hi - lo
+        for i in range(nb):
+            y[i] = r[b_rows[lo + i]]
+        lu_solve(Ab[b], nb, pivb[b], y)
+        for i in range(nb):
+            step[b_cols[lo + i]] = y[i]
+    limited_step(step, clamp)
 
 
 @njit(**JIT)
@@ -627,6 +691,15 @@ def newton(t, state, tol, stall_tol, max_iter, out) -> int:
     quadratic_below = 1e-6 * max(1.0, t.length_scale)
     size = max(m, nu)
     base = SQUARE if (m == nu and t.full_rank) else (MINNORM if m <= nu else NORMAL)
+    b_ptr, b_rows, b_cols = t.b_ptr, t.b_rows, t.b_cols
+    if base == SQUARE and t.n_blocks > 1:
+        base = BLOCK
+    b_size = 0
+    for b in range(b_ptr.shape[0] - 1):
+        b_size = max(b_size, b_ptr[b + 1] - b_ptr[b])
+    owned_Ab = np.empty((n if base == BLOCK else 0, max(t.n_blocks, 1), b_size, b_size))
+    owned_pivb = np.zeros((n if base == BLOCK else 0, max(t.n_blocks, 1), b_size), np.int64)
+    Ab, pivb = unowned(owned_Ab), unowned(owned_pivb)
     work = make_work(nu)
     owned_r, owned_J, owned_A, owned_piv = (
         np.empty((n, m)),
@@ -686,9 +759,15 @@ def newton(t, state, tol, stall_tol, max_iter, out) -> int:
                 continue
             if not quadratic:
                 jacobian(t, R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], Jst[i], w)
-                kinds[i] = factor(base, Jst[i], Ast[i], piv[i])
+                if base == BLOCK and block_factor(b_ptr, b_rows, b_cols, Jst[i], Ab[i], pivb[i]):
+                    kinds[i] = BLOCK
+                else:  # an exactly singular block: the whole system's step, as without blocks
+                    kinds[i] = factor(SQUARE if base == BLOCK else base, Jst[i], Ast[i], piv[i])
             prev[i] = err[i]
-            newton_step(kinds[i], Jst[i], Ast[i], piv[i], r[i], clamp, step, y)
+            if kinds[i] == BLOCK:
+                block_step(b_ptr, b_rows, b_cols, Ab[i], pivb[i], r[i], clamp, step, y)
+            else:
+                newton_step(kinds[i], Jst[i], Ast[i], piv[i], r[i], clamp, step, y)
             update(t, theta[i], R_s[i], p_s[i], angles[i], step, w)
             residuals(t, theta[i], R_s[i], p_s[i], fkR[i], fkp[i], fkax[i], r[i], w)
         have_factor = True
@@ -697,7 +776,8 @@ def newton(t, state, tol, stall_tol, max_iter, out) -> int:
             done[i] = False
             flipped[i] = True
     # the arrays behind the unowned aliases stay alive up to here
-    return iterations + 0 * (work.t1.size + owned_r.size + owned_J.size + owned_A.size + owned_piv.size)
+    kept = work.t1.size + owned_r.size + owned_J.size + owned_A.size + owned_piv.size + owned_Ab.size + owned_pivb.size
+    return iterations + 0 * kept
 
 
 @njit(**JIT)

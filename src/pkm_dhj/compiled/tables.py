@@ -65,6 +65,13 @@ SolverTables = namedtuple(
         "e_R12",
         "e_b0",
         "e_ref",
+        # the unknowns each equation depends on (CSR), and the blocks of a block-diagonal square system
+        "e_ptr",
+        "e_cols",
+        "n_blocks",
+        "b_ptr",
+        "b_rows",
+        "b_cols",
         # unknowns
         "n_unknowns",
         "n_equations",
@@ -174,6 +181,9 @@ def solver_tables(sys: PoseSystem) -> SolverTables:
     for closure, _virtual in equations:
         rows.append(row)
         row += closure.n_constraints
+    e_cols = [_equation_columns(sys, e, s_ptr, s_col, with_platform) for e in zip(e1, e2)]
+    counts = [closure.n_constraints for closure, _ in equations]
+    blocks = _blocks(e_cols, rows, counts, sys.n_unknowns)
     names = mech.pose_coordinates
     if sys.mode == "forward":
         targets = list(mech.actuators)
@@ -212,6 +222,12 @@ def solver_tables(sys: PoseSystem) -> SolverTables:
         e_R12=_f([c.R12_ref for c, _ in equations]).reshape(-1, 3, 3),
         e_b0=_f([c.R12_ref.T @ c.axis for c, _ in equations]).reshape(-1, 3),
         e_ref=_f([_normal_reference(c) for c, _ in equations]),
+        e_ptr=_i(np.cumsum([0] + [len(c) for c in e_cols])),
+        e_cols=_i([k for c in e_cols for k in c]),
+        n_blocks=len(blocks),
+        b_ptr=_i(np.cumsum([0] + [len(cols) for _, cols in blocks])),
+        b_rows=_i([k for block_rows, _ in blocks for k in block_rows]),
+        b_cols=_i([k for _, cols in blocks for k in cols]),
         n_unknowns=int(sys.n_unknowns),
         n_equations=int(sys.n_equations),
         full_rank=bool(sys.full_rank),
@@ -227,6 +243,51 @@ def solver_tables(sys: PoseSystem) -> SolverTables:
         forward_mode=sys.mode == "forward",
         targets=_i(targets),
     )
+
+
+def _equation_columns(sys: PoseSystem, frames: tuple[int, int], s_ptr, s_col, with_platform) -> list[int]:
+    """The unknowns (columns, ascending) that move either frame of an equation: its Jacobian row's support."""
+    cols: set[int] = set()
+    for f in frames:
+        cols.update(s_col[s_ptr[f] : s_ptr[f + 1]])
+        if with_platform[f]:
+            cols.update(int(c) for c in sys.pos_cols)
+            cols.update(int(c) for c in sys.rot_cols)
+    return sorted(cols)
+
+
+def _blocks(e_cols: list[list[int]], rows: list[int], counts: list[int], n_unknowns: int) -> list:
+    """The diagonal blocks ``(rows, columns)`` of a square system that decouples, or [] when it does not.
+
+    Equations sharing an unknown belong to one block (connected components of
+    the equation-unknown graph).  A pose of a 6-UPS in the inverse mode splits
+    into one small block per limb, solved as six small LU factorisations
+    instead of one of the whole system.  [] where there is one block, or a
+    block is not square (the system is then solved whole).
+    """
+    owner = list(range(n_unknowns))
+
+    def root(k: int) -> int:
+        while owner[k] != k:
+            owner[k] = owner[owner[k]]
+            k = owner[k]
+        return k
+
+    for cols in e_cols:
+        for k in cols[1:]:
+            owner[root(k)] = root(cols[0])
+    groups: dict[int, tuple[list[int], set[int]]] = {}
+    for cols, row, count in zip(e_cols, rows, counts):
+        if not cols:
+            return []
+        block_rows, block_cols = groups.setdefault(root(cols[0]), ([], set()))
+        block_rows.extend(range(row, row + count))
+        block_cols.update(cols)
+    blocks = [(sorted(r), sorted(c)) for r, c in groups.values()]
+    covered = sum(len(c) for _, c in blocks)
+    if len(blocks) < 2 or covered != n_unknowns or any(len(r) != len(c) for r, c in blocks):
+        return []
+    return blocks
 
 
 def _normal_reference(c: Closure) -> float:
