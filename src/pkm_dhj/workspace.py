@@ -30,14 +30,13 @@ from .errors import CoordinateError
 from .files import signals_held
 from .grid import Axis, check_axes, parse_axis
 from .results import coordinate_attrs, figures_of_merit, make_dataset, open_sweep, save, spec_of
-from .rotations import rodrigues, rotation, vee_antisym
+from .rotations import rodrigues, vee_antisym
 from .solve import PoseState, SolveResult, system
 
 if TYPE_CHECKING:
     from .mechanism import Mechanism
 
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
-EVALUATE_BATCH = 1024  # solved poses gathered before J_pa is evaluated
 JUMP_LIMIT = 1.0  # a warm start that moves a joint by more than one Newton step limit is redone by continuation
 SWEEP_TOL = 1e-10  # closure residual accepted in sweeps [m or rad], times max(1, model size)
 
@@ -72,8 +71,6 @@ class _Sweeper:
         self.residual = np.full(n, np.nan)
         self.joints = np.full((n, ndof), np.nan)
         self.pose = np.full((n, 6), np.nan)
-        self._pending: list = []
-        self._pending_size = 0
 
     def task_values(self, flat_index: np.ndarray) -> np.ndarray:
         """Task coordinates (n, f) of cells given by flat index: grid points, or rows of the pose list."""
@@ -122,23 +119,15 @@ class _Sweeper:
             if redo.any():
                 idx = np.flatnonzero(redo)
                 result.put(idx, sys.solve_from_reference(values[idx], tol=self.tol))
-        self._queue(cells, result)
+        self._evaluate(cells, result)
         return result.state, result.converged.copy()
 
-    def _queue(self, cells: np.ndarray, result) -> None:
-        """Keep solved cells until enough are waiting for a batched J_pa evaluation."""
-        self._pending.append((cells, result))
-        self._pending_size += len(cells)
-        if self._pending_size >= EVALUATE_BATCH:
-            self.flush()
+    def _evaluate(self, cells: np.ndarray, result: SolveResult) -> None:
+        """J_pa of a solved batch, stored; cells found in another working mode are solved again first.
 
-    def flush(self) -> None:
-        """Evaluate J_pa for the solved cells waiting (batched for speed)."""
-        if not self._pending:
-            return
-        cells = np.concatenate([c for c, _ in self._pending])
-        result = SolveResult.concatenate([r for _, r in self._pending])
-        self._pending, self._pending_size = [], 0
+        Done as each batch is solved, so that the slices the next ones are
+        predicted from hold the redone (reference-mode) solutions.
+        """
         batch = evaluate(self.mech, self.spec, result, want_J_pa=False)
         if self.mode >= 0:  # cells found in another mode: redone from the reference; still other: mode-change
             assert batch.mode is not None
@@ -162,7 +151,6 @@ class _Sweeper:
         order = sorted(range(len(self.shape)), key=lambda k: self.shape[k])
         cells = np.arange(int(np.prod(self.shape))).reshape(self.shape).transpose(order)
         self._sweep(cells, None, None, collect=False)
-        self.flush()
 
     def _sweep(self, cells: np.ndarray, start: PoseState | None, cold: np.ndarray | None, collect: bool = True):
         """Sweep an N-d block of cells along its first axis, each slice predicted from the previous ones.
@@ -201,24 +189,44 @@ def _extrapolate(history: list[tuple[PoseState, np.ndarray]], sys) -> tuple[Pose
     for v in valid[::-1]:
         alive &= v
         run += alive
-    weights = {1: (1.0,), 2: (-1.0, 2.0), 3: (1.0, -3.0, 3.0)}
     last = states[-1]
     guess = last.take(slice(None))
     for order in (2, 3):
         use = run >= order
         if not use.any():
             continue
-        w = weights[order]
+        every = bool(use.all())  # (the common case: no masked copies)
         hist = states[-order:]
         for name in ("theta", "p", "angles"):
-            value = sum(wk * getattr(h, name)[use] for wk, h in zip(w, hist))
-            getattr(guess, name)[use] = value
+            values = [getattr(h, name) if every else getattr(h, name)[use] for h in hist]
+            value = _EXTRAPOLATION[order](*values)
+            if every:
+                setattr(guess, name, value)
+            else:
+                getattr(guess, name)[use] = value
         if sys.local_rotation and order == 2:  # repeat the last relative rotation, as an exact rotation
             step = vee_antisym(last.R[use] @ np.swapaxes(states[-2].R[use], 1, 2))
             guess.R[use] = rodrigues(step) @ last.R[use]
-    if not sys.local_rotation:
-        guess.R = rotation(sys.mech.orientation, guess.angles)
+    # (R of an angle-parametrised pose is not predicted: setting the task coordinates computes it from the angles)
     return guess, run == 0
+
+
+def _linear(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The next value on the line through a, b (equally spaced)."""
+    out = b * 2.0
+    out -= a
+    return out
+
+
+def _quadratic(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """The next value on the parabola through a, b, c (equally spaced): a - 3 b + 3 c."""
+    out = c - b
+    out *= 3.0
+    out += a
+    return out
+
+
+_EXTRAPOLATION = {2: _linear, 3: _quadratic}
 
 
 def _run_block(args):
@@ -398,7 +406,6 @@ def sweep_poses(
         mech, spec, axes, chunk_size, _progress_bar(len(poses), progress, f"poses {mech.name}"), poses=solved
     )
     sweeper.solve_cells(np.arange(len(poses)), None)
-    sweeper.flush()
     if sweeper.progress is not None:
         sweeper.progress.close()
     arrays = (sweeper.kappa, sweeper.sv, sweeper.status, sweeper.residual, sweeper.joints, sweeper.pose)

@@ -68,7 +68,7 @@ def direction(axis, axis2, u, v, code, R1, R2, a1, a2, out) -> None:
         out[a] = R1[a, 0] * local[0] + R1[a, 1] * local[1] + R1[a, 2] * local[2]
 
 
-@njit(**JIT)
+@njit(**INLINE)  # (one call site: inlined, its call cost more than its arithmetic)
 def tree_screws(lo, hi, l_joint, l_sign, l_kind, R, p, axis, origin, S) -> int:
     """Unit twists of a limb's tree joints (entries lo:hi) at O' as the columns of S (6, n_t); returns n_t."""
     n = 0
@@ -92,7 +92,7 @@ def tree_screws(lo, hi, l_joint, l_sign, l_kind, R, p, axis, origin, S) -> int:
     return n
 
 
-@njit(**JIT)
+@njit(**INLINE)  # (one call site: inlined, its call cost more than its arithmetic)
 def closure_wrenches(lo, hi, w_dir, w_couple, axis, axis2, u, v, R1, R2, p2, origin, W, d, a1, a2) -> int:
     """The implicit joint's constraint wrenches (table entries lo:hi) at O' as the columns of W (6, m)."""
     m = 0
@@ -113,7 +113,7 @@ def closure_wrenches(lo, hi, w_dir, w_couple, axis, axis2, u, v, R1, R2, p2, ori
     return m
 
 
-@njit(**JIT)
+@njit(**INLINE)  # (one call site: inlined, its call cost more than its arithmetic)
 def three_row_bases(M, n, actuated, Y, y_a, C) -> float:
     """Closed forms of ``_three_row_bases`` for 3 x n matrices (n = 2, 3); returns the rank measure.
 

@@ -291,7 +291,7 @@ def frame_twists(
     )  # fmt: skip
 
 
-@njit(**JIT)
+@njit(**INLINE)  # (inlined: twice per equation and Newton step, its call cost as much as its arithmetic)
 def support_twists(
     joint, with_platform, s_lo, s_hi, s_joint, s_col, s_kind, pos_coord, pos_cols, rot_cols, point, p_state, p, axis,
     waxes, linear_only, out,
