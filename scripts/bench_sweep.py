@@ -228,6 +228,8 @@ def main(argv=None) -> int:
     parser.add_argument("--million-child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     print(pin_to_one_core())
+    if hasattr(os, "getloadavg"):
+        print("load average at the start: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
     if args.million_child:
         million()
         return 0
@@ -292,6 +294,8 @@ def main(argv=None) -> int:
             f"{per_pose * 1e6:.1f} us", f"{per_pose_rps * 1e6:.1f} us", per_pose / per_pose_rps, goal,
             f"{d_other:.1e}, statuses {'equal' if same_other else 'DIFFER'}")  # fmt: skip
     first_call(False)
+    if hasattr(os, "getloadavg"):
+        print("load average at the end: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
     if args.compile:
         first_call(True)
     if rel > 1e-9 or rel_paper > 1e-9 or not same or not same_cad:

@@ -383,18 +383,20 @@ def evaluate(
         for k in np.atleast_1d(idx):
             reasons[int(k)] = text(int(k)) if callable(text) else text
 
-    flag(
-        np.flatnonzero(~solved.converged),
-        "unreachable",
-        lambda k: f"closure '{solved.worst[k]}' residual {solved.residual[k]:.3g} after solving",
-    )
+    unreachable = np.flatnonzero(~solved.converged)
+    if unreachable.size:  # (flagging no pose changes nothing)
+        flag(
+            unreachable,
+            "unreachable",
+            lambda k: f"closure '{solved.worst[k]}' residual {solved.residual[k]:.3g} after solving",
+        )
     if check_limits and solved.limit_violation is not None:
         names = mech.dof_names
-        flag(
-            np.flatnonzero((solved.limit_violation >= 0) & (code == 0)),
-            "joint-limit",
-            lambda k: f"joint '{names[solved.limit_violation[k]]}' outside its URDF limits",
-        )
+        outside = np.flatnonzero((solved.limit_violation >= 0) & (code == 0))
+        if outside.size:
+            flag(
+                outside, "joint-limit", lambda k: f"joint '{names[solved.limit_violation[k]]}' outside its URDF limits"
+            )
     if not keep_jacobian:  # the compiled path, where it covers the mechanism (pkm_dhj.compiled)
         from . import compiled
 

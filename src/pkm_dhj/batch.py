@@ -16,6 +16,16 @@ import numpy as np
 
 B = TypeVar("B", bound="Batch")
 
+_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
+
+
+def field_names(cls: type) -> tuple[str, ...]:
+    """The names of the dataclass fields of a batch class, in order (looked up once per class)."""
+    names = _FIELD_NAMES.get(cls)
+    if names is None:
+        names = _FIELD_NAMES[cls] = tuple(f.name for f in dataclasses.fields(cls))
+    return names
+
 
 def _take(value: Any, idx, n: int) -> Any:
     if isinstance(value, np.ndarray):
@@ -64,8 +74,8 @@ class Batch:
     """
 
     def __len__(self) -> int:
-        for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
+        for name in field_names(type(self)):
+            value = getattr(self, name)
             if isinstance(value, Batch):
                 return len(value)
             if isinstance(value, np.ndarray) and value.ndim:
@@ -75,16 +85,17 @@ class Batch:
     def take(self: B, idx) -> B:
         """The poses ``idx`` (a slice, indices or a mask) as a new batch; slices are copied."""
         n = len(self)
-        return type(self)(**{f.name: _take(getattr(self, f.name), idx, n) for f in dataclasses.fields(self)})
+        cls = type(self)
+        return cls(**{name: _take(getattr(self, name), idx, n) for name in field_names(cls)})
 
     def put(self, idx, other: Batch) -> None:
         """Write the poses of ``other`` into poses ``idx`` of this batch (in place)."""
         n = len(self)
-        for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
+        for name in field_names(type(self)):
+            value = getattr(self, name)
             if value is None:
                 continue
-            setattr(self, f.name, _put(value, idx, getattr(other, f.name), n))
+            setattr(self, name, _put(value, idx, getattr(other, name), n))
 
     @classmethod
     def concatenate(cls: type[B], batches: list[B]) -> B:
@@ -92,6 +103,4 @@ class Batch:
         if len(batches) == 1:
             return batches[0]
         sizes = [len(b) for b in batches]
-        return cls(
-            **{f.name: _concatenate([getattr(b, f.name) for b in batches], sizes) for f in dataclasses.fields(cls)}
-        )
+        return cls(**{name: _concatenate([getattr(b, name) for b in batches], sizes) for name in field_names(cls)})

@@ -6,16 +6,19 @@ platform pose and the closure residual of one pose, computed once.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
-from .analysis import DhjSpec, evaluate, make_spec, reference_mode
+from .analysis import STATUS, DhjSpec, evaluate, make_spec, reference_mode
 from .errors import CoordinateError, JointLimitError, ModeChangeError, SingularityError, UnreachablePoseError
+from .memo import per_object
 from .options import Derivation, Method, Mode
 from .solve import PoseState, SolveResult, system, task_array
+from .units import coordinate_kind, reduce_angle, value_problem
 
 if TYPE_CHECKING:
     from .jacobian import GeneralizedJacobian
@@ -127,10 +130,23 @@ class Configuration:
             ModeChangeError: the pose was reached only in another mode than the reference's.
         """
         mech = self.mechanism
-        spec = spec or make_spec(mech, **options)
-        mode = reference_mode(mech, spec, derivation) if self.from_reference else None
-        batch = evaluate(mech, spec, self._one(), check_limits=False, derivation=derivation, reference_mode=mode)
-        status = batch.status[0]
+        if spec is None and not options and (derivation is None or type(derivation) is str):
+            # the model's own spec and its reference mode, looked up once per mechanism
+            memo = per_object(mech)
+            key = ("dexterity defaults", derivation, self.from_reference)
+            defaults = memo.get(key)
+            if defaults is None:
+                spec = make_spec(mech)
+                defaults = memo[key] = spec, reference_mode(mech, spec, derivation) if self.from_reference else None
+            spec, mode = defaults
+        else:
+            spec = spec or make_spec(mech, **options)
+            mode = reference_mode(mech, spec, derivation) if self.from_reference else None
+        # the one-pose result itself: evaluate only reads the solved poses, and what it returns is new arrays
+        result = self._result
+        solved = result if self._index == 0 and result.state.theta.shape[0] == 1 else self._one()
+        batch = evaluate(mech, spec, solved, check_limits=False, derivation=derivation, reference_mode=mode)
+        status = STATUS[batch.code[0]]
         if status == "mode-change":
             raise ModeChangeError(f"{mech.name}: at {self._describe()} the pose is {batch.reasons[0]}")
         if status != "ok":
@@ -168,8 +184,19 @@ def _model(mech: Mechanism) -> str:
     return mech.name if mech.source in ("", mech.name) else f"{mech.name} ({mech.source})"
 
 
-def _raise_unreachable(mech: Mechanism, result: SolveResult, what: str, check_limits: bool = True) -> None:
-    if result.converged[0] and check_limits and result.limit_violation is not None and result.limit_violation[0] >= 0:
+def _raise_unreachable(
+    mech: Mechanism, result: SolveResult, what: str | Callable[[], str], check_limits: bool = True
+) -> None:
+    """Raise when ``result`` (one pose) is not a usable solution; ``what`` (or what it returns) names the pose."""
+    converged = bool(result.converged[0])
+    flipped = result.flipped is not None and bool(result.flipped[0])
+    outside = check_limits and converged and result.limit_violation is not None and result.limit_violation[0] >= 0
+    if converged and not flipped and not outside:
+        return  # the common case: the message is not needed
+    if callable(what):
+        what = what()
+    if outside:
+        assert result.limit_violation is not None
         d = int(result.limit_violation[0])
         lower, upper = system(mech, "inverse").limits
         name, value = mech.dof_names[d], float(result.state.theta[0, d])
@@ -181,14 +208,14 @@ def _raise_unreachable(mech: Mechanism, result: SolveResult, what: str, check_li
             float(lower[d]),
             float(upper[d]),
         )
-    if result.flipped is not None and result.flipped[0]:
+    if flipped:
         raise UnreachablePoseError(
             f"{mech.name}: at {what} the closure equations only hold with a closure turned half a turn from its "
             "reference orientation (a spurious solution); start from a configuration nearer to the pose",
             str(result.worst[0]),
             float(result.residual[0]),
         )
-    if not result.converged[0]:
+    if not converged:
         closure, residual = str(result.worst[0]), float(result.residual[0])
         raise UnreachablePoseError(
             f"{mech.name}: cannot reach {what} ({mech.source}): closure '{closure}' keeps a residual of {residual:.3g} "
@@ -212,8 +239,14 @@ def solve_pose(mech: Mechanism, start: Configuration | None = None, check_limits
         JointLimitError: one does, but a joint leaves its URDF limits.
     """
     task = checked_task(mech, task, "pose")
-    text = ", ".join(f"{k}={v:.6g}" for k, v in task.items())
-    return _solve_one(mech, "inverse", task_array(mech, task), start, text, check_limits)
+
+    def text() -> str:
+        return ", ".join(f"{k}={v:.6g}" for k, v in task.items())
+
+    # task coordinates only (numbers, as checked_task made them): formatted only for an error message; other
+    # names are formatted at once, as a value that is no number fails to format before task_array refuses them
+    what = text if all(name in mech.task for name in task) else text()
+    return _solve_one(mech, "inverse", task_array(mech, task), start, what, check_limits)
 
 
 def _number(mech: Mechanism, name: str, value, what: str) -> float:
@@ -234,8 +267,6 @@ def checked_task(mech: Mechanism, task, what: str = "pose") -> dict:
     :func:`~pkm_dhj.units.reduce_angle`).  Names that are not task coordinates
     are passed on unchanged (for the caller to refuse).
     """
-    from .units import coordinate_kind, reduce_angle, value_problem
-
     out = {}
     for name, raw in task.items():
         if name not in mech.task:
@@ -252,8 +283,6 @@ def checked_task(mech: Mechanism, task, what: str = "pose") -> dict:
 
 def checked_actuators(mech: Mechanism, actuators, what: str = "actuator value") -> dict:
     """Actuator values checked as :func:`checked_task` checks task coordinates (revolute ones reduced modulo a turn)."""
-    from .units import reduce_angle, value_problem
-
     kinds = dict(zip(mech.actuator_names, mech.actuator_kinds))
     out = {}
     for name, raw in actuators.items():
@@ -285,11 +314,16 @@ def solve_forward(
     values = np.array([[float(actuators[n]) for n in names]])
     if not np.all(np.isfinite(values)):
         raise CoordinateError(f"{_model(mech)}: actuator values must be finite, got {actuators}")
-    text = "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items())
+
+    def text() -> str:  # numbers only (checked above), formatted only for an error message
+        return "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items())
+
     return _solve_one(mech, "forward", values, start, text, check_limits)
 
 
-def _solve_one(mech: Mechanism, mode: Mode, values: np.ndarray, start, what: str, check_limits: bool) -> Configuration:
+def _solve_one(
+    mech: Mechanism, mode: Mode, values: np.ndarray, start, what: str | Callable[[], str], check_limits: bool
+) -> Configuration:
     """Solve one pose from ``start`` (Newton) or from q = 0 (continuation), or raise."""
     sys = system(mech, mode)
     if start is None:
@@ -304,7 +338,8 @@ def _solve_one(mech: Mechanism, mode: Mode, values: np.ndarray, start, what: str
 
 
 def _state_of(conf: Configuration) -> PoseState:
-    angles = np.array([[conf.coordinates[c] for c in conf.mechanism.pose_coordinates[3:]]])
+    coordinates = conf.coordinates
+    angles = np.array([[coordinates[c] for c in conf.mechanism.pose_coordinates[3:]]])
     return PoseState(
         conf.theta[None].copy(), conf.R_world_platform[None].copy(), conf.p_world_Oprime[None].copy(), angles
     )

@@ -20,6 +20,7 @@ rejected (``SolveResult.flipped``).
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -103,6 +104,9 @@ class PoseSystem:
         self._frame_cols: dict[int, tuple[list[int], list[int], list[int], list[int], bool]] = {}
         self._full_rank: bool | None = None
         self._limits: tuple[np.ndarray, np.ndarray] | None = None
+        self._limit_bounds: tuple | None = None  # (limits, lower - margin, upper + margin, the same as lists)
+        self._reference_values: np.ndarray | None = None
+        self._task_slots: list[tuple[int, int]] | None = None  # (task column, pose coordinate) pairs
 
     # ----- frames ------------------------------------------------------------
     def _support_columns(self, joint: int):
@@ -352,10 +356,23 @@ class PoseSystem:
 
     def limit_violations(self, theta: np.ndarray) -> np.ndarray:
         """Index of the first joint outside its URDF position limits (N,), -1 where none is."""
-        lower, upper = self.limits
-        margin = 1e-9 * np.maximum(1.0, np.abs(upper - lower))
-        margin = np.where(np.isfinite(margin), margin, 0.0)
-        bad = (theta < lower - margin) | (theta > upper + margin)
+        limits = self.limits
+        bounds = self._limit_bounds
+        if bounds is None or bounds[0] is not limits:  # the limits widened by their margin, computed once
+            lower, upper = limits
+            margin = 1e-9 * np.maximum(1.0, np.abs(upper - lower))
+            margin = np.where(np.isfinite(margin), margin, 0.0)
+            low, high = lower - margin, upper + margin
+            bounds = self._limit_bounds = (limits, low, high, list(zip(low.tolist(), high.tolist())))
+        if type(theta) is np.ndarray and theta.dtype == np.float64 and theta.shape == (1, len(bounds[3])):
+            # one pose: the same comparisons on the same doubles, without the array calls
+            for d, (value, (low, high)) in enumerate(zip(theta[0].tolist(), bounds[3])):
+                if value < low or value > high:
+                    return np.array([d], np.intp)
+            return np.array([-1], np.intp)
+        bad = (theta < bounds[1]) | (theta > bounds[2])
+        if bad.ndim == 2 and bad.shape[1] and not bad.any():  # the common case, no joint outside: as below
+            return np.full(bad.shape[0], -1, np.intp)
         return np.where(bad.any(axis=1), bad.argmax(axis=1), -1)
 
     @property
@@ -449,7 +466,9 @@ class PoseSystem:
     def solve_from_reference(self, values: np.ndarray, tol: float | None = None) -> SolveResult:
         """Solve from the reference configuration q = 0 by continuation (see :meth:`continue_from`)."""
         n = values.shape[0]
-        return self.continue_from(self.reference_state(n), np.repeat(self.reference_values(), n, 0), values, tol)
+        start = self.reference_values() if n == 1 else np.repeat(self.reference_values(), n, 0)  # new arrays
+        # reference_state makes new arrays too: they are solved in place, without the copy continue_from makes
+        return self._continue(self.reference_state(n), start, values, tol, False)
 
     def continue_from(
         self, state: PoseState, start: np.ndarray, values: np.ndarray, tol: float | None = None
@@ -461,14 +480,21 @@ class PoseSystem:
         30 deg or 10 % of the model size, so that the solution stays in the
         assembly mode of the starting poses.
         """
+        return self._continue(state, start, values, tol, True)
+
+    def _continue(
+        self, state: PoseState, start: np.ndarray, values: np.ndarray, tol: float | None, copy: bool
+    ) -> SolveResult:
+        """:meth:`continue_from`; with ``copy=False`` ``state`` (the caller's own new arrays) is solved in place."""
         from . import compiled
 
-        fast = compiled.continue_from(self, state, start, values, tol)
+        fast = compiled.continue_from(self, state, start, values, tol, copy)
         if fast is not None:
             return fast
         delta = values - start
         steps = continuation_steps(delta, self.continuation_scale)
-        state = state.take(slice(None))
+        if copy:
+            state = state.take(slice(None))
         result: SolveResult | None = None
         for k in range(1, steps + 1):
             self.set_targets(state, start + delta * (k / steps))
@@ -492,24 +518,38 @@ class PoseSystem:
 
     def reference_values(self) -> np.ndarray:
         """Task coordinates (inverse) or actuator values (forward) at q = 0, (1, f)."""
-        ref = self.reference_state(1)
+        mech = self.mech
+        if not mech.loaded:
+            return self._read_reference_values(reference_pose(mech))
+        if self._reference_values is None:  # the loader's reference configuration does not change: read once
+            self._reference_values = self._read_reference_values(mech.reference.state)
+        return self._reference_values.copy()
+
+    def _read_reference_values(self, ref: PoseState) -> np.ndarray:
         if self.mode == "forward":
             return ref.theta[:, list(self.mech.actuators)]
-        names = self.mech.pose_coordinates
-        return np.array([[ref.coords[0, names.index(c)] for c in self.mech.task]])
+        coords = ref.coords
+        return np.array([[coords[0, i] for _, i in self._task_indices()]])
+
+    def _task_indices(self) -> list[tuple[int, int]]:
+        """(k, i): task coordinate k is pose coordinate i (x, y, z, then the three angles)."""
+        if self._task_slots is None:
+            names = self.mech.pose_coordinates
+            self._task_slots = [(k, names.index(c)) for k, c in enumerate(self.mech.task)]
+        return self._task_slots
 
     # ----- starting points -----------------------------------------------------
     def reference_state(self, n: int) -> PoseState:
         """The reference configuration q = 0, repeated n times."""
         mech = self.mech
         ref = mech.reference.state if mech.loaded else reference_pose(mech)
+        if n == 1:  # a copy of the one pose, as ref.take(slice(None)) makes it
+            return PoseState(ref.theta.copy(), ref.R.copy(), ref.p.copy(), ref.angles.copy())
         return PoseState.concatenate([ref] * n) if n > 1 else ref.take(slice(None))
 
     def set_task(self, state: PoseState, task_values: np.ndarray) -> None:
         """Write task coordinates (N, f) [SI] into a state."""
-        names = self.mech.pose_coordinates
-        for k, c in enumerate(self.mech.task):
-            i = names.index(c)
+        for k, i in self._task_indices():
             if i < 3:
                 state.p[:, i] = task_values[:, k]
             else:
@@ -535,8 +575,8 @@ def continuation_steps(delta: np.ndarray, scale: np.ndarray) -> int:
 
     Bounded: targets far outside the model's scale are not walked to (they end unconverged, quickly).
     """
-    ratio = np.max(np.abs(delta) / scale, initial=0.0)
-    return max(1, min(MAX_CONTINUATION_STEPS, int(np.ceil(ratio)) if np.isfinite(ratio) else 1))
+    ratio = float((np.abs(delta) / scale).max(initial=0.0))
+    return max(1, min(MAX_CONTINUATION_STEPS, math.ceil(ratio) if math.isfinite(ratio) else 1))
 
 
 def system(mech: Mechanism, mode: Mode) -> PoseSystem:
@@ -563,7 +603,8 @@ def task_array(mech: Mechanism, coordinates: dict[str, float]) -> np.ndarray:
             + (f"; missing {' '.join(missing)}" if missing else "")
             + (f"; not task coordinates: {' '.join(extra)}" if extra else "")
         )
-    values = np.array([[float(coordinates[c]) for c in mech.task]])
-    if not np.all(np.isfinite(values)):
+    row = [float(coordinates[c]) for c in mech.task]
+    values = np.array([row])
+    if not all(map(math.isfinite, row)):
         raise CoordinateError(f"{mech.name}: task coordinates must be finite, got {coordinates}")
     return values

@@ -199,7 +199,7 @@ def _extrapolate(history: list[tuple[PoseState, np.ndarray]], sys) -> tuple[Pose
         hist = states[-order:]
         for name in ("theta", "p", "angles"):
             values = [getattr(h, name) if every else getattr(h, name)[use] for h in hist]
-            value = _EXTRAPOLATION[order](*values)
+            value = _linear(*values) if order == 2 else _quadratic(*values)
             if every:
                 setattr(guess, name, value)
             else:
@@ -224,9 +224,6 @@ def _quadratic(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     out *= 3.0
     out += a
     return out
-
-
-_EXTRAPOLATION = {2: _linear, 3: _quadratic}
 
 
 def _run_block(args):

@@ -12,15 +12,20 @@ What is compiled, one pose at a time in a loop over the batch:
   every model of serial limbs): tree screws, closure wrenches, the reciprocal
   bases of eq. 8, eq. 12 or eq. 14, the singular values, kappa, the status
   (limb, constraint, actuation and point-row singularities) and the working
-  mode of each pose.
+  mode of each pose (:mod:`~pkm_dhj.compiled.dexterity`);
+* J_pa where J comes from the loop equations (``derivation="graph"``: the
+  Delta and every other mechanism that is not made of serial limbs), with the
+  same statuses and modes (:mod:`~pkm_dhj.compiled.loops`).
 
-What stays on numpy: J from the loop equations (``derivation="graph"``: the
-Delta and every other mechanism that is not made of serial limbs), the
-velocity-mode solves of the loader, ``keep_jacobian`` evaluations (the bases
-of every limb, for study), and everything when numba is missing or the
-environment variable ``PKM_DHJ_COMPILED=0`` is set (or :func:`set_enabled`
-``(False)`` is called).  Both paths give the same values (kappa, J_pa,
-statuses and modes) to rounding; ``tests/test_compiled.py`` holds them to 1e-12.
+Decoupled pose systems (the inverse mode of a 6-UPS: one small block of
+equations and joints per limb) are solved block by block.
+
+What stays on numpy: the velocity-mode solves of the loader, ``keep_jacobian``
+evaluations (the bases of every limb, for study), and everything when numba is
+missing or the environment variable ``PKM_DHJ_COMPILED=0`` is set (or
+:func:`set_enabled` ``(False)`` is called).  Both paths give the same values
+(kappa, J_pa, statuses and modes) to rounding; ``tests/test_compiled.py`` and
+``tests/test_compiled_graph.py`` hold them to 1e-12.
 
 The kernels are compiled once per installation and cached on disk (numba's
 ``cache=True``, in the package's ``__pycache__``), so later sessions only load
@@ -129,11 +134,17 @@ def _system_cache(sys: PoseSystem) -> dict[str, Any] | None:
     _ensure_compiled()
     cache = per_object(sys)
     if "tables" not in cache:
+        from ..kinematics import Placements
+        from ..poses import SolveResult
         from .tables import solver_tables
 
         cache["tables"] = solver_tables(sys)
         cache["names"] = np.array(sys.equation_names + ["-"], dtype=object)
         cache["scale"] = sys.continuation_scale
+        # constants of every call: the placements' shape, the tolerance of the intermediate continuation steps
+        cache["njoints"] = sys.kin.njoints
+        cache["step tol"] = 1e-6 * max(1.0, sys.mech.length_scale)
+        cache["classes"] = Placements, SolveResult  # (no import statements per call)
     return cache
 
 
@@ -144,30 +155,39 @@ def _float64(a: np.ndarray) -> np.ndarray:
 
 
 def _arrays(state: PoseState) -> tuple[np.ndarray, ...]:
-    return tuple(_float64(a) for a in (state.theta, state.R, state.p, state.angles))
+    return (_float64(state.theta), _float64(state.R), _float64(state.p), _float64(state.angles))
 
 
 def _write_back(state: PoseState, arrays: tuple[np.ndarray, ...]) -> None:
-    for name, value in zip(("theta", "R", "p", "angles"), arrays):
-        target = getattr(state, name)
-        if target is not value:
-            target[...] = value
+    theta, R, p, angles = arrays
+    if state.theta is not theta:
+        state.theta[...] = theta
+    if state.R is not R:
+        state.R[...] = R
+    if state.p is not p:
+        state.p[...] = p
+    if state.angles is not angles:
+        state.angles[...] = angles
 
 
 def _result(sys: PoseSystem, cache: dict[str, Any], state: PoseState, out: tuple, iterations: int) -> SolveResult:
-    from ..kinematics import Placements
-    from ..poses import SolveResult
-
+    Placements, SolveResult = cache["classes"]
     fkR, fkp, fkax, residual, worst, done, flipped = out
     violation = sys.limit_violations(state.theta)
     names = cache["names"]
     n = len(residual)
-    worst_names = names[np.where(np.isfinite(residual), worst, len(names) - 1)] if sys.n_equations else names[[-1] * n]
+    if n == 1 and sys.n_equations:  # one pose: the selection below (a new object array) without its array calls
+        finite = -np.inf < residual[0] < np.inf  # (isfinite)
+        worst_names = np.array([names[int(worst[0]) if finite else len(names) - 1]], object)
+    else:
+        worst_names = (
+            names[np.where(np.isfinite(residual), worst, len(names) - 1)] if sys.n_equations else names[[-1] * n]
+        )
     return SolveResult(state, residual, worst_names, done, iterations, Placements(fkR, fkp, fkax), violation, flipped)
 
 
-def _outputs(sys: PoseSystem, n: int) -> tuple:
-    J = sys.kin.njoints
+def _outputs(sys: PoseSystem, n: int, cache: dict[str, Any] | None = None) -> tuple:
+    J = sys.kin.njoints if cache is None else cache["njoints"]
     return (
         np.empty((n, J, 3, 3)),
         np.empty((n, J, 3)),
@@ -187,16 +207,19 @@ def solve(sys: PoseSystem, state: PoseState, max_iter: int, tol: float, stall_to
     from .pose import newton
 
     arrays = _arrays(state)
-    out = _outputs(sys, len(state))
+    out = _outputs(sys, state.theta.shape[0], cache)
     iterations = newton(cache["tables"], arrays, float(tol), float(stall_tol), int(max_iter), out)
     _write_back(state, arrays)
     return _result(sys, cache, state, out, int(iterations))
 
 
 def continue_from(
-    sys: PoseSystem, state: PoseState, start: np.ndarray, values: np.ndarray, tol: float | None
+    sys: PoseSystem, state: PoseState, start: np.ndarray, values: np.ndarray, tol: float | None, copy: bool = True
 ) -> SolveResult | None:
-    """``PoseSystem.continue_from`` on the compiled path (the same steps); None where it does not apply."""
+    """``PoseSystem.continue_from`` on the compiled path (the same steps); None where it does not apply.
+
+    ``copy=False``: ``state`` is the caller's own fresh copy, solved in place (no second copy).
+    """
     cache = _system_cache(sys)
     if cache is None:
         return None
@@ -205,10 +228,10 @@ def continue_from(
 
     delta = values - start
     steps = continuation_steps(delta, cache["scale"])
-    state = state.take(slice(None))
+    if copy:
+        state = state.take(slice(None))
     arrays = _arrays(state)
-    out = _outputs(sys, len(state))
-    length = max(1.0, sys.mech.length_scale)
+    out = _outputs(sys, state.theta.shape[0], cache)
     iterations = continuation(
         cache["tables"],
         arrays,
@@ -216,7 +239,7 @@ def continue_from(
         _float64(delta),
         int(steps),
         float(sys.tol if tol is None else tol),
-        1e-6 * length,
+        cache["step tol"],
         float(sys.stall_tol),
         out,
     )
@@ -240,29 +263,25 @@ def evaluate(
     reference_mode: int | None,
 ) -> DhjBatch | None:
     """The rest of :func:`pkm_dhj.analysis.evaluate` (after the unreachable and joint-limit flags in ``code``)
-    on the compiled path; None where it does not apply (graph derivation, numba off)."""
-    if not enabled() or mech.topology != "limbs" or (derivation or mech.topology) != "limbs" or not mech.loaded:
+    on the compiled path; None where it does not apply (numba off; a derivation the numpy path refuses)."""
+    if not enabled() or not mech.loaded:
         return None
-    _ensure_compiled()
-    cache = per_object(mech)
-    key = ("limb tables", spec)
-    if key not in cache:
-        from .tables import limb_tables
+    if (derivation or mech.topology) == "graph":  # J from the loop equations: every mechanism
+        _ensure_compiled()
+        from .loops import evaluate as evaluate_graph
 
-        cache[key] = limb_tables(mech, spec)
-    tables = cache[key]
+        return evaluate_graph(mech, spec, solved, code, reasons, want_J_pa, reference_mode)
+    if mech.topology != "limbs" or (derivation or mech.topology) != "limbs":
+        return None  # derivation="limbs" of a graph model, or an unknown one: the numpy path raises
+    _ensure_compiled()
+    tables = _limb_tables(mech, spec)
     if spec.method == "eq14" and tables.f + tables.n_constraint_rows != 6:
         return None  # the numpy path says why eq. 14 does not apply
     from .. import analysis
     from .dexterity import evaluate_limbs
 
-    n, f = len(code), mech.f
     fk = solved.placements
-    J_pa = np.full((n, f, f), np.nan)
-    sv = np.full((n, f), np.nan)
-    kappa = np.full(n, np.nan)
-    mode = np.full(n, -1, np.int64)
-    which = np.zeros(n, np.int64)
+    J_pa, sv, kappa, mode, which = evaluation_outputs(len(code), mech.f)
     before = code.copy()
     evaluate_limbs(
         tables,
@@ -288,6 +307,33 @@ def evaluate(
                 "mode-change": analysis.MODE_CHANGE,
             }[name]
     return analysis.DhjBatch(J_pa, sv, kappa, code, reasons, None, mode)
+
+
+def evaluation_outputs(n: int, f: int) -> tuple[np.ndarray, ...]:
+    """The output arrays of an evaluation kernel for n poses: J_pa, singular values and kappa (NaN), the mode
+    (-1) and ``which`` (0)."""
+    return (
+        np.full((n, f, f), np.nan),
+        np.full((n, f), np.nan),
+        np.full(n, np.nan),
+        np.full(n, -1, np.int64),
+        np.zeros(n, np.int64),
+    )
+
+
+def _limb_tables(mech: Mechanism, spec: DhjSpec) -> Any:
+    """The limb tables of a mechanism for a spec, built once (the spec last used is found without hashing it)."""
+    cache = per_object(mech)
+    last = cache.get("limb tables, last")
+    if last is not None and last[0] is spec:
+        return last[1]
+    key = ("limb tables", spec)
+    if key not in cache:
+        from .tables import limb_tables
+
+        cache[key] = limb_tables(mech, spec)
+    cache["limb tables, last"] = (spec, cache[key])
+    return cache[key]
 
 
 __all__ = ["ENVIRONMENT_VARIABLE", "available", "disabled", "enabled", "set_enabled", "warm"]

@@ -331,12 +331,6 @@ def limb_rows(lt, R, p, axis, R_p, origin, w) -> int:
 
 
 @njit(**JIT)
-def singularity(f, m_J, L, w) -> int:
-    """OK, or the kind of singularity of J (w.J, m_J x 6) at a pose (:func:`classify`'s first value)."""
-    return classify(f, m_J, L, w)[0]
-
-
-@njit(**JIT)
 def classify(f, m_J, L, w) -> tuple[int, bool]:
     """OK, or the kind of singularity of J (w.J, m_J x 6) at a pose (``analysis._maybe_singular``, then which),
     and whether w.A and w.piv hold the LU factors of a square J (for :func:`eq12_factored`)."""
@@ -377,21 +371,15 @@ def classify(f, m_J, L, w) -> tuple[int, bool]:
 
 
 @njit(**JIT)
-def eq12(J_pa0, f, m_J, R_p, want_J_pa, w) -> tuple[bool, int]:
-    """Eq. 12 at a pose (:func:`eq12_factored` without J's factors at hand)."""
-    return eq12_factored(J_pa0, f, m_J, R_p, want_J_pa, False, w)
-
-
-@njit(**JIT)
 def eq12_factored(J_pa0, f, m_J, R_p, want_J_pa, factored, w) -> tuple[bool, int]:
     """Eq. 12 at a pose: M = J_pa0 Ad^T (J^T J)^-1 J_a^T, its singular values (w.s_ok, those of J_pa)
     and J_pa = M^-1 (w.Mm, when wanted); returns whether J_pa is regular and the sign of det(M).
 
-    ``factored``: w.A and w.piv hold the LU factors of the square J already (:func:`singularity`'s).
+    ``factored``: w.A and w.piv hold the LU factors of the square J already (:func:`classify`'s).
     """
     J, A, piv, rhs, G, D = w.J, w.A, w.piv, w.rhs, w.G, w.D
     Mm, Gram, work, s, s_ok, Dw = w.Mm, w.Gram, w.work, w.s, w.s_ok, w.Dw
-    six = A.shape[0]  # 6, as a variable (see singularity)
+    six = A.shape[0]  # 6, as a variable (see classify)
     if not factored:
         if m_J == 6:
             for a in range(6):
@@ -441,7 +429,7 @@ def eq14(f, independent, w) -> tuple[bool, int]:
     whether J_pa is regular and the sign of its determinant (0 where J_ww is singular)."""
     J, D, work, s, piv = w.J, w.D, w.work, w.s, w.piv
     rhs, G, Mm, Gram, s_ok, Dw = w.rhs, w.G, w.Mm, w.Gram, w.s_ok, w.Dw
-    # f = 3 (eq. 14 is for 3-DOF mechanisms), passed as a variable (see singularity)
+    # f = 3 (eq. 14 is for 3-DOF mechanisms), passed as a variable (see classify)
     v0, w0 = (0, 3) if independent == 0 else (3, 0)
     for a in range(3):
         for b in range(3):
@@ -531,13 +519,19 @@ def evaluate_limbs(lt, fk, R_s, p_s, code, out, want_J_pa, ref_mode) -> None:
             code[i] = SINGULAR_POINTS if method == 0 else SINGULAR_ACTUATION
             which[i] = 1
             continue
-        for k in range(f):
-            sv[i, k] = s_ok[k]
-        kappa[i] = s_ok[0] / s_ok[f - 1]
-        if want_J_pa:
-            for a in range(f):
-                for b in range(f):
-                    J_pa[i, a, b] = Mm[a, b]
+        store(f, s_ok, Mm, want_J_pa, sv[i], kappa, i, J_pa)
     # the arrays behind the unowned aliases stay alive up to here
     if fkR.shape[0]:
         which[0] += 0 * owned.J.size
+
+
+@njit(**INLINE)
+def store(f, s_ok, Mm, want_J_pa, sv_i, kappa, i, J_pa) -> None:
+    """The singular values, kappa and (when wanted) J_pa of a regular pose ``i`` into the outputs."""
+    for k in range(f):
+        sv_i[k] = s_ok[k]
+    kappa[i] = s_ok[0] / s_ok[f - 1]
+    if want_J_pa:
+        for a in range(f):
+            for b in range(f):
+                J_pa[i, a, b] = Mm[a, b]

@@ -29,7 +29,7 @@ from typing import TextIO
 
 COMPILE_ESTIMATE_S = 50  # measured from an empty cache on the 2-core development machine
 NOTICE = f"compiling the kernels (once per installation, about {COMPILE_ESTIMATE_S} s)..."
-MODULES = ("linalg", "pose", "dexterity")  # the files whose numba cache entries are this package's
+MODULES = ("linalg", "svd", "pose", "dexterity", "loops")  # the files whose numba cache entries are this package's
 MARKER_PREFIX = "pkm_dhj-kernels-"
 
 # A planar five-bar (2 DOF): base joints A1 = (-0.1, 0), A2 = (0.1, 0), elbows (-0.2, 0.2) and (0.2, 0.2),
@@ -60,9 +60,9 @@ FIVE_BAR = """<?xml version="1.0"?>
 
 def kernels() -> list:
     """The compiled entry points (numba dispatchers), in the order :func:`warm` first runs them."""
-    from . import dexterity, pose
+    from . import dexterity, loops, pose
 
-    return [pose.newton, pose.continuation, dexterity.evaluate_limbs]
+    return [pose.newton, pose.continuation, dexterity.evaluate_limbs, loops.evaluate_graph]
 
 
 def cache_folder() -> Path | None:
@@ -156,6 +156,7 @@ def _warm(stream: TextIO | None) -> tuple[float, bool]:
     mech = pkm_dhj.loads(FIVE_BAR, source="pkm_dhj.compiled.warmup.FIVE_BAR")
     conf = pkm_dhj.solve_pose(mech, x=0.01, y=0.31)  # continuation from q = 0
     conf.dexterity()
+    conf.dexterity(derivation="graph")  # J from the loop equations (loops.evaluate_graph)
     pkm_dhj.solve_pose(mech, start=conf, x=0.012, y=0.311)  # Newton from a given pose
     for kernel in kernels():
         if not kernel.signatures:

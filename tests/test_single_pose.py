@@ -1,0 +1,237 @@
+"""One pose at a time (``solve_pose``, ``solve_forward``, ``.dexterity()``) against the batched path.
+
+A single pose goes through glue of its own (no copies of one-pose states, the
+pose text formatted only for an error message, the joint-limit margins computed
+once); its results must be those of the same pose solved and evaluated in a
+batch: every attribute of the solve result (values, dtypes, shapes, types), the
+configuration, J_pa, kappa and the status, on the compiled and the numpy path.
+The helpers (limit violations, continuation steps, batch take/put/concatenate)
+are held to plain restatements.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from contextlib import nullcontext
+
+import numpy as np
+import pytest
+
+import pkm_dhj
+from pkm_dhj import compiled
+from pkm_dhj.analysis import evaluate, make_spec, reference_mode
+from pkm_dhj.batch import Batch, field_names
+from pkm_dhj.configuration import Configuration
+from pkm_dhj.poses import PoseState, SolveResult
+from pkm_dhj.solve import MAX_CONTINUATION_STEPS, continuation_steps
+
+PATHS = ["compiled", "numpy"]
+NAMES = ("3rps", "tricept", "3rrr", "delta", "spm")  # eq. 12 and eq. 14, limbs and graph, floating and tree
+
+
+def _path(which: str):
+    if which == "compiled" and not compiled.available():
+        pytest.skip("numba is not installed")
+    return compiled.disabled() if which == "numpy" else nullcontext()
+
+
+def _poses(mech, n: int, seed: int, spread: float = 0.05) -> list[dict[str, float]]:
+    """Task coordinates near the reference configuration's."""
+    base = Configuration(mech, mech.reference).task_coordinates
+    rng = np.random.default_rng(seed)
+    return [
+        {k: v + spread * rng.normal() * (mech.length_scale if k in "xyz" else 1.0) for k, v in base.items()}
+        for _ in range(n)
+    ]
+
+
+def _same(a, b, path: str, exact: bool) -> None:
+    """``a`` and ``b`` are the same value: type, dtype, shape and entries (to rounding unless ``exact``)."""
+    assert type(a) is type(b), f"{path}: {type(a)} != {type(b)}"
+    if isinstance(a, Batch):
+        for name in field_names(type(a)):
+            _same(getattr(a, name), getattr(b, name), f"{path}.{name}", exact)
+    elif isinstance(a, np.ndarray):
+        assert a.dtype == b.dtype and a.shape == b.shape, f"{path}: {a.dtype}{a.shape} != {b.dtype}{b.shape}"
+        if a.dtype == object or a.dtype.kind in "biu" or exact:
+            assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), f"{path}: {a} != {b}"
+        else:
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12, err_msg=path)
+    elif isinstance(a, tuple):
+        assert len(a) == len(b), path
+        for k, (x, y) in enumerate(zip(a, b)):
+            _same(x, y, f"{path}[{k}]", exact)
+    else:
+        assert a == b, f"{path}: {a!r} != {b!r}"
+
+
+@pytest.mark.parametrize("which", PATHS)
+@pytest.mark.parametrize("name", NAMES)
+def test_a_cold_single_pose_is_the_batched_pose(mechanisms, name, which):
+    """``solve_pose`` from q = 0 and ``.dexterity()`` == the pose solved twice in one batch, and evaluated there."""
+    mech = mechanisms[name]
+    sys_ = mech.system("inverse")
+    spec = make_spec(mech)
+    exact = which == "compiled"  # the kernels solve each pose on its own; numpy's batched algebra may round apart
+    with _path(which):
+        for task in _poses(mech, 4, seed=len(name)):
+            conf = pkm_dhj.solve_pose(mech, **task)
+            values = np.array([[task[c] for c in mech.task]] * 2)  # the same continuation steps as the single pose
+            batched = sys_.solve_from_reference(values)
+            _same(conf._result, batched.take(slice(0, 1)), f"{name} result", exact)
+            assert isinstance(conf._result, SolveResult) and isinstance(conf._result.state, PoseState)
+            _same(conf.theta, batched.state.theta[0], "theta", exact)
+            _same(conf.R_world_platform, batched.state.R[0], "R", exact)
+            _same(conf.p_world_Oprime, batched.state.p[0], "p", exact)
+            assert not conf.theta.flags.writeable and conf.from_reference
+            assert conf.residual == pytest.approx(float(batched.residual[0]), abs=1e-15)
+            batch = evaluate(mech, spec, batched, check_limits=False, reference_mode=reference_mode(mech, spec))
+            if batch.code[0] != 0:
+                with pytest.raises(pkm_dhj.PkmError):
+                    conf.dexterity()
+                continue
+            d = conf.dexterity()
+            _same(d.J_pa, batch.J_pa[0], "J_pa", exact)
+            _same(d.singular_values, batch.singular_values[0], "singular values", exact)
+            assert type(d.kappa) is float and d.kappa == pytest.approx(float(batch.kappa[0]), rel=1e-12)
+            assert d.spec is spec and d.rows == spec.rows and d.method == spec.method
+            # the configuration's own result is left as it was
+            _same(conf._result, batched.take(slice(0, 1)), f"{name} result after dexterity", exact)
+
+
+@pytest.mark.parametrize("which", PATHS)
+@pytest.mark.parametrize("name", ("3rps", "delta"))
+def test_a_warm_start_is_newton_from_the_given_configuration(mechanisms, name, which):
+    """``solve_pose(start=conf)`` == ``PoseSystem.solve`` from conf's pose with the new targets, in a batch of two."""
+    mech = mechanisms[name]
+    sys_ = mech.system("inverse")
+    with _path(which):
+        for task in _poses(mech, 3, seed=7):
+            conf = pkm_dhj.solve_pose(mech, **task)
+            near = {k: v + 1e-3 for k, v in task.items()}
+            warm = pkm_dhj.solve_pose(mech, start=conf, **near)
+            assert not warm.from_reference
+            one = conf._one().state
+            state = PoseState.concatenate([one, one])
+            sys_.set_targets(state, np.array([[near[c] for c in mech.task]] * 2))
+            batched = sys_.solve(state)
+            _same(warm._result, batched.take(slice(0, 1)), f"{name} warm", which == "compiled")
+            batch = evaluate(mech, make_spec(mech), batched, check_limits=False)  # no mode check from a start
+            if batch.code[0] == 0:
+                d = warm.dexterity()
+                _same(d.J_pa, batch.J_pa[0], "warm J_pa", which == "compiled")
+                assert d.kappa == pytest.approx(float(batch.kappa[0]), rel=1e-12)
+
+
+@pytest.mark.parametrize("which", PATHS)
+def test_a_forward_single_pose_is_the_batched_pose(mechanisms, which):
+    mech = mechanisms["3rps"]
+    sys_ = mech.system("forward")
+    with _path(which):
+        conf = pkm_dhj.solve_pose(mech, z=0.62, theta=0.2, psi=0.7)
+        actuators = {k: v + 1e-3 for k, v in conf.actuators.items()}
+        fwd = pkm_dhj.solve_forward(mech, **actuators)
+        assert not fwd.from_reference
+        batched = sys_.solve_from_reference(np.array([[actuators[n] for n in mech.actuator_names]] * 2))
+        _same(fwd._result, batched.take(slice(0, 1)), "forward", which == "compiled")
+
+
+def test_messages_name_the_pose(mechanisms):
+    """The pose text of the errors (formatted only when one is raised) is as given, to six digits."""
+    mech = mechanisms["3rps"]
+    with pytest.raises(pkm_dhj.JointLimitError, match=r"^3rps: z=2\.5, theta=0\.1, psi=0\.2 puts joint 'leg1_P' at "):
+        pkm_dhj.solve_pose(mech, z=2.5, theta=0.1, psi=0.2)
+    with pytest.raises(pkm_dhj.UnreachablePoseError, match=r"^delta: cannot reach x=2, y=1e-07, z=-0\.512346 \("):
+        pkm_dhj.solve_pose(mechanisms["delta"], check_limits=False, x=2.0, y=1e-7, z=-0.5123456789)
+    with pytest.raises(pkm_dhj.CoordinateError, match="not task coordinates: foo"):
+        pkm_dhj.solve_pose(mech, z=0.6, theta=0.1, psi=0.2, foo=1.0)
+    with pytest.raises(pkm_dhj.CoordinateError, match="missing psi"):
+        pkm_dhj.solve_pose(mech, z=0.6, theta=0.1)
+    with pytest.raises(pkm_dhj.JointLimitError, match=r"^3rps: actuator values leg1_P=0\.9, leg2_P=0\.9, leg3_P=0\.9 "):
+        pkm_dhj.solve_forward(mech, **{n: 0.9 for n in mech.actuator_names})
+
+
+def _limit_oracle(theta: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> list[int]:
+    """The first joint outside [lower - margin, upper + margin] of each pose (margin 1e-9 of the range), or -1."""
+    out = []
+    for row in theta:
+        first = -1
+        for d, value in enumerate(row):
+            margin = 1e-9 * max(1.0, abs(upper[d] - lower[d]))
+            margin = margin if math.isfinite(margin) else 0.0
+            if value < lower[d] - margin or value > upper[d] + margin:
+                first = d
+                break
+        out.append(first)
+    return out
+
+
+@pytest.mark.parametrize("name", ("3rps", "delta", "stewart"))
+def test_limit_violations(mechanisms, name):
+    sys_ = mechanisms[name].system("inverse")
+    lower, upper = sys_.limits
+    rng = np.random.default_rng(3)
+    finite = np.where(np.isfinite(lower), lower, -1.0), np.where(np.isfinite(upper), upper, 1.0)
+    for n in (1, 2, 5):
+        for spread in (0.0, 0.5, 2.0):
+            theta = rng.uniform(finite[0] - spread, finite[1] + spread, (n, len(lower)))
+            got = sys_.limit_violations(theta)
+            assert got.dtype == np.intp and got.shape == (n,)
+            assert got.tolist() == _limit_oracle(theta, lower, upper)
+    edge = np.where(np.isfinite(upper), upper + 0.5e-9 * np.maximum(1.0, upper - lower), 0.0)[None]
+    assert sys_.limit_violations(edge).tolist() == [-1]  # within the margin
+
+
+def test_continuation_steps():
+    scale = np.array([0.1, np.radians(30.0), np.radians(30.0)])
+    for delta, expected in (
+        (np.zeros((1, 3)), 1),
+        (np.array([[0.1, 0.0, 0.0]]), 1),
+        (np.array([[0.1000001, 0.0, 0.0]]), 2),
+        (np.array([[0.0, -np.radians(95.0), 0.0], [0.05, 0.0, 0.0]]), 4),
+        (np.array([[1e9, 0.0, 0.0]]), MAX_CONTINUATION_STEPS),
+        (np.array([[np.nan, 0.0, 0.0]]), 1),
+        (np.array([[np.inf, 0.0, 0.0]]), 1),
+        (np.zeros((0, 3)), 1),
+    ):
+        steps = continuation_steps(delta, scale)
+        assert type(steps) is int and steps == expected, (delta, steps)
+
+
+@pytest.mark.parametrize("which", PATHS)
+def test_continuation_leaves_the_given_state(mechanisms, which):
+    """``continue_from`` solves a copy: the caller's starting poses are not modified."""
+    mech = mechanisms["3rps"]
+    sys_ = mech.system("inverse")
+    with _path(which):
+        state = sys_.reference_state(2)
+        before = state.take(slice(None))
+        start = np.repeat(sys_.reference_values(), 2, 0)
+        result = sys_.continue_from(state, start, np.array([[0.6, 0.1, 0.3], [0.62, 0.2, 0.5]]))
+        assert result.converged.all() and result.state is not state
+        _same(state, before, "starting state", True)
+        one = sys_.reference_state(1)
+        _same(one, mech.reference.state.take(slice(None)), "reference state", True)
+        assert one.theta is not mech.reference.state.theta
+
+
+def test_batch_take_put_concatenate(mechanisms):
+    """Batches are taken, put and concatenated field by field (nested batches, None and counts carried)."""
+    ref = mechanisms["3rps"].reference
+    assert field_names(SolveResult) == tuple(f.name for f in dataclasses.fields(SolveResult))
+    both = SolveResult.concatenate([ref, ref])
+    assert len(both) == 2 and both.iterations == ref.iterations
+    _same(both.take(slice(0, 1)), ref, "first of two", True)
+    for name in field_names(PoseState):
+        assert np.array_equal(getattr(both.state, name), np.concatenate([getattr(ref.state, name)] * 2))
+    for idx in (slice(1, 2), np.array([1]), np.array([False, True])):
+        part = both.take(idx)
+        assert type(part) is SolveResult and len(part) == 1
+        _same(part, ref, f"take {idx}", True)
+        assert part.state.theta is not both.state.theta
+    target = both.take(slice(None))
+    target.state.theta[:] = 7.0
+    target.put(np.array([0]), ref)
+    assert np.array_equal(target.state.theta[0], ref.state.theta[0]) and (target.state.theta[1] == 7.0).all()
+    assert len(PoseState(np.zeros((3, 2)), np.zeros((3, 3, 3)), np.zeros((3, 3)), np.zeros((3, 3)))) == 3
