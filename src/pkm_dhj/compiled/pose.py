@@ -443,11 +443,13 @@ def jacobian(t, R_state, p_state, angles, R, p, axis, J, w) -> None:
 
 
 @njit(**JIT)
-def factor(kind, J, A, piv) -> int:
+def factor(kind, J, A, piv, r_ptr, r_cols) -> int:
     """Factor the Newton system of one pose; returns the factor kind used (``PoseSystem._factor``).
 
     SQUARE: LU of J (an exactly singular J falls back to NORMAL, as the numpy step does); NORMAL:
     LU of ``J^T J + mu I``; MINNORM: LU of ``J J^T + mu I``, mu = 1e-13 trace / size + 1e-300.
+    ``r_cols[r_ptr[i]:r_ptr[i + 1]]``: the columns where row i of J can be nonzero (ascending), the only
+    terms of the products of row i in J J^T (the others are exact zeros, so the sums are the same).
     """
     m, n = J.shape
     if kind == SQUARE:
@@ -466,7 +468,8 @@ def factor(kind, J, A, piv) -> int:
                 for q in range(m):
                     s += J[q, i] * J[q, j]
             else:
-                for q in range(n):
+                for qq in range(r_ptr[i], r_ptr[i + 1]):
+                    q = r_cols[qq]
                     s += J[i, q] * J[j, q]
             A[i, j] = s
             A[j, i] = s
@@ -691,7 +694,7 @@ def newton(t, state, tol, stall_tol, max_iter, out) -> int:
     quadratic_below = 1e-6 * max(1.0, t.length_scale)
     size = max(m, nu)
     base = SQUARE if (m == nu and t.full_rank) else (MINNORM if m <= nu else NORMAL)
-    b_ptr, b_rows, b_cols = t.b_ptr, t.b_rows, t.b_cols
+    b_ptr, b_rows, b_cols, r_ptr, r_cols = t.b_ptr, t.b_rows, t.b_cols, t.r_ptr, t.r_cols
     if base == SQUARE and t.n_blocks > 1:
         base = BLOCK
     b_size = 0
@@ -762,7 +765,7 @@ def newton(t, state, tol, stall_tol, max_iter, out) -> int:
                 if base == BLOCK and block_factor(b_ptr, b_rows, b_cols, Jst[i], Ab[i], pivb[i]):
                     kinds[i] = BLOCK
                 else:  # an exactly singular block: the whole system's step, as without blocks
-                    kinds[i] = factor(SQUARE if base == BLOCK else base, Jst[i], Ast[i], piv[i])
+                    kinds[i] = factor(SQUARE if base == BLOCK else base, Jst[i], Ast[i], piv[i], r_ptr, r_cols)
             prev[i] = err[i]
             if kinds[i] == BLOCK:
                 block_step(b_ptr, b_rows, b_cols, Ab[i], pivb[i], r[i], clamp, step, y)

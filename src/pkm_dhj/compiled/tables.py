@@ -65,9 +65,12 @@ SolverTables = namedtuple(
         "e_R12",
         "e_b0",
         "e_ref",
-        # the unknowns each equation depends on (CSR), and the blocks of a block-diagonal square system
+        # the unknowns each equation (e_) and each residual row (r_) depends on (CSR), and the blocks of a
+        # block-diagonal square system
         "e_ptr",
         "e_cols",
+        "r_ptr",
+        "r_cols",
         "n_blocks",
         "b_ptr",
         "b_rows",
@@ -224,6 +227,8 @@ def solver_tables(sys: PoseSystem) -> SolverTables:
         e_ref=_f([_normal_reference(c) for c, _ in equations]),
         e_ptr=_i(np.cumsum([0] + [len(c) for c in e_cols])),
         e_cols=_i([k for c in e_cols for k in c]),
+        r_ptr=_i(np.cumsum([0] + [len(c) for c, n in zip(e_cols, counts) for _ in range(n)])),
+        r_cols=_i([k for c, n in zip(e_cols, counts) for _ in range(n) for k in c]),
         n_blocks=len(blocks),
         b_ptr=_i(np.cumsum([0] + [len(cols) for _, cols in blocks])),
         b_rows=_i([k for block_rows, _ in blocks for k in block_rows]),
