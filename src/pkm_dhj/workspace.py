@@ -9,7 +9,8 @@ the figures of merit are in :mod:`pkm_dhj.results` (re-exported here).
 
 Warm start: the grid is swept along its shortest axis; every slice starts
 from the solutions of the previous slices, extrapolated cell by cell (constant,
-linear or quadratic, as far as the previous solutions are valid).  The first
+linear, quadratic or cubic, as far as the previous solutions are valid: on a
+grid of 20 steps a cubic prediction is close enough for one Newton step).  The first
 slice is swept the same way along its own shortest axis, down to a line of
 poses solved by continuation from the reference configuration.  A cell whose
 Newton solve fails, or moves a joint by more than one step limit from its
@@ -21,6 +22,7 @@ the batch; the result arrays take about ``8 (f + ndof + 9)`` bytes per pose.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -164,10 +166,10 @@ class _Sweeper:
             cells[0], None if start is None else start.take(slice(0, m)), None if cold is None else cold[:m]
         )
         kept = [first] if collect else []
-        history = [first]  # the last three solved slices with their validity, oldest first
+        history = [first]  # the last four solved slices with their validity, oldest first
         for k in range(1, cells.shape[0]):
             guess, cold_k = _extrapolate(history, self.sys)
-            history = history[-2:] + [self.solve_cells(cells[k].ravel(), guess, cold_k)]
+            history = history[-3:] + [self.solve_cells(cells[k].ravel(), guess, cold_k)]
             if collect:
                 kept.append(history[-1])
         if not collect:
@@ -178,7 +180,7 @@ class _Sweeper:
 def _extrapolate(history: list[tuple[PoseState, np.ndarray]], sys) -> tuple[PoseState, np.ndarray]:
     """Predict the next slice from the last solved ones (oldest first), cell by cell.
 
-    A cell uses the polynomial (constant, linear or quadratic) allowed by the
+    A cell uses the polynomial (constant, linear, quadratic or cubic) allowed by the
     number of its trailing valid solutions; cells whose last solution failed
     are returned as ``cold`` (to be solved from q = 0).
     """
@@ -191,7 +193,7 @@ def _extrapolate(history: list[tuple[PoseState, np.ndarray]], sys) -> tuple[Pose
         run += alive
     last = states[-1]
     guess = last.take(slice(None))
-    for order in (2, 3):
+    for order in (2, 3, 4):
         use = run >= order
         if not use.any():
             continue
@@ -199,7 +201,7 @@ def _extrapolate(history: list[tuple[PoseState, np.ndarray]], sys) -> tuple[Pose
         hist = states[-order:]
         for name in ("theta", "p", "angles"):
             values = [getattr(h, name) if every else getattr(h, name)[use] for h in hist]
-            value = _linear(*values) if order == 2 else _quadratic(*values)
+            value = _EXTRAPOLATE[order](*values)
             if every:
                 setattr(guess, name, value)
             else:
@@ -224,6 +226,18 @@ def _quadratic(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     out *= 3.0
     out += a
     return out
+
+
+def _cubic(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """The next value on the cubic through a, b, c, d (equally spaced): 4 (b + d) - 6 c - a."""
+    out = b + d
+    out *= 4.0
+    out -= 6.0 * c
+    out -= a
+    return out
+
+
+_EXTRAPOLATE: dict[int, Callable[..., np.ndarray]] = {2: _linear, 3: _quadratic, 4: _cubic}
 
 
 def _run_block(args):
