@@ -203,3 +203,102 @@ def test_five_bar_serial_singularities_agree():
     ok = fast.code == 0
     rel = np.abs(fast.kappa[ok] - slow.kappa[ok]) / slow.kappa[ok]
     assert (rel <= np.maximum(1e-12, 1e-14 * slow.kappa[ok])).all()
+
+
+# Actuation singularities reached by the inverse kinematics, and the offsets of the task coordinate from them:
+# the Stewart at yaw = 90 deg (Fichter's singularity; K of full row rank, the certified null space), the
+# 3-RRR at x = y = 0 and the yaw where its three distal links meet (more closure rows than rates: the
+# singular values of K by Jacobi), and the warm-up five-bar with both distal links on one line.
+SINGULAR_POSES = {
+    "stewart": ([0.0, 0.0, 0.6, 0.0, 0.0, np.pi / 2], 5),
+    "3rrr": ([0.0, 0.0, 0.5181235936482351], 2),
+    "five_bar": ([0.0, float(np.sqrt(0.05 - (np.sqrt(0.05) - 0.1) ** 2))], 1),
+}
+OFFSETS = (0.0, 1e-13, 1e-12, 1e-11, 1e-10, 3e-10, 1e-9, 1e-8, 1e-6, 1e-3)
+
+
+def _model(name: str):
+    if name == "five_bar":
+        from pkm_dhj.compiled.warmup import FIVE_BAR
+
+        return pkm_dhj.loads(FIVE_BAR, source="five_bar")
+    return pkm_dhj.load(MODELS / f"{name}.urdf")
+
+
+def _graph_both(mech, solved):
+    spec = make_spec(mech)
+    fast = evaluate(mech, spec, solved, derivation="graph", check_limits=False)
+    with compiled.disabled():
+        slow = evaluate(mech, spec, solved, derivation="graph", check_limits=False)
+    return fast, slow
+
+
+@pytest.mark.parametrize("name", sorted(SINGULAR_POSES))
+def test_actuation_singularities_through_the_graph_agree(name):
+    """Poses at and next to an actuation singularity, on both sides: the statuses and reasons cell for cell.
+
+    kappa grows to ~1e9 next to the singularity, where both paths carry rounding errors of about kappa * eps; the
+    mode (the sign of det M) is compared where kappa < 1e6 (see test_modes_agree_next_to_a_singularity).
+    """
+    mech = _model(name)
+    centre, k = SINGULAR_POSES[name]
+    values = np.array([centre] * (2 * len(OFFSETS)))
+    values[:, k] += [s * d for d in OFFSETS for s in (1.0, -1.0)]
+    solved = mech.system("inverse").solve_from_reference(values)
+    assert solved.converged.all()
+    fast, slow = _graph_both(mech, solved)
+    assert np.array_equal(fast.code, slow.code), [STATUS[c] for c in fast.code]
+    assert fast.reasons == slow.reasons
+    assert (fast.status == "singular-actuation").any() and (fast.code == 0).any()
+    assert "actuation singularity: the platform can move with every actuator locked" in fast.reasons.values()
+    ok = fast.code == 0
+    rel = np.abs(fast.kappa[ok] - slow.kappa[ok]) / slow.kappa[ok]
+    assert (rel <= np.maximum(1e-12, 1e-14 * slow.kappa[ok])).all(), rel
+    regular = ok & (slow.kappa < 1e6)
+    assert regular.any() and np.array_equal(fast.mode[regular], slow.mode[regular])
+
+
+def _stewart_states(mech, u2: np.ndarray):
+    """Reference poses of the Stewart with leg1_U2 set to ``u2`` (the closures are not solved: K, T and S are
+    those of the given joint values, the same matrices on both paths)."""
+    from pkm_dhj.poses import SolveResult
+
+    n = len(u2)
+    state = mech.reference.state.take(np.zeros(n, int))
+    state.theta[:, list(mech.dof_names).index("leg1_U2")] = u2
+    placements = mech.system("velocity").placements(state)
+    zeros = np.zeros(n)
+    return SolveResult(state, zeros, np.array(["-"] * n, object), np.ones(n, bool), 0, placements)
+
+
+def test_a_gimbal_locked_leg_is_a_serial_singularity_on_both_paths():
+    """Leg 1 of the Stewart turned by its second U joint until the leg lies along the first U axis (a gimbal
+    lock: the U-P chain loses a direction at the tip), and next to it: ``singular-limb`` with the serial
+    singularity's reason where numpy says so, on the certified null-space path (K keeps its full row rank)."""
+    mech = pkm_dhj.load(MODELS / "stewart.urdf")
+    fk = mech.reference.placements
+    joints = list(mech.kinematics.joint_of_dof)
+    names = list(mech.dof_names)
+    s1, s2, u = (fk.axis[0, joints[names.index(n)]] for n in ("leg1_U1", "leg1_U2", "leg1_P"))
+    lock = float(np.arctan2(np.cross(u, s1) @ s2, u @ s1))  # the U2 angle that turns the leg onto s1
+    offsets = np.array([0.0, 1e-12, 1e-9, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.3])
+    solved = _stewart_states(mech, lock + np.concatenate([offsets, -offsets[1:]]))
+    fast, slow = _graph_both(mech, solved)
+    assert np.array_equal(fast.code, slow.code) and fast.reasons == slow.reasons
+    assert "serial singularity: an actuator can move while the platform stays still" in fast.reasons.values()
+    assert (fast.code == 0).any()
+    _close(fast.kappa, slow.kappa, "gimbal kappa", rel=1e-9)
+
+
+def test_modes_agree_next_to_a_singularity():
+    """Next to an actuation singularity M = J_pa^-1 has entries of ~5e7 and det M ~1e7: its sign (the working
+    mode) comes from an LU factorization on both paths (a cofactor expansion loses it to cancellation), so both
+    give one mode on one side of the singularity, the same on both paths."""
+    mech = _model("3rrr")
+    centre, k = SINGULAR_POSES["3rrr"]
+    values = np.array([centre] * 8)
+    values[:, k] -= [1e-10, 3e-10, 1e-9, 3e-9, 1e-8, 3e-8, 1e-7, 1e-6]  # the regular side: kappa 6e8 .. 6e5
+    fast, slow = _graph_both(mech, mech.system("inverse").solve_from_reference(values))
+    assert (fast.code == 0).all() and (slow.code == 0).all()
+    assert np.array_equal(fast.mode, slow.mode), (fast.mode, slow.mode)
+    assert len(set(slow.mode)) == 1  # one side of the singularity: one mode

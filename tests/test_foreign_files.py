@@ -464,3 +464,28 @@ def test_worker_processes_do_not_repeat_the_load_warnings(capfd, tmp_path, clean
         assert (ds.status.values == 0).all()
         pose = {"z": 0.65, "theta": math.radians(20), "psi": math.radians(90)}
         assert float(ds.kappa.sel(**pose)) == pytest.approx(kappa(clean_rps, pose), rel=1e-8)
+
+
+def test_cad_model_compiled_and_numpy_paths_agree():
+    """An inexact (least-squares) model is solved by the kernels with the numpy solver's damping and step rule:
+    the two paths agree on every cell of a sweep past the workspace."""
+    from pkm_dhj import compiled
+    from pkm_dhj.solve import system
+    from pkm_dhj.workspace import parse_axis, sweep
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        cad = pkm_dhj.loads(cad_spm(0.6e-6), source="cad_spm")
+    sys_ = system(cad, "inverse")
+    assert sys_.stall_tol > 0 and sys_.damping == cad.rank_tolerance**2
+    tables = compiled._system_cache(sys_)["tables"]
+    assert tables.damping == sys_.damping and not tables.square_step
+    axes = [parse_axis("roll=-80deg:80deg:5"), parse_axis("pitch=-80deg:80deg:5"), parse_axis("yaw=-60deg:60deg:3")]
+    fast = sweep(cad, axes, progress=False)
+    with compiled.disabled():
+        slow = sweep(cad, axes, progress=False)
+    np.testing.assert_array_equal(fast.status.values, slow.status.values)
+    ok = fast.status.values == 0
+    assert ok.any()
+    np.testing.assert_allclose(fast.kappa.values[ok], slow.kappa.values[ok], rtol=1e-12)
+    np.testing.assert_allclose(fast.joints.values, slow.joints.values, atol=1e-10, equal_nan=True)

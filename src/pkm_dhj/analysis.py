@@ -432,7 +432,7 @@ def evaluate(
             if want_J_pa:
                 J_ok[good] = np.linalg.inv(M[good])
             s_ok = 1.0 / s_m[:, ::-1]
-            sign = np.sign(det(M)).astype(np.int8)
+            sign = np.sign(np.linalg.det(M)).astype(np.int8)  # (LU: a closed form loses the sign near singularities)
         else:
             if J.shape[1] != 6:
                 raise OptionError(f"eq. 14 needs a square J; {mech.name} has {J.shape[1]} rows (use eq12)")

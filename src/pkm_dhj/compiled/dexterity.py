@@ -23,6 +23,7 @@ from .linalg import (
     det,
     gram,
     householder_bases,
+    lu_det,
     lu_factor,
     lu_solve,
     singular_values,
@@ -408,12 +409,13 @@ def eq12_factored(J_pa0, f, m_J, R_p, want_J_pa, factored, w) -> tuple[bool, int
     good = s[f - 1] > s[0] / KAPPA_MAX
     for k in range(f):
         s_ok[k] = 1.0 / s[f - 1 - k]
-    dt = det(Mm, f, Dw, piv)
+    # the sign of det(M) from its LU (as np.linalg.det): a cofactor expansion of M, whose entries grow as
+    # 1 / s_min next to a singularity while det(M) does not, would lose its sign to cancellation there
+    for a in range(f):
+        for b in range(f):
+            Dw[a, b] = Mm[a, b]
+    dt = lu_det(Dw, f, piv) if lu_factor(Dw, f, piv) else 0.0
     if good and want_J_pa:
-        for a in range(f):
-            for b in range(f):
-                Dw[a, b] = Mm[a, b]
-        lu_factor(Dw, f, piv)
         for col in range(f):
             for a in range(f):
                 rhs[a] = 1.0 if a == col else 0.0

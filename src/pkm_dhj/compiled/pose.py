@@ -443,11 +443,12 @@ def jacobian(t, R_state, p_state, angles, R, p, axis, J, w) -> None:
 
 
 @njit(**JIT)
-def factor(kind, J, A, piv, r_ptr, r_cols) -> int:
+def factor(kind, J, A, piv, r_ptr, r_cols, damping) -> int:
     """Factor the Newton system of one pose; returns the factor kind used (``PoseSystem._factor``).
 
     SQUARE: LU of J (an exactly singular J falls back to NORMAL, as the numpy step does); NORMAL:
-    LU of ``J^T J + mu I``; MINNORM: LU of ``J J^T + mu I``, mu = 1e-13 trace / size + 1e-300.
+    LU of ``J^T J + mu I``; MINNORM: LU of ``J J^T + mu I``, mu = damping trace / size + 1e-300
+    (``PoseSystem.damping``).
     ``r_cols[r_ptr[i]:r_ptr[i + 1]]``: the columns where row i of J can be nonzero (ascending), the only
     terms of the products of row i in J J^T (the others are exact zeros, so the sums are the same).
     """
@@ -474,7 +475,7 @@ def factor(kind, J, A, piv, r_ptr, r_cols) -> int:
             A[i, j] = s
             A[j, i] = s
         trace += A[i, i]
-    mu = 1e-13 * trace / max(1, k) + 1e-300
+    mu = damping * trace / max(1, k) + 1e-300
     for i in range(k):
         A[i, i] += mu
     lu_factor(A, k, piv)
@@ -693,8 +694,8 @@ def newton(t, state, tol, stall_tol, max_iter, out) -> int:
     clamp = t.clamp
     quadratic_below = 1e-6 * max(1.0, t.length_scale)
     size = max(m, nu)
-    base = SQUARE if (m == nu and t.full_rank) else (MINNORM if m <= nu else NORMAL)
-    b_ptr, b_rows, b_cols, r_ptr, r_cols = t.b_ptr, t.b_rows, t.b_cols, t.r_ptr, t.r_cols
+    base = SQUARE if t.square_step else (MINNORM if m <= nu else NORMAL)
+    b_ptr, b_rows, b_cols, r_ptr, r_cols, damping = t.b_ptr, t.b_rows, t.b_cols, t.r_ptr, t.r_cols, t.damping
     if base == SQUARE and t.n_blocks > 1:
         base = BLOCK
     b_size = 0
@@ -765,7 +766,7 @@ def newton(t, state, tol, stall_tol, max_iter, out) -> int:
                 if base == BLOCK and block_factor(b_ptr, b_rows, b_cols, Jst[i], Ab[i], pivb[i]):
                     kinds[i] = BLOCK
                 else:  # an exactly singular block: the whole system's step, as without blocks
-                    kinds[i] = factor(SQUARE if base == BLOCK else base, Jst[i], Ast[i], piv[i], r_ptr, r_cols)
+                    kinds[i] = factor(SQUARE if base == BLOCK else base, Jst[i], Ast[i], piv[i], r_ptr, r_cols, damping)
             prev[i] = err[i]
             if kinds[i] == BLOCK:
                 block_step(b_ptr, b_rows, b_cols, Ab[i], pivb[i], r[i], clamp, step, y)

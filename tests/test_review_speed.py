@@ -1,0 +1,176 @@
+"""Review tests of the speed-ups since 5a12432: the block Newton's singular-block fallback and the eigenvalues.
+
+The oracles are the numpy path (``compiled.disabled()``: one LU or damped normal
+step of the whole system, LAPACK) and ``np.linalg.eigvalsh``.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import pkm_dhj
+from pkm_dhj import compiled
+
+pytestmark = pytest.mark.skipif(not compiled.available(), reason="numba is not installed")
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
+
+
+def _replace_joint(xml: str, name: str, origin: str, axis: str | None = None, limit: str | None = None) -> str:
+    """``xml`` with joint ``name``'s origin (and axis, limits) replaced."""
+    match = re.search(rf'<joint name="{re.escape(name)}".*?</joint>', xml, re.S)
+    assert match is not None, name
+    joint = re.sub(r'<origin xyz="[^"]*"', f'<origin xyz="{origin}"', match.group(0))
+    if axis is not None:
+        joint = re.sub(r'<axis xyz="[^"]*"', f'<axis xyz="{axis}"', joint)
+    if limit is not None:
+        joint = re.sub(r'lower="[^"]*" upper="[^"]*"', limit, joint)
+    return xml[: match.start()] + joint + xml[match.end() :]
+
+
+@pytest.fixture(scope="module")
+def centred_stewart():
+    """The bundled 6-UPS with leg 1 moved to the base origin, vertical, up to the platform centre O'.
+
+    Its U axes are x and y and its prismatic axis z, all exact, so at leg1_P = -0.6 the leg tip is exactly on the
+    U centre (0 + q z + 0.6 z = 0 in floating point): both U columns of leg 1's 3 x 3 block are exact zeros.
+    """
+    xml = (MODELS / "stewart.urdf").read_text()
+    xml = _replace_joint(xml, "leg1_U1", "0 0 0", "1 0 0")
+    xml = _replace_joint(xml, "leg1_U2", "0 0 0", "0 1 0")
+    xml = _replace_joint(xml, "leg1_P", "0 0 0", "0 0 1", 'lower="-0.7" upper="0.7"')
+    xml = _replace_joint(xml, "leg1_tip", "0 0 0.6")
+    xml = _replace_joint(xml, "platform_A1", "0 0 0")
+    return pkm_dhj.loads(xml, source="centred_stewart")
+
+
+def test_a_singular_block_falls_back_to_the_whole_system_step(centred_stewart):
+    """Block Newton (6-UPS, inverse mode) from a start where one block is exactly singular: the step of the whole
+    system (damped normal equations, as numpy's after LinAlgError) is taken there, and the solve is numpy's."""
+    from pkm_dhj.solve import system
+
+    mech = centred_stewart
+    sys_ = system(mech, "inverse")
+    tables = compiled._system_cache(sys_)["tables"]
+    assert tables.n_blocks == 6 and list(np.diff(tables.b_ptr)) == [3] * 6
+
+    names = list(mech.dof_names)
+    leg1 = [names.index(n) for n in ("leg1_U1", "leg1_U2", "leg1_P")]
+    targets = np.array([[0.0, 0.0, 0.6, 0.0, 0.0, 0.0], [0.02, -0.01, 0.62, 0.05, -0.03, 0.1]])
+    for values in targets:
+        state = sys_.reference_state(2)
+        sys_.set_task(state, np.array([values, values]))
+        state.theta[0, leg1[2]] = -0.6  # pose 0: leg 1 folded onto its U centre; pose 1: the regular start
+        # the start's Jacobian (numpy): leg 1's block has two exact zero columns, the other blocks are regular
+        residual, fk = sys_.residuals(state)
+        J = sys_.jacobian(state, fk)[0]
+        rows = tables.b_rows[tables.b_ptr[0] : tables.b_ptr[1]]
+        cols = tables.b_cols[tables.b_ptr[0] : tables.b_ptr[1]]
+        assert sorted(cols) == sorted(sys_.column_of_dof[d] for d in leg1)
+        block = J[np.ix_(rows, cols)]
+        assert np.count_nonzero(np.all(block == 0.0, axis=0)) == 2, block
+        with pytest.raises(np.linalg.LinAlgError):
+            np.linalg.solve(J, residual[0])
+        fast = sys_.solve(state.take(slice(None)))
+        with compiled.disabled():
+            slow = sys_.solve(state.take(slice(None)))
+        assert fast.converged.all() and slow.converged.all()
+        assert fast.iterations == slow.iterations
+        np.testing.assert_allclose(fast.state.theta, slow.state.theta, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(fast.state.p, slow.state.p, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(fast.residual, slow.residual, rtol=0, atol=1e-12)
+        # (the worst equation's name is not compared: at residuals of 1e-17 it is rounding noise)
+        # both reach the pose from the folded start: the leg is unfolded again
+        assert fast.state.theta[0, leg1[2]] == pytest.approx(fast.state.theta[1, leg1[2]], abs=1e-9)
+
+
+def test_the_centred_stewart_agrees_over_random_poses(centred_stewart):
+    """The same model solved from q = 0 over random poses (block LU throughout): compiled == numpy."""
+    mech = centred_stewart
+    rng = np.random.default_rng(5)
+    values = np.column_stack(
+        [rng.uniform(lo, hi, 30) for lo, hi in [(-0.1, 0.1)] * 2 + [(0.5, 0.7)] + [(-0.2, 0.2)] * 3]
+    )
+    sys_ = mech.system("inverse")
+    fast = sys_.solve_from_reference(values)
+    with compiled.disabled():
+        slow = sys_.solve_from_reference(values)
+    assert np.array_equal(fast.converged, slow.converged) and fast.converged.any()
+    np.testing.assert_allclose(fast.state.theta, slow.state.theta, rtol=0, atol=1e-12)
+
+
+def _eigenvalues_kernel():
+    from numba import njit
+
+    from pkm_dhj.compiled.linalg import sym_eigvals
+
+    @njit(cache=False)
+    def eigenvalues(A):
+        n = A.shape[0]
+        out = np.zeros(n)
+        sym_eigvals(A.copy(), n, out)
+        return out
+
+    return eigenvalues
+
+
+def _rotation(rng, n: int) -> np.ndarray:
+    Q, R = np.linalg.qr(rng.normal(size=(n, n)))
+    return Q * np.sign(np.diag(R))
+
+
+def test_eigenvalues_of_near_degenerate_and_graded_matrices():
+    """sym_eigvals against LAPACK to 1e-14 ||A||_2 (no size factor): clusters 1e-6..1e-15 wide, exact repeats,
+    graded matrices D S D (D = diag(10^-k)), Gram matrices M^T M of 3 x 3 to 6 x 6 M with kappa(M) up to 100 (the
+    use in gram_singular_values), and the same at 1e+-150."""
+    eigenvalues = _eigenvalues_kernel()
+    rng = np.random.default_rng(27)
+    cases = []
+    for n in range(2, 7):
+        for width in (1e-6, 1e-9, 1e-12, 1e-15, 0.0):
+            lam = 1.0 + width * rng.uniform(-1, 1, n)
+            lam[: n // 2] = rng.uniform(-3, 3, n // 2)  # a cluster of the rest
+            Q = _rotation(rng, n)
+            cases.append(Q @ np.diag(lam) @ Q.T)
+        for ratio in (1e-2, 1e-4, 1e-8):
+            D = np.diag(ratio ** np.arange(n))
+            S = rng.normal(size=(n, n))
+            cases.append(D @ (S + S.T) @ D)
+        for kappa in (1.0 + 1e-9, 10.0, 99.0):
+            U, V = _rotation(rng, n), _rotation(rng, n)
+            s = np.geomspace(1.0, 1.0 / kappa, n)
+            M = U @ np.diag(s) @ V.T
+            cases.append(M.T @ M)
+    for A in list(cases):
+        cases += [A * 1e150, A * 1e-150]
+    for A in cases:
+        A = np.ascontiguousarray((A + A.T) / 2)
+        expected = np.linalg.eigvalsh(A)[::-1]
+        got = eigenvalues(A)
+        norm = np.abs(expected).max()
+        assert np.all(np.abs(got - expected) <= 1e-14 * norm), (A.shape[0], got - expected, norm)
+        assert np.all(np.diff(got) <= 0.0)
+
+
+def test_eigenvalues_of_special_matrices():
+    """Zero, diagonal, one-entry, already tridiagonal and exactly repeated matrices, and a NaN entry (NaN out)."""
+    eigenvalues = _eigenvalues_kernel()
+    for A in (
+        np.zeros((4, 4)),
+        np.diag([3.0, -1.0, 2.0, 2.0]),
+        np.eye(5) * 7.0,
+        np.array([[0.0, 1e-300], [1e-300, 0.0]]),
+        np.diag([1.0, 2.0, 3.0]) + np.diag([1e-20, 1e-20], 1) + np.diag([1e-20, 1e-20], -1),
+        np.array([[2.0, 1.0, 0.0], [1.0, 2.0, 1.0], [0.0, 1.0, 2.0]]),
+        np.ones((6, 6)),
+    ):
+        expected = np.linalg.eigvalsh(A)[::-1]
+        got = eigenvalues(np.ascontiguousarray(A))
+        assert np.all(np.abs(got - expected) <= 1e-14 * max(np.abs(expected).max(), 1e-300)), (A, got, expected)
+    nan = np.eye(3)
+    nan[0, 1] = nan[1, 0] = np.nan
+    assert np.isnan(eigenvalues(nan)).any()
