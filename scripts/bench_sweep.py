@@ -138,7 +138,7 @@ def sweep_both(mech, grid, repeat: int):
     from pkm_dhj import compiled
     from pkm_dhj.workspace import sweep
 
-    sweep(mech, [g.rsplit(":", 1)[0] + ":2" if ":" in g else g for g in grid], progress=False)  # warm-up
+    sweep(mech, grid, progress=False)  # warm-up at full size (the first large sweep of a process pays page faults)
     t, ds = best_time(lambda: sweep(mech, grid, progress=False), repeat)
     with compiled.disabled():
         t_numpy, ref = best_time(lambda: sweep(mech, grid, progress=False), 1)
@@ -146,6 +146,17 @@ def sweep_both(mech, grid, repeat: int):
     k, k_ref = ds["kappa"].values, ref["kappa"].values
     diff = float(np.nanmax(np.abs(k - k_ref))) if np.isfinite(k).any() else 0.0
     return t, ds, t_numpy, diff, same
+
+
+def alternating(mech_a, mech_b, grid, repeat: int, best_a: float) -> tuple[float, float]:
+    """Best sweep times of two mechanisms run one after the other in turn (so that neither gains from the order)."""
+    from pkm_dhj.workspace import sweep
+
+    best_b = np.inf
+    for _ in range(repeat):
+        best_b = min(best_b, best_time(lambda: sweep(mech_b, grid, progress=False), 1)[0])
+        best_a = min(best_a, best_time(lambda: sweep(mech_a, grid, progress=False), 1)[0])
+    return best_a, best_b
 
 
 def row(name: str, value: str, yardstick: str, ratio: float, goal: str, agreement: str) -> None:
@@ -280,9 +291,10 @@ def main(argv=None) -> int:
         cad_file.write_text(cad_style((ROOT / "models" / "3rps.urdf").read_text()))
         cad = pkm_dhj.load(cad_file)
     t_cad, ds_cad, _, diff_cad, same_cad = sweep_both(cad, GRID, args.repeat)
+    t_cad, t_file = alternating(cad, mech, GRID, args.repeat, t_cad)
     cad_vs_file = float(np.nanmax(np.abs(ds_cad["kappa"].values - ds["kappa"].values)))
-    row("3-RPS CAD-style vs the bundled file (Fig. 4 grid)", f"{t_cad:.3f} s", f"{t_generic:.3f} s",
-        t_cad / t_generic, "<= 1.05", f"{diff_cad:.1e}, statuses {'equal' if same_cad else 'DIFFER'}; "
+    row("3-RPS CAD-style vs the bundled file (Fig. 4 grid, runs alternating)", f"{t_cad:.3f} s", f"{t_file:.3f} s",
+        t_cad / t_file, "<= 1.05", f"{diff_cad:.1e}, statuses {'equal' if same_cad else 'DIFFER'}; "
         f"CAD vs bundled kappa {cad_vs_file:.1e}")  # fmt: skip
     per_pose_rps = t_generic / n
     for name, grid, goal in (("stewart", STEWART, "<= 1.5"), ("delta", DELTA, "<= 2.0")):
