@@ -16,6 +16,7 @@ import numpy as np
 from numba import njit
 
 from .linalg import (
+    ALLOC,
     INLINE,
     JIT,
     KERNEL,
@@ -192,7 +193,7 @@ Scratch = namedtuple(
 )
 
 
-@njit(**JIT)
+@njit(**ALLOC)
 def make_scratch(m_J, n_limbs) -> Scratch:
     """Scratch arrays of one pose (``m_J`` rows of J, ``n_limbs`` limbs), allocated once per batch."""
     return Scratch(

@@ -23,7 +23,11 @@ from numba.extending import intrinsic, models, register_model
 # cache and no Python wrapper of their own: the wrapper that unboxes a table of ~45 arrays, generated
 # and optimised per helper, was a third of the compile time.
 KERNEL: dict[str, Any] = {"cache": True, "nogil": True, "error_model": "numpy"}
-JIT: dict[str, Any] = {"nogil": True, "error_model": "numpy", "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
+# The helpers allocate nothing and every array they see is owned by a kernel (or unowned): they are compiled
+# without reference counting (numba's ``_nrt=False``), which takes a call to NRT_incref / NRT_decref off every
+# view they make.  The few that allocate (a kernel's scratch arrays) keep it: ``ALLOC``.
+ALLOC: dict[str, Any] = {"nogil": True, "error_model": "numpy", "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
+JIT: dict[str, Any] = {**ALLOC, "_nrt": False}
 # Only the tiny leaf helpers (a 3 x 3 product, a cross product) are inlined in numba's IR: their call
 # would cost more than their arithmetic.  numba types an inlined function again at every call site:
 # inlining every helper made the compilation from scratch three times longer.

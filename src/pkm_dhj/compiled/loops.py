@@ -50,7 +50,7 @@ from .dexterity import (
     make_scratch,
     store,
 )
-from .linalg import JIT, KERNEL, byref, singular_values, unowned
+from .linalg import ALLOC, JIT, KERNEL, byref, singular_values, unowned
 from .pose import frame_twists, jacobian, make_work
 from .svd import (
     dot_range,
@@ -163,7 +163,7 @@ def loop_tables(mech: Mechanism, spec: DhjSpec) -> LoopTables:
 GraphScratch = namedtuple("GraphScratch", "K G Kc Gc V beta X Lw W sK P Nt Cb Cx Vc bc used work s At Q Vq bq y")
 
 
-@njit(**JIT)
+@njit(**ALLOC)
 def make_graph_scratch(m, n, f, nf) -> GraphScratch:
     """Scratch arrays of one pose (m closure rows, n rate unknowns, f DOF, nf feasible motions), once per batch."""
     r = max(min(m, n), 1)

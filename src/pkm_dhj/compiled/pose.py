@@ -17,6 +17,7 @@ import numpy as np
 from numba import njit
 
 from .linalg import (
+    ALLOC,
     INLINE,
     JIT,
     KERNEL,
@@ -647,7 +648,7 @@ Work = namedtuple(
 )
 
 
-@njit(**JIT)
+@njit(**ALLOC)
 def make_work(n_unknowns) -> Work:
     """Scratch arrays of one pose, allocated once per batch."""
     return Work(
