@@ -688,37 +688,52 @@ def newton(t, state, tol, stall_tol, max_iter, out) -> int:
     index of the worst equation, converged (``done``) and ``flipped`` flags.
     """
     t = byref(t)
-    theta, R_s, p_s, angles = unowned(state)
-    fkR, fkp, fkax, residual, worst, done, flipped = unowned(out)
-    n = theta.shape[0]
+    n = state[0].shape[0]
     m, nu = t.n_equations, t.n_unknowns
-    clamp = t.clamp
-    quadratic_below = 1e-6 * max(1.0, t.length_scale)
     size = max(m, nu)
     base = SQUARE if t.square_step else (MINNORM if m <= nu else NORMAL)
-    b_ptr, b_rows, b_cols, r_ptr, r_cols, damping = t.b_ptr, t.b_rows, t.b_cols, t.r_ptr, t.r_cols, t.damping
     if base == SQUARE and t.n_blocks > 1:
         base = BLOCK
+    b_ptr = t.b_ptr
     b_size = 0
     for b in range(b_ptr.shape[0] - 1):
         b_size = max(b_size, b_ptr[b + 1] - b_ptr[b])
-    owned_Ab = np.empty((n if base == BLOCK else 0, max(t.n_blocks, 1), b_size, b_size))
-    owned_pivb = np.zeros((n if base == BLOCK else 0, max(t.n_blocks, 1), b_size), np.int64)
-    Ab, pivb = unowned(owned_Ab), unowned(owned_pivb)
     work = make_work(nu)
-    owned_r, owned_J, owned_A, owned_piv = (
+    scratch = NewtonScratch(
         np.empty((n, m)),
         np.empty((n, m, nu)),
         np.empty((n, size, size)),
         np.zeros((n, size), np.int64),
+        np.empty((n if base == BLOCK else 0, max(t.n_blocks, 1), b_size, b_size)),
+        np.zeros((n if base == BLOCK else 0, max(t.n_blocks, 1), b_size), np.int64),
+        np.zeros(n, np.int64),
+        np.empty(n),
+        np.empty(n),
+        np.ones(n, np.bool_),
+        np.empty(nu),
+        np.empty(max(m, 1)),
     )
-    w, r, Jst, Ast, piv = byref(work), unowned(owned_r), unowned(owned_J), unowned(owned_A), unowned(owned_piv)
-    kinds = np.zeros(n, np.int64)
-    err = np.empty(n)
-    prev = np.empty(n)
-    active = np.ones(n, np.bool_)
-    step = np.empty(nu)
-    y = np.empty(max(m, 1))
+    w, s = byref(work), byref(scratch)
+    iterations = newton_loop(t, unowned(state), unowned(out), tol, stall_tol, max_iter, base, w, s)
+    # the arrays behind the unowned aliases stay alive up to here
+    return iterations + 0 * (work.t1.size + scratch.J.size)
+
+
+NewtonScratch = namedtuple("NewtonScratch", "r J A piv Ab pivb kinds err prev active step y")
+
+
+@njit(**JIT)
+def newton_loop(t, state, out, tol, stall_tol, max_iter, base, w, s) -> int:
+    """The iterations of :func:`newton` over the batch (no allocation, no reference counting); ``s``: its
+    :data:`NewtonScratch`, ``base``: the factor kind of the system."""
+    theta, R_s, p_s, angles = state
+    fkR, fkp, fkax, residual, worst, done, flipped = out
+    r, Jst, Ast, piv, Ab, pivb = s.r, s.J, s.A, s.piv, s.Ab, s.pivb
+    kinds, err, prev, active, step, y = s.kinds, s.err, s.prev, s.active, s.step, s.y
+    n = theta.shape[0]
+    clamp = t.clamp
+    quadratic_below = 1e-6 * max(1.0, t.length_scale)
+    b_ptr, b_rows, b_cols, r_ptr, r_cols, damping = t.b_ptr, t.b_rows, t.b_cols, t.r_ptr, t.r_cols, t.damping
     for i in range(n):
         residual[i] = np.inf
         worst[i] = 0
@@ -780,9 +795,7 @@ def newton(t, state, tol, stall_tol, max_iter, out) -> int:
         if done[i] and is_flipped(t, R_s[i], p_s[i], fkR[i], fkp[i], w):
             done[i] = False
             flipped[i] = True
-    # the arrays behind the unowned aliases stay alive up to here
-    kept = work.t1.size + owned_r.size + owned_J.size + owned_A.size + owned_piv.size + owned_Ab.size + owned_pivb.size
-    return iterations + 0 * kept
+    return iterations
 
 
 @njit(**JIT)
