@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from numba import njit, types
 from numba.core import cgutils
+from numba.core.cpu import CPUTargetOptions
 from numba.core.imputils import impl_ret_borrowed, lower_getattr_generic
 from numba.core.typing.templates import AttributeTemplate, infer_getattr
 from numba.extending import intrinsic, models, register_model
@@ -27,7 +28,7 @@ KERNEL: dict[str, Any] = {"cache": True, "nogil": True, "error_model": "numpy"}
 # without reference counting (numba's ``_nrt=False``), which takes a call to NRT_incref / NRT_decref off every
 # view they make.  The few that allocate (a kernel's scratch arrays) keep it: ``ALLOC``.
 ALLOC: dict[str, Any] = {"nogil": True, "error_model": "numpy", "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
-JIT: dict[str, Any] = {**ALLOC, "_nrt": False}
+JIT: dict[str, Any] = {**ALLOC, "_nrt": False} if hasattr(CPUTargetOptions, "_nrt") else dict(ALLOC)
 # Only the tiny leaf helpers (a 3 x 3 product, a cross product) are inlined in numba's IR: their call
 # would cost more than their arithmetic.  numba types an inlined function again at every call site:
 # inlining every helper made the compilation from scratch three times longer.
