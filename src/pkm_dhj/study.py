@@ -48,7 +48,7 @@ if TYPE_CHECKING:
     from .analysis import DhjSpec
     from .mechanism import Mechanism
 
-BLOCK_POSES = 8192  # poses of one task (a block of the workspace grid, one chunk of the stored maps)
+BLOCK_POSES = 16384  # poses of one task (a block of the workspace grid, one chunk of the stored maps)
 MAX_DESIGN_VALUES = 100_000  # values of one design argument
 SUMS = ("sum_inv_kappa", "sum_kappa", "min_kappa", "max_kappa") + tuple(f"count_{s}" for s in STATUS)
 _COUNTS = slice(4, 4 + len(STATUS))
