@@ -241,48 +241,6 @@ def test_each_kernel_is_compiled_once(mechanisms):
         assert len(kernel.signatures) == 1, (kernel.py_func.__name__, kernel.signatures)
 
 
-def _eigenvalues_kernel():
-    from numba import njit
-
-    from pkm_dhj.compiled.linalg import sym_eigvals
-
-    @njit(cache=False)
-    def eigenvalues(A):
-        n = A.shape[0]
-        out = np.zeros(n)
-        sym_eigvals(A.copy(), n, out)
-        return out
-
-    return eigenvalues
-
-
-def test_symmetric_eigenvalues_equal_lapack():
-    """The tridiagonal QL eigenvalues equal LAPACK's (``np.linalg.eigvalsh``) to a few eps ||A||, on random,
-    Gram, diagonal, repeated-eigenvalue, zero and badly scaled matrices of sizes 1 to 8."""
-    eigenvalues = _eigenvalues_kernel()
-    rng = np.random.default_rng(2011)
-    for trial in range(3000):
-        n = int(rng.integers(1, 9))
-        X = rng.normal(size=(n, n))
-        kind = trial % 5
-        if kind == 0:
-            A = X + X.T
-        elif kind == 1:
-            A = X.T @ X * 10.0 ** rng.integers(-150, 150)
-        elif kind == 2:
-            A = np.diag(rng.normal(size=n))
-        elif kind == 3:
-            Q, _ = np.linalg.qr(X)
-            A = Q @ np.diag(rng.choice([0.0, 1.0, 2.0], size=n)) @ Q.T
-        else:
-            A = np.zeros((n, n))
-        A = np.ascontiguousarray(A)
-        expected = np.linalg.eigvalsh(A)[::-1]
-        got = eigenvalues(A)
-        scale = np.abs(A).max()
-        assert np.all(np.abs(got - expected) <= 1e-14 * max(scale, 1e-300) * n), (n, kind, got, expected)
-
-
 def test_decoupled_systems_are_solved_in_blocks(mechanisms):
     """The inverse mode of the 6-UPS decouples into one 3 x 3 block per limb (each closure and the joints of
     its limb), solved block by block; the 3-RPS couples its limbs through the free platform coordinates."""

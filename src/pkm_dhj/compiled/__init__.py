@@ -186,8 +186,8 @@ def _result(sys: PoseSystem, cache: dict[str, Any], state: PoseState, out: tuple
     return SolveResult(state, residual, worst_names, done, iterations, Placements(fkR, fkp, fkax), violation, flipped)
 
 
-def _outputs(sys: PoseSystem, n: int, cache: dict[str, Any] | None = None) -> tuple:
-    J = sys.kin.njoints if cache is None else cache["njoints"]
+def _outputs(cache: dict[str, Any], n: int) -> tuple:
+    J = cache["njoints"]
     return (
         np.empty((n, J, 3, 3)),
         np.empty((n, J, 3)),
@@ -207,7 +207,7 @@ def solve(sys: PoseSystem, state: PoseState, max_iter: int, tol: float, stall_to
     from .pose import newton
 
     arrays = _arrays(state)
-    out = _outputs(sys, state.theta.shape[0], cache)
+    out = _outputs(cache, state.theta.shape[0])
     iterations = newton(cache["tables"], arrays, float(tol), float(stall_tol), int(max_iter), out)
     _write_back(state, arrays)
     return _result(sys, cache, state, out, int(iterations))
@@ -231,7 +231,7 @@ def continue_from(
     if copy:
         state = state.take(slice(None))
     arrays = _arrays(state)
-    out = _outputs(sys, state.theta.shape[0], cache)
+    out = _outputs(cache, state.theta.shape[0])
     iterations = continuation(
         cache["tables"],
         arrays,

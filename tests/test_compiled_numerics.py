@@ -1,4 +1,4 @@
-"""Review tests of the speed-ups since 5a12432: the block Newton's singular-block fallback and the eigenvalues.
+"""The compiled numerics against the numpy path: the block Newton's singular-block fallback and the eigenvalues.
 
 The oracles are the numpy path (``compiled.disabled()``: one LU or damped normal
 step of the whole system, LAPACK) and ``np.linalg.eigvalsh``.
@@ -174,3 +174,30 @@ def test_eigenvalues_of_special_matrices():
     nan = np.eye(3)
     nan[0, 1] = nan[1, 0] = np.nan
     assert np.isnan(eigenvalues(nan)).any()
+
+
+def test_symmetric_eigenvalues_equal_lapack():
+    """The tridiagonal QL eigenvalues equal LAPACK's (``np.linalg.eigvalsh``) to a few eps ||A||, on random,
+    Gram, diagonal, repeated-eigenvalue, zero and badly scaled matrices of sizes 1 to 8."""
+    eigenvalues = _eigenvalues_kernel()
+    rng = np.random.default_rng(2011)
+    for trial in range(3000):
+        n = int(rng.integers(1, 9))
+        X = rng.normal(size=(n, n))
+        kind = trial % 5
+        if kind == 0:
+            A = X + X.T
+        elif kind == 1:
+            A = X.T @ X * 10.0 ** rng.integers(-150, 150)
+        elif kind == 2:
+            A = np.diag(rng.normal(size=n))
+        elif kind == 3:
+            Q, _ = np.linalg.qr(X)
+            A = Q @ np.diag(rng.choice([0.0, 1.0, 2.0], size=n)) @ Q.T
+        else:
+            A = np.zeros((n, n))
+        A = np.ascontiguousarray(A)
+        expected = np.linalg.eigvalsh(A)[::-1]
+        got = eigenvalues(A)
+        scale = np.abs(A).max()
+        assert np.all(np.abs(got - expected) <= 1e-14 * max(scale, 1e-300) * n), (n, kind, got, expected)
