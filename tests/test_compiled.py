@@ -116,6 +116,36 @@ def test_sweeps_agree(mechanisms, name):
     assert (status_fast == 0).any(), name
     for variable in ("kappa", "singular_values", "joints", "pose"):
         _close(fast[variable].values, slow[variable].values, f"{name} {variable}")
+    ok = status_fast == 0  # (the residual a failed solve stops at depends on its path's round-off)
+    _close(fast["residual"].values[ok], slow["residual"].values[ok], f"{name} residual")
+
+
+def test_sweeps_run_the_compiled_batches(mechanisms, monkeypatch):
+    """The warm-started batches of a sweep take the compiled lane (``compiled.sweeps``), its redoes included
+    (cells that failed, jumped or changed mode, past the workspace), on a limbs and on a graph model."""
+    from pkm_dhj.compiled import sweeps
+
+    counts = {"batches": 0, "redone": 0}
+    solve, put = sweeps.WarmBatches.solve, sweeps.WarmBatches._put
+
+    def counted_solve(self, cells, guess, cold):
+        counts["batches"] += 1
+        return solve(self, cells, guess, cold)
+
+    def counted_put(idx, *args):
+        counts["redone"] += len(idx)
+        return put(idx, *args)
+
+    monkeypatch.setattr(sweeps.WarmBatches, "solve", counted_solve)
+    monkeypatch.setattr(sweeps.WarmBatches, "_put", staticmethod(counted_put))
+    for name in ("3rrr", "delta"):
+        counts.update(batches=0, redone=0)
+        sweep(mechanisms[name], GRIDS[name], progress=False)
+        assert counts["batches"] > 0 and counts["redone"] > 0, (name, counts)
+    with compiled.disabled():
+        counts.update(batches=0)
+        sweep(mechanisms["3rps"], GRIDS["3rps"], progress=False)
+        assert counts["batches"] == 0
 
 
 @pytest.mark.parametrize("name", ["3rps", "stewart", "3rrr"])

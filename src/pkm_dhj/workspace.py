@@ -73,6 +73,9 @@ class _Sweeper:
         self.residual = np.full(n, np.nan)
         self.joints = np.full((n, ndof), np.nan)
         self.pose = np.full((n, 6), np.nan)
+        from . import compiled
+
+        self.warm = compiled.warm_batches(self, JUMP_LIMIT)  # the compiled warm batches, where they apply
 
     def task_values(self, flat_index: np.ndarray) -> np.ndarray:
         """Task coordinates (n, f) of cells given by flat index: grid points, or rows of the pose list."""
@@ -106,6 +109,8 @@ class _Sweeper:
         return PoseState.concatenate(states), np.concatenate(valid)
 
     def _solve(self, cells: np.ndarray, guess: PoseState, cold: np.ndarray):
+        if self.warm is not None and not cold.all():
+            return self.warm.solve(cells, guess, cold)
         values = self.task_values(cells)
         sys = self.sys
         if cold.all():

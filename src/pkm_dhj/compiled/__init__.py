@@ -18,7 +18,11 @@ What is compiled, one pose at a time in a loop over the batch:
   same statuses and modes (:mod:`~pkm_dhj.compiled.loops`).
 
 Decoupled pose systems (the inverse mode of a 6-UPS: one small block of
-equations and joints per limb) are solved block by block.
+equations and joints per limb) are solved block by block.  A pose's first two
+Newton iterations run on it alone, the iterations after them in lock step over
+the poses still unsolved.  A sweep's warm-started batches run on arrays from
+kernel to kernel, without the result objects of the numpy path
+(:mod:`pkm_dhj.compiled.sweeps`).
 
 What stays on numpy: the velocity-mode solves of the loader, ``keep_jacobian``
 evaluations (the bases of every limb, for study), and everything when numba is
@@ -264,37 +268,33 @@ def evaluate(
 ) -> DhjBatch | None:
     """The rest of :func:`pkm_dhj.analysis.evaluate` (after the unreachable and joint-limit flags in ``code``)
     on the compiled path; None where it does not apply (numba off; a derivation the numpy path refuses)."""
-    if not enabled() or not mech.loaded:
-        return None
-    if (derivation or mech.topology) == "graph":  # J from the loop equations: every mechanism
-        _ensure_compiled()
-        from .loops import evaluate as evaluate_graph
-
-        return evaluate_graph(mech, spec, solved, code, reasons, want_J_pa, reference_mode)
-    if mech.topology != "limbs" or (derivation or mech.topology) != "limbs":
-        return None  # derivation="limbs" of a graph model, or an unknown one: the numpy path raises
-    _ensure_compiled()
-    tables = _limb_tables(mech, spec)
-    if spec.method == "eq14" and tables.f + tables.n_constraint_rows != 6:
-        return None  # the numpy path says why eq. 14 does not apply
-    from .. import analysis
-    from .dexterity import evaluate_limbs
-
-    fk = solved.placements
-    J_pa, sv, kappa, mode, which = evaluation_outputs(len(code), mech.f)
+    fk, state = solved.placements, solved.state
     before = code.copy()
-    evaluate_limbs(
-        tables,
+    outputs = evaluate_arrays(
+        mech,
+        spec,
         (_float64(fk.R), _float64(fk.p), _float64(fk.axis)),
-        _float64(solved.state.R),
-        _float64(solved.state.p),
+        (_float64(state.R), _float64(state.p), _float64(state.angles)),
         code,
-        (J_pa, sv, kappa, mode, which),
-        bool(want_J_pa),
-        -1 if reference_mode is None else int(reference_mode),
+        want_J_pa,
+        derivation,
+        reference_mode,
     )
+    if outputs is None:
+        return None
+    J_pa, sv, kappa, mode, which = outputs
+    from .. import analysis
+
+    changed = np.flatnonzero(code != before)
+    if (derivation or mech.topology) == "graph":
+        from .loops import reasons as graph_reasons
+
+        messages = graph_reasons()
+        for k in changed:
+            reasons[int(k)] = messages[which[k]]
+        return analysis.DhjBatch(J_pa, sv, kappa, code, reasons, None, mode)
     status = analysis.STATUS
-    for k in np.flatnonzero(code != before):
+    for k in changed:
         name = status[code[k]]
         if name == "singular-limb":
             reasons[int(k)] = LIMB_DEPENDENT.format(mech.limbs[which[k]].name)
@@ -307,6 +307,56 @@ def evaluate(
                 "mode-change": analysis.MODE_CHANGE,
             }[name]
     return analysis.DhjBatch(J_pa, sv, kappa, code, reasons, None, mode)
+
+
+def evaluate_arrays(
+    mech: Mechanism,
+    spec: DhjSpec,
+    fk: tuple[np.ndarray, np.ndarray, np.ndarray],
+    state: tuple[np.ndarray, np.ndarray, np.ndarray],
+    code: np.ndarray,
+    want_J_pa: bool,
+    derivation: str | None = None,
+    reference_mode: int | None = None,
+) -> tuple[np.ndarray, ...] | None:
+    """The evaluation kernel of solved poses given as arrays; None where it does not apply (as :func:`evaluate`).
+
+    ``fk``: the joint placements (R, p, axis), ``state``: the platform poses (R, p, angles), all
+    C-contiguous float64; ``code`` (n,) int8: the statuses so far (0: to evaluate), updated in place.
+    Returns J_pa, the singular values, kappa, the mode code and ``which`` (what a flag refers to: a limb,
+    a reason index), without naming the reasons.
+    """
+    if not enabled() or not mech.loaded:
+        return None
+    outputs = evaluation_outputs(len(code), mech.f)
+    ref = -1 if reference_mode is None else int(reference_mode)
+    if (derivation or mech.topology) == "graph":  # J from the loop equations: every mechanism
+        _ensure_compiled()
+        from .loops import evaluate_graph, graph_tables
+
+        vt, lt = graph_tables(mech, spec)
+        evaluate_graph(vt, lt, fk, state, code, outputs, bool(want_J_pa), ref)
+        return outputs
+    if mech.topology != "limbs" or (derivation or mech.topology) != "limbs":
+        return None  # derivation="limbs" of a graph model, or an unknown one: the numpy path raises
+    _ensure_compiled()
+    tables = _limb_tables(mech, spec)
+    if spec.method == "eq14" and tables.f + tables.n_constraint_rows != 6:
+        return None  # the numpy path says why eq. 14 does not apply
+    from .dexterity import evaluate_limbs
+
+    evaluate_limbs(tables, fk, state, code, outputs, bool(want_J_pa), ref)
+    return outputs
+
+
+def warm_batches(sweeper: Any, jump_limit: float) -> Any:
+    """The compiled warm-started batches of a ``workspace._Sweeper`` (:mod:`pkm_dhj.compiled.sweeps`), or None
+    where they do not apply."""
+    if not enabled():
+        return None
+    from .sweeps import warm_batches as make
+
+    return make(sweeper, jump_limit)
 
 
 def evaluation_outputs(n: int, f: int) -> tuple[np.ndarray, ...]:

@@ -38,7 +38,8 @@ SINGULAR_TOL = 1e-10  # as analysis.SINGULAR_TOL
 KAPPA_MAX = 1e10  # as analysis.KAPPA_MAX
 LIMB_TOL = 1e-4  # as jacobian.LIMB_TOL
 # status codes (analysis.STATUS)
-OK, SINGULAR_LIMB, SINGULAR_CONSTRAINT, SINGULAR_ACTUATION, SINGULAR_POINTS, MODE_CHANGE = 0, 2, 3, 4, 5, 7
+OK, UNREACHABLE, SINGULAR_LIMB, SINGULAR_CONSTRAINT, SINGULAR_ACTUATION, SINGULAR_POINTS = 0, 1, 2, 3, 4, 5
+JOINT_LIMIT, MODE_CHANGE = 6, 7
 # direction codes of the closure wrench table (tables.DIRECTIONS)
 EX, EY, EZ, AXIS, U, V, AXIS2, NORMAL12 = 0, 1, 2, 3, 4, 5, 6, 7
 
@@ -478,54 +479,64 @@ def mode_code(sign, l_ptr, l_has_mode, limb_sign) -> int:
 
 
 @njit(**KERNEL)
-def evaluate_limbs(lt, fk, R_s, p_s, code, out, want_J_pa, ref_mode) -> None:
+def evaluate_limbs(lt, fk, state, code, out, want_J_pa, ref_mode) -> None:
     """J_pa, singular values, kappa, status code and mode code of every pose whose code is still 0.
 
-    ``fk``: the placements (R, p, axes) of the solved poses; ``out``: J_pa, the
-    singular values, kappa, the mode and ``which``, which says more about a
-    flagged pose: the limb of a ``singular-limb``, and for ``singular-actuation``
-    0 (J loses rank) or 1 (eq. 14: J_ww singular).
+    ``fk``: the placements (R, p, axes) and ``state`` the platform poses (R, p, angles) of the solved poses;
+    ``out``: J_pa, the singular values, kappa, the mode and ``which`` (see :func:`evaluate_limb_pose`).
     """
-    lt = byref(lt)
+    ltr = byref(lt)
     fkR, fkp, fkax = unowned(fk)
-    R_s, p_s, code = unowned(R_s), unowned(p_s), unowned(code)
-    J_pa, sv, kappa, mode, which = unowned(out)
-    f, m_J, L, method = lt.f, lt.f + lt.n_constraint_rows, lt.length_scale, lt.method
-    J_pa0, independent, l_ptr, l_has_mode = lt.J_pa0, lt.independent, lt.l_ptr, lt.l_has_mode
-    owned = make_scratch(m_J, l_ptr.shape[0] - 1)
+    R_s, p_s, angles = unowned(state)
+    code = unowned(code)
+    out = unowned(out)
+    owned = make_scratch(ltr.f + ltr.n_constraint_rows, ltr.l_ptr.shape[0] - 1)
     w = byref(owned)
-    Mm, s_ok, limb_sign = w.Mm, w.s_ok, w.limb_sign
     for i in range(fkR.shape[0]):
-        if code[i] != OK:
-            continue
-        limb = limb_rows(lt, fkR[i], fkp[i], fkax[i], R_s[i], p_s[i], w)
-        if limb >= 0:
-            code[i] = SINGULAR_LIMB
-            which[i] = limb
-            continue
-        kind, factored = classify(f, m_J, L, w)
-        if kind != OK:
-            code[i] = kind
-            which[i] = 0
-            continue
-        if method == 0:
-            good, sign = eq12_factored(J_pa0, f, m_J, R_s[i], want_J_pa, factored, w)
-        else:
-            good, sign = eq14(f, independent, w)
-        mc = mode_code(sign, l_ptr, l_has_mode, limb_sign)
-        if good:
-            mode[i] = mc
-        if good and ref_mode >= 0 and mc >= 0 and mc != ref_mode:
-            code[i] = MODE_CHANGE
-            continue
-        if not good:
-            code[i] = SINGULAR_POINTS if method == 0 else SINGULAR_ACTUATION
-            which[i] = 1
-            continue
-        store(f, s_ok, Mm, want_J_pa, sv[i], kappa, i, J_pa)
+        if code[i] == OK:
+            evaluate_limb_pose(
+                ltr, w, fkR[i], fkp[i], fkax[i], R_s[i], p_s[i], angles[i], i, code, out, want_J_pa, ref_mode
+            )
     # the arrays behind the unowned aliases stay alive up to here
     if fkR.shape[0]:
-        which[0] += 0 * owned.J.size
+        code[0] += 0 * owned.J.size
+
+
+@njit(**JIT)
+def evaluate_limb_pose(lt, w, R, p, axis, R_p, p_p, angles, i, code, out, want_J_pa, ref_mode) -> None:
+    """Pose ``i`` of :func:`evaluate_limbs`: placements R, p, axis, platform pose R_p, p_p (``angles``: unused, the
+    signature of every evaluator of :mod:`pkm_dhj.compiled.sweeps`); ``w``: the scratch.
+
+    Writes ``code[i]`` and row i of ``out`` (J_pa, singular values, kappa, mode, ``which``: the limb of a
+    ``singular-limb``; for ``singular-actuation`` 0 (J loses rank) or 1 (eq. 14: J_ww singular)).
+    """
+    J_pa, sv, kappa, mode, which = out
+    f, m_J, L, method = lt.f, lt.f + lt.n_constraint_rows, lt.length_scale, lt.method
+    limb = limb_rows(lt, R, p, axis, R_p, p_p, w)
+    if limb >= 0:
+        code[i] = SINGULAR_LIMB
+        which[i] = limb
+        return
+    kind, factored = classify(f, m_J, L, w)
+    if kind != OK:
+        code[i] = kind
+        which[i] = 0
+        return
+    if method == 0:
+        good, sign = eq12_factored(lt.J_pa0, f, m_J, R_p, want_J_pa, factored, w)
+    else:
+        good, sign = eq14(f, lt.independent, w)
+    mc = mode_code(sign, lt.l_ptr, lt.l_has_mode, w.limb_sign)
+    if good:
+        mode[i] = mc
+    if good and ref_mode >= 0 and mc >= 0 and mc != ref_mode:
+        code[i] = MODE_CHANGE
+        return
+    if not good:
+        code[i] = SINGULAR_POINTS if method == 0 else SINGULAR_ACTUATION
+        which[i] = 1
+        return
+    store(f, w.s_ok, w.Mm, want_J_pa, sv[i], kappa, i, J_pa)
 
 
 @njit(**INLINE)

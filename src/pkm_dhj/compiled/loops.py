@@ -36,7 +36,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
-from . import _float64, evaluation_outputs
 from .dexterity import (
     MODE_CHANGE,
     OK,
@@ -64,9 +63,8 @@ from .svd import (
 )
 
 if TYPE_CHECKING:
-    from ..analysis import DhjBatch, DhjSpec
+    from ..analysis import DhjSpec
     from ..mechanism import Mechanism
-    from ..poses import SolveResult
 
 SERIAL_TOL = 1e-4  # as graph.SERIAL_TOL
 # Remainder eps of C's pivoted LQ (unit-free, entries of order one) below which the idle mobilities are certified
@@ -467,46 +465,61 @@ def evaluate_graph(vt, lt, fk, state, code, out, want_J_pa, ref_mode) -> None:
     fkR, fkp, fkax = unowned(fk)
     R_s, p_s, angles = unowned(state)
     code = unowned(code)
-    J_pa, sv, kappa, mode, which = unowned(out)
-    f, L, method, independent, J_pa0 = lt.f, lt.length_scale, lt.method, lt.independent, lt.J_pa0
+    out = unowned(out)
     owned_w = make_work(vt.n_unknowns)
-    owned_g = make_graph_scratch(vt.n_equations, vt.n_unknowns, f, lt.n_feasible)
+    owned_g = make_graph_scratch(vt.n_equations, vt.n_unknowns, lt.f, lt.n_feasible)
     owned_d = make_scratch(6, 0)
     w, g, d = byref(owned_w), byref(owned_g), byref(owned_d)
-    J, Mm, s_ok = d.J, d.Mm, d.s_ok
-    six = J.shape[0]  # 6, as a variable (see dexterity.classify)
+    et, ew = (vt, lt), (w, g, d)
     for i in range(fkR.shape[0]):
-        if code[i] != OK:
-            continue
-        reason = loop_jacobian(vt, lt, fkR[i], fkp[i], fkax[i], R_s[i], p_s[i], angles[i], w, g, J)
-        if reason >= 0:
-            code[i] = loop_status(reason)
-            which[i] = reason
-            continue
-        kind, factored = classify(f, six, L, d)
-        if kind != OK:
-            code[i] = kind
-            which[i] = J_CONSTRAINT if kind == SINGULAR_CONSTRAINT else J_ACTUATION
-            continue
-        if method == 0:
-            good, sign = eq12_factored(J_pa0, f, six, R_s[i], want_J_pa, factored, d)
-        else:
-            good, sign = eq14(f, independent, d)
-        mc = -1 if sign == 0 else (1 if sign < 0 else 0)  # analysis._mode_code without limbs
-        if good:
-            mode[i] = mc
-        if good and ref_mode >= 0 and mc >= 0 and mc != ref_mode:
-            code[i] = MODE_CHANGE
-            which[i] = MODE
-            continue
-        if not good:
-            code[i] = SINGULAR_POINTS if method == 0 else SINGULAR_ACTUATION
-            which[i] = POINTS if method == 0 else EQ14
-            continue
-        store(f, s_ok, Mm, want_J_pa, sv[i], kappa, i, J_pa)
+        if code[i] == OK:
+            evaluate_graph_pose(
+                et, ew, fkR[i], fkp[i], fkax[i], R_s[i], p_s[i], angles[i], i, code, out, want_J_pa, ref_mode
+            )
     # the arrays behind the unowned aliases stay alive up to here
     if fkR.shape[0]:
-        which[0] += 0 * (owned_w.t1.size + owned_g.K.size + owned_d.J.size)
+        code[0] += 0 * (owned_w.t1.size + owned_g.K.size + owned_d.J.size)
+
+
+@njit(**JIT)
+def evaluate_graph_pose(et, ew, R, p, axis, R_p, p_p, angles, i, code, out, want_J_pa, ref_mode) -> None:
+    """Pose ``i`` of :func:`evaluate_graph`: placements R, p, axis, platform pose R_p, p_p, angles; ``et``: the
+    tables (velocity system, loops), ``ew``: the scratch (pose work, graph scratch, J_pa scratch).
+
+    Writes ``code[i]`` and row i of ``out`` (J_pa, singular values, kappa, mode, ``which``: the reason index of
+    a flagged pose, see :func:`reasons`).
+    """
+    vt, lt = et
+    w, g, d = ew
+    J_pa, sv, kappa, mode, which = out
+    f, L, method = lt.f, lt.length_scale, lt.method
+    six = d.J.shape[0]  # 6, as a variable (see dexterity.classify)
+    reason = loop_jacobian(vt, lt, R, p, axis, R_p, p_p, angles, w, g, d.J)
+    if reason >= 0:
+        code[i] = loop_status(reason)
+        which[i] = reason
+        return
+    kind, factored = classify(f, six, L, d)
+    if kind != OK:
+        code[i] = kind
+        which[i] = J_CONSTRAINT if kind == SINGULAR_CONSTRAINT else J_ACTUATION
+        return
+    if method == 0:
+        good, sign = eq12_factored(lt.J_pa0, f, six, R_p, want_J_pa, factored, d)
+    else:
+        good, sign = eq14(f, lt.independent, d)
+    mc = -1 if sign == 0 else (1 if sign < 0 else 0)  # analysis._mode_code without limbs
+    if good:
+        mode[i] = mc
+    if good and ref_mode >= 0 and mc >= 0 and mc != ref_mode:
+        code[i] = MODE_CHANGE
+        which[i] = MODE
+        return
+    if not good:
+        code[i] = SINGULAR_POINTS if method == 0 else SINGULAR_ACTUATION
+        which[i] = POINTS if method == 0 else EQ14
+        return
+    store(f, d.s_ok, d.Mm, want_J_pa, sv[i], kappa, i, J_pa)
 
 
 def reasons() -> tuple[str, ...]:
@@ -522,23 +535,9 @@ def reasons() -> tuple[str, ...]:
     )
 
 
-def evaluate(
-    mech: Mechanism,
-    spec: DhjSpec,
-    solved: SolveResult,
-    code: np.ndarray,
-    reasons_out: dict[int, str],
-    want_J_pa: bool,
-    reference_mode: int | None,
-) -> DhjBatch:
-    """The rest of :func:`pkm_dhj.analysis.evaluate` for J from the loop equations, on the compiled path.
-
-    Every mechanism is covered: the tables describe any tree, floating or tree
-    platform and closure the loader accepts (the pose kernels' tables of the
-    velocity system), and J from the loops is always 6 x 6, so eq. 12 and eq. 14
-    apply as on the numpy path.
-    """
-    from .. import analysis
+def graph_tables(mech: Mechanism, spec: DhjSpec) -> tuple:
+    """The tables of :func:`evaluate_graph` for a mechanism and spec: those of the velocity pose system and
+    :func:`loop_tables`, built once."""
     from ..memo import per_object
     from ..solve import system
     from .tables import solver_tables
@@ -547,21 +546,4 @@ def evaluate(
     key = ("loop tables", spec)
     if key not in cache:
         cache[key] = (solver_tables(system(mech, "velocity")), loop_tables(mech, spec))
-    vt, lt = cache[key]
-    fk, state = solved.placements, solved.state
-    J_pa, sv, kappa, mode, which = evaluation_outputs(len(code), mech.f)
-    before = code.copy()
-    evaluate_graph(
-        vt,
-        lt,
-        (_float64(fk.R), _float64(fk.p), _float64(fk.axis)),
-        (_float64(state.R), _float64(state.p), _float64(state.angles)),
-        code,
-        (J_pa, sv, kappa, mode, which),
-        bool(want_J_pa),
-        -1 if reference_mode is None else int(reference_mode),
-    )
-    messages = reasons()
-    for k in np.flatnonzero(code != before):
-        reasons_out[int(k)] = messages[which[k]]
-    return analysis.DhjBatch(J_pa, sv, kappa, code, reasons_out, None, mode)
+    return cache[key]

@@ -675,44 +675,62 @@ def make_work(n_unknowns) -> Work:
     )
 
 
+@njit(**ALLOC)
+def make_newton_scratch(n, t, base) -> NewtonScratch:
+    """The arrays of :func:`newton_rest` for a batch of n poses (pages of poses that never reach it stay
+    untouched: the batch-wide factors cost no memory traffic where every pose converges in its first steps)."""
+    m, nu = t.n_equations, t.n_unknowns
+    size = max(m, nu)
+    b_ptr = t.b_ptr
+    b_size = 0
+    for b in range(b_ptr.shape[0] - 1):
+        b_size = max(b_size, b_ptr[b + 1] - b_ptr[b])
+    blocks = n if base == BLOCK else 1  # (one unused block scratch otherwise, so that Ab[0] exists)
+    return NewtonScratch(
+        np.empty((n, m)),
+        np.empty((n, m, nu)),
+        np.empty((n, size, size)),
+        np.zeros((n, size), np.int64),
+        np.empty((blocks, max(t.n_blocks, 1), b_size, b_size)),
+        np.zeros((blocks, max(t.n_blocks, 1), b_size), np.int64),
+        np.zeros(n, np.int64),
+        np.empty(n),
+        np.empty(n),
+        np.zeros(n, np.bool_),
+        np.empty(nu),
+        np.empty(max(m, 1)),
+    )
+
+
+@njit(**JIT)
+def base_kind(t) -> int:
+    """The factor kind of a system's Newton steps: SQUARE (BLOCK where it splits into blocks), NORMAL or MINNORM."""
+    m, nu = t.n_equations, t.n_unknowns
+    base = SQUARE if t.square_step else (MINNORM if m <= nu else NORMAL)
+    if base == SQUARE and t.n_blocks > 1:
+        base = BLOCK
+    return base
+
+
 @njit(**KERNEL)
 def newton(t, state, tol, stall_tol, max_iter, out) -> int:
     """Damped Gauss-Newton on a batch of poses (``PoseSystem.solve``), in place; returns the iterations.
 
-    ``state``: the poses (theta, R, p, angles), solved in place.  The iterations run in lock step over
-    the batch: a pose leaves when its
+    ``state``: the poses (theta, R, p, angles), solved in place.  A pose leaves when its
     largest residual is below ``tol`` (or below ``stall_tol`` once Newton stops
-    reducing it, for models that close only to a CAD tolerance); the last Jacobians are reused (chord
-    steps) while every remaining pose converges quadratically, as in the numpy
+    reducing it, for models that close only to a CAD tolerance).  The first two
+    iterations of a pose decide nothing over the batch and run pose by pose
+    (:func:`first_steps`); the poses left then iterate in lock step
+    (:func:`newton_rest`), where the last Jacobians are reused (chord steps)
+    while every remaining pose converges quadratically, as in the numpy
     solver.  ``out``: the placements at the solved poses (R, p, axes), the residual and the
     index of the worst equation, converged (``done``) and ``flipped`` flags.
     """
     t = byref(t)
     n = state[0].shape[0]
-    m, nu = t.n_equations, t.n_unknowns
-    size = max(m, nu)
-    base = SQUARE if t.square_step else (MINNORM if m <= nu else NORMAL)
-    if base == SQUARE and t.n_blocks > 1:
-        base = BLOCK
-    b_ptr = t.b_ptr
-    b_size = 0
-    for b in range(b_ptr.shape[0] - 1):
-        b_size = max(b_size, b_ptr[b + 1] - b_ptr[b])
-    work = make_work(nu)
-    scratch = NewtonScratch(
-        np.empty((n, m)),
-        np.empty((n, m, nu)),
-        np.empty((n, size, size)),
-        np.zeros((n, size), np.int64),
-        np.empty((n if base == BLOCK else 0, max(t.n_blocks, 1), b_size, b_size)),
-        np.zeros((n if base == BLOCK else 0, max(t.n_blocks, 1), b_size), np.int64),
-        np.zeros(n, np.int64),
-        np.empty(n),
-        np.empty(n),
-        np.ones(n, np.bool_),
-        np.empty(nu),
-        np.empty(max(m, 1)),
-    )
+    base = base_kind(t)
+    work = make_work(t.n_unknowns)
+    scratch = make_newton_scratch(n, t, base)
     w, s = byref(work), byref(scratch)
     iterations = newton_loop(t, unowned(state), unowned(out), tol, stall_tol, max_iter, base, w, s)
     # the arrays behind the unowned aliases stay alive up to here
@@ -731,41 +749,85 @@ def newton_loop(t, state, out, tol, stall_tol, max_iter, base, w, s) -> int:
     r, Jst, Ast, piv, Ab, pivb = s.r, s.J, s.A, s.piv, s.Ab, s.pivb
     kinds, err, prev, active, step, y = s.kinds, s.err, s.prev, s.active, s.step, s.y
     n = theta.shape[0]
+    iterations = 1
+    left = 0
+    for i in range(n):
+        flipped[i] = False
+        b = i if base == BLOCK else 0
+        stop, ok, e, at, e_prev, kind = first_steps(
+            t, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], r[i], Jst[i], Ast[i], piv[i], Ab[b],
+            pivb[b], tol, stall_tol, max_iter, base, w, step, y,
+        )  # fmt: skip
+        residual[i] = e
+        worst[i] = at
+        done[i] = ok
+        active[i] = stop == 0
+        if stop == 0:
+            err[i], prev[i], kinds[i] = e, e_prev, kind
+            left += 1
+        elif stop > iterations:
+            iterations = stop
+    if left:
+        iterations = newton_rest(t, state, out, tol, stall_tol, max_iter, base, w, s)
+    for i in range(n):
+        if done[i] and is_flipped(t, R_s[i], p_s[i], fkR[i], fkp[i], w):
+            done[i] = False
+            flipped[i] = True
+    return iterations
+
+
+@njit(**JIT)
+def first_steps(
+    t, theta, R_s, p_s, angles, fkR, fkp, fkax, r, J, A, piv, Ab, pivb, tol, stall_tol, max_iter, base, w, step, y
+) -> tuple[int, bool, float, int, float, int]:
+    """Newton's first two iterations of one pose, which take no decision over the batch (no chord step can come
+    before the second): the residual at the start, a step with a new Jacobian, the residual after it.
+
+    Returns where the pose stopped (1 or 2: that iteration's check; 0: it goes on, :func:`newton_rest`),
+    whether it converged, its largest residual and the index of the worst equation, the residual before the
+    step and the factor kind of the step.  ``r``, ``J``, ``A``, ``piv``, ``Ab``, ``pivb``: its
+    residuals and factors (those of the step, reused by a chord step).
+    """
+    residuals(t, theta, R_s, p_s, fkR, fkp, fkax, r, w)
+    e, at = max_abs(r)
+    if e < tol or max_iter <= 1:
+        finish(t, R_s, p_s, angles, fkR, fkp, w)
+        return 1, e < tol, e, at, 0.0, 0
+    jacobian(t, R_s, p_s, angles, fkR, fkp, fkax, J, w)
+    if base == BLOCK and block_factor(t.b_ptr, t.b_rows, t.b_cols, J, Ab, pivb):
+        kind = BLOCK
+    else:  # an exactly singular block: the whole system's step, as without blocks
+        kind = factor(SQUARE if base == BLOCK else base, J, A, piv, t.r_ptr, t.r_cols, t.damping)
+    if kind == BLOCK:
+        block_step(t.b_ptr, t.b_rows, t.b_cols, Ab, pivb, r, t.clamp, step, y)
+    else:
+        newton_step(kind, J, A, piv, r, t.clamp, step, y)
+    update(t, theta, R_s, p_s, angles, step, w)
+    residuals(t, theta, R_s, p_s, fkR, fkp, fkax, r, w)
+    e_prev = e
+    e, at = max_abs(r)
+    converged = e < tol or (stall_tol > 0.0 and e < stall_tol and e > 0.5 * e_prev)
+    if converged or max_iter <= 2:
+        finish(t, R_s, p_s, angles, fkR, fkp, w)
+        return 2, converged, e, at, e_prev, kind
+    return 0, False, e, at, e_prev, kind
+
+
+@njit(**JIT)
+def newton_rest(t, state, out, tol, stall_tol, max_iter, base, w, s) -> int:
+    """The iterations after the second of the poses still ``active`` (their residuals, factors, ``err`` and
+    ``prev`` as :func:`first_steps` left them), in lock step; returns the last iteration."""
+    theta, R_s, p_s, angles = state
+    fkR, fkp, fkax, residual, worst, done, flipped = out
+    r, Jst, Ast, piv, Ab, pivb = s.r, s.J, s.A, s.piv, s.Ab, s.pivb
+    kinds, err, prev, active, step, y = s.kinds, s.err, s.prev, s.active, s.step, s.y
+    n = theta.shape[0]
     clamp = t.clamp
     quadratic_below = 1e-6 * max(1.0, t.length_scale)
     b_ptr, b_rows, b_cols, r_ptr, r_cols, damping = t.b_ptr, t.b_rows, t.b_cols, t.r_ptr, t.r_cols, t.damping
-    for i in range(n):
-        residual[i] = np.inf
-        worst[i] = 0
-        done[i] = False
-        flipped[i] = False
-        residuals(t, theta[i], R_s[i], p_s[i], fkR[i], fkp[i], fkax[i], r[i], w)
-    have_factor = False
-    iterations = 0
-    for it in range(1, max_iter + 1):
-        iterations = it
-        left = 0
-        for i in range(n):
-            if not active[i]:
-                continue
-            e, at = max_abs(r[i])
-            residual[i] = e
-            worst[i] = at
-            err[i] = e
-            if e < tol or (stall_tol > 0.0 and have_factor and e < stall_tol and e > 0.5 * prev[i]):
-                finish(t, R_s[i], p_s[i], angles[i], fkR[i], fkp[i], w)
-                done[i] = True
-                active[i] = False
-            else:
-                left += 1
-        if left == 0:
-            break
-        if it == max_iter:
-            for i in range(n):
-                if active[i]:
-                    finish(t, R_s[i], p_s[i], angles[i], fkR[i], fkp[i], w)
-            break
-        quadratic = have_factor
+    it = 2
+    while True:
+        quadratic = True  # (a factor exists: every active pose has made a step)
         top = 0.0
         for i in range(n):
             if active[i]:
@@ -777,25 +839,42 @@ def newton_loop(t, state, out, tol, stall_tol, max_iter, base, w, s) -> int:
         for i in range(n):
             if not active[i]:
                 continue
+            b = i if base == BLOCK else 0
             if not quadratic:
                 jacobian(t, R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], Jst[i], w)
-                if base == BLOCK and block_factor(b_ptr, b_rows, b_cols, Jst[i], Ab[i], pivb[i]):
+                if base == BLOCK and block_factor(b_ptr, b_rows, b_cols, Jst[i], Ab[b], pivb[b]):
                     kinds[i] = BLOCK
                 else:  # an exactly singular block: the whole system's step, as without blocks
                     kinds[i] = factor(SQUARE if base == BLOCK else base, Jst[i], Ast[i], piv[i], r_ptr, r_cols, damping)
             prev[i] = err[i]
             if kinds[i] == BLOCK:
-                block_step(b_ptr, b_rows, b_cols, Ab[i], pivb[i], r[i], clamp, step, y)
+                block_step(b_ptr, b_rows, b_cols, Ab[b], pivb[b], r[i], clamp, step, y)
             else:
                 newton_step(kinds[i], Jst[i], Ast[i], piv[i], r[i], clamp, step, y)
             update(t, theta[i], R_s[i], p_s[i], angles[i], step, w)
             residuals(t, theta[i], R_s[i], p_s[i], fkR[i], fkp[i], fkax[i], r[i], w)
-        have_factor = True
-    for i in range(n):
-        if done[i] and is_flipped(t, R_s[i], p_s[i], fkR[i], fkp[i], w):
-            done[i] = False
-            flipped[i] = True
-    return iterations
+        it += 1
+        left = 0
+        for i in range(n):
+            if not active[i]:
+                continue
+            e, at = max_abs(r[i])
+            residual[i] = e
+            worst[i] = at
+            err[i] = e
+            if e < tol or (stall_tol > 0.0 and e < stall_tol and e > 0.5 * prev[i]):
+                finish(t, R_s[i], p_s[i], angles[i], fkR[i], fkp[i], w)
+                done[i] = True
+                active[i] = False
+            else:
+                left += 1
+        if left == 0:
+            return it
+        if it >= max_iter:
+            for i in range(n):
+                if active[i]:
+                    finish(t, R_s[i], p_s[i], angles[i], fkR[i], fkp[i], w)
+            return it
 
 
 @njit(**JIT)

@@ -29,7 +29,8 @@ from typing import TextIO
 
 COMPILE_ESTIMATE_S = 55  # measured from an empty cache on the 2-core development machine (49-56 s)
 NOTICE = f"compiling the kernels (once per installation, about {COMPILE_ESTIMATE_S} s)..."
-MODULES = ("linalg", "svd", "pose", "dexterity", "loops")  # the files whose numba cache entries are this package's
+# the files whose numba cache entries are this package's
+MODULES = ("linalg", "svd", "pose", "dexterity", "loops", "sweeps")
 MARKER_PREFIX = "pkm_dhj-kernels-"
 
 # A planar five-bar (2 DOF): base joints A1 = (-0.1, 0), A2 = (0.1, 0), elbows (-0.2, 0.2) and (0.2, 0.2),
@@ -60,9 +61,15 @@ FIVE_BAR = """<?xml version="1.0"?>
 
 def kernels() -> list:
     """The compiled entry points (numba dispatchers), in the order :func:`warm` first runs them."""
-    from . import dexterity, loops, pose
+    from . import dexterity, loops, pose, sweeps
 
-    return [pose.newton, pose.continuation, dexterity.evaluate_limbs, loops.evaluate_graph]
+    return [
+        pose.newton,
+        pose.continuation,
+        dexterity.evaluate_limbs,
+        loops.evaluate_graph,
+        sweeps.store_cells,
+    ]
 
 
 def cache_folder() -> Path | None:
@@ -141,6 +148,7 @@ def _warm(stream: TextIO | None) -> tuple[float, bool]:
     """:func:`warm`; also whether it compiled (rather than loaded from the cache)."""
     import pkm_dhj
 
+    from ..workspace import sweep
     from . import enabled
 
     if not enabled():
@@ -158,6 +166,7 @@ def _warm(stream: TextIO | None) -> tuple[float, bool]:
     conf.dexterity()
     conf.dexterity(derivation="graph")  # J from the loop equations (loops.evaluate_graph)
     pkm_dhj.solve_pose(mech, start=conf, x=0.012, y=0.311)  # Newton from a given pose
+    sweep(mech, ["x=10mm:12mm:2", "y=310mm:311mm:2"], progress=False)  # warm-started batches (a sweep)
     for kernel in kernels():
         if not kernel.signatures:
             raise RuntimeError(f"the warm-up did not reach the kernel {kernel.py_func.__name__}")

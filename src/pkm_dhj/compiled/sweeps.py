@@ -1,0 +1,146 @@
+"""A sweep's warm-started batches on the compiled path: a kernel call solves a batch, one evaluates it.
+
+``workspace._Sweeper`` solves each batch of a sweep from a prediction, redoes
+by continuation the poses that failed or jumped, evaluates J_pa and stores
+kappa, the singular values, the status, the residual, the joints and the pose
+of every cell.  On the numpy path each of those steps is a batched array
+operation with its result objects (``SolveResult``, ``DhjBatch``); here the
+task coordinates and the solve are one kernel call, the evaluation another
+(:func:`pkm_dhj.compiled.evaluate_arrays`) and the stores a third
+(:func:`store_cells`), with the tests between them on the arrays.  The
+decisions are the sweeper's, in the same order: the same poses are redone, in
+the same way, and the values are the numpy path's to rounding
+(``tests/test_compiled.py``).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numba import njit
+
+from . import _arrays, _float64, _outputs, _system_cache, _write_back, enabled, evaluate_arrays
+from .linalg import KERNEL, unowned
+
+if TYPE_CHECKING:
+    from ..poses import PoseState, SolveResult
+    from ..workspace import _Sweeper
+
+MAX_ITER = 40  # as PoseSystem.solve
+
+
+class WarmBatches:
+    """The compiled solve-and-evaluate of a sweeper's warm-started batches (see the module docstring)."""
+
+    def __init__(self, sweeper: _Sweeper, cache: dict, jump_limit: float):
+        from ..analysis import STATUS
+
+        self.sweeper = sweeper
+        self.cache = cache
+        self.jump_limit = float(jump_limit)
+        sys = sweeper.sys
+        self.free = np.asarray(sys.free_dofs, np.intp)
+        self.clamp = np.asarray(sys.clamp[: len(self.free)], float)
+        self.stall_tol = float(sys.stall_tol)
+        self.unreachable = np.int8(STATUS.index("unreachable"))
+        self.joint_limit = np.int8(STATUS.index("joint-limit"))
+
+    def solve(self, cells: np.ndarray, guess: PoseState, cold: np.ndarray) -> tuple[PoseState, np.ndarray]:
+        """``_Sweeper._solve`` of a batch predicted by ``guess`` (the caller's own arrays, solved in place):
+        stores the cells' results in the sweeper; returns the solved poses and which are valid starts."""
+        from .pose import continuation
+
+        sw = self.sweeper
+        sys = sw.sys
+        values = _float64(sw.task_values(cells))
+        n = len(cells)
+        arrays = _arrays(guess)
+        predicted = arrays[0][:, self.free]
+        out = _outputs(self.cache, n)
+        # the targets set, then Newton to the sweep's tolerance (a continuation of one step of length zero:
+        # ``PoseSystem.set_task`` and ``PoseSystem.solve`` in one kernel call)
+        tol = float(sw.tol)
+        continuation(self.cache["tables"], arrays, values, np.zeros_like(values), 1, tol, tol, self.stall_tol, out)
+        fk, residual, done = out[:3], out[3], out[5]
+        violation = sys.limit_violations(arrays[0])
+        # continuation from q = 0 where there was no neighbour to start from, where Newton failed, or where it
+        # jumped far from the prediction (it may have left the working mode)
+        jump = np.abs(arrays[0][:, self.free] - predicted)
+        jump /= self.clamp
+        redo = cold | ~done | (jump.max(axis=1, initial=0.0) > self.jump_limit)
+        if redo.any():
+            idx = np.flatnonzero(redo)
+            self._put(idx, arrays, fk, residual, done, violation, sys.solve_from_reference(values[idx], tol))
+        code = np.where(done, np.int8(0), self.unreachable)
+        code[(violation >= 0) & done] = self.joint_limit
+        mech, spec = sw.mech, sw.spec
+        theta, R, p, angles = arrays
+        outputs = evaluate_arrays(mech, spec, fk, (R, p, angles), code, False)
+        assert outputs is not None  # (checked when the batches were set up)
+        _, sv, kappa, mode, _ = outputs
+        if sw.mode >= 0:  # cells found in another working mode: redone from the reference; still other: mode-change
+            other = np.flatnonzero((code == 0) & (mode >= 0) & (mode != sw.mode))
+            if other.size:
+                from ..analysis import evaluate
+
+                again = sys.solve_from_reference(values[other], tol)
+                self._put(other, arrays, fk, residual, done, violation, again)
+                batch = evaluate(mech, spec, again, want_J_pa=False, reference_mode=sw.mode)
+                kappa[other], sv[other], code[other] = batch.kappa, batch.singular_values, batch.code
+        _write_back(guess, arrays)
+        batch_values = (kappa, sv, code, residual, done, theta, p, angles)
+        store_cells(cells, batch_values, (sw.kappa, sw.sv, sw.status, sw.residual, sw.joints, sw.pose))
+        return guess, done.copy()
+
+    @staticmethod
+    def _put(idx, arrays, fk, residual, done, violation, solved: SolveResult) -> None:
+        """Write poses solved elsewhere (by continuation from q = 0) into the batch's arrays at ``idx``."""
+        state = solved.state
+        for target, source in zip(arrays, (state.theta, state.R, state.p, state.angles)):
+            target[idx] = source
+        for target, source in zip(fk, (solved.placements.R, solved.placements.p, solved.placements.axis)):
+            target[idx] = source
+        residual[idx] = solved.residual
+        done[idx] = solved.converged
+        violation[idx] = -1 if solved.limit_violation is None else solved.limit_violation
+
+
+def warm_batches(sweeper: _Sweeper, jump_limit: float) -> WarmBatches | None:
+    """The compiled warm batches of a sweeper, or None where the kernels do not cover its model (numpy path)."""
+    if not enabled():
+        return None
+    cache = _system_cache(sweeper.sys)
+    if cache is None or sweeper.sys.mode != "inverse":
+        return None
+    njoints = cache["njoints"]
+    fk = np.empty((0, njoints, 3, 3)), np.empty((0, njoints, 3)), np.empty((0, njoints, 3))
+    poses = np.empty((0, 3, 3)), np.empty((0, 3)), np.empty((0, 3))
+    if evaluate_arrays(sweeper.mech, sweeper.spec, fk, poses, np.zeros(0, np.int8), False) is None:
+        return None  # a derivation or method the numpy path refuses, with its message
+    return WarmBatches(sweeper, cache, jump_limit)
+
+
+@njit(**KERNEL)
+def store_cells(cells, batch, sweep) -> None:
+    """Store a batch's results in the sweep's arrays at its flat cell indices (the joints and pose of converged
+    cells only; the others keep their NaN).
+
+    ``batch``: kappa, singular values, status, residual, converged, joints, p and angles of the batch's poses;
+    ``sweep``: the sweep's kappa, singular values, status, residual, joints and pose (x, y, z, angles).
+    """
+    kappa, sv, code, residual, done, theta, p, angles = unowned(batch)
+    out_kappa, out_sv, out_status, out_residual, out_joints, out_pose = unowned(sweep)
+    for i in range(cells.shape[0]):
+        c = cells[i]
+        out_kappa[c] = kappa[i]
+        for k in range(sv.shape[1]):
+            out_sv[c, k] = sv[i, k]
+        out_status[c] = code[i]
+        out_residual[c] = residual[i]
+        if done[i]:
+            for k in range(theta.shape[1]):
+                out_joints[c, k] = theta[i, k]
+            for k in range(3):
+                out_pose[c, k] = p[i, k]
+                out_pose[c, 3 + k] = angles[i, k]
