@@ -291,3 +291,23 @@ def test_decoupled_systems_are_solved_in_blocks(mechanisms):
     assert np.array_equal(fast["status"].values, slow["status"].values)
     _close(fast["kappa"].values, slow["kappa"].values, "kappa")
     _close(fast["joints"].values, slow["joints"].values, "joints", rel=1e-10)
+
+
+def test_no_iteration_allowed_checks_nothing(mechanisms):
+    """``solve(max_iter=0)``: no residual checked, nothing converged, on both paths."""
+    mech = mechanisms["3rps"]
+    system = mech.system("inverse")
+    values = np.array([[0.6364, 0.0, 0.0], [0.7, 0.3, 1.0]])
+    results = []
+    for use in (True, False):
+        compiled.set_enabled(use)
+        try:
+            state = system.reference_state(2)
+            system.set_task(state, values)
+            results.append(system.solve(state, max_iter=0))
+        finally:
+            compiled.set_enabled(None)
+    for result in results:
+        assert result.iterations == 0
+        assert not result.converged.any()
+        assert np.isinf(result.residual).all()

@@ -146,3 +146,39 @@ def test_figures_of_merit(rps_sweep):
     assert merit["gci"] == pytest.approx(np.mean(1 / kappa))
     assert merit["worst_kappa"] == pytest.approx(kappa.max()) and merit["best_kappa"] == pytest.approx(1.0)
     assert merit["mean_kappa"] == pytest.approx(kappa.mean())
+
+
+def test_prediction_is_exact_for_polynomials_up_to_its_order(rps):
+    """The warm-start prediction of a slice from the last four: a cell with k trailing valid solutions
+    extrapolates with the polynomial of order min(k, 4) (degree k - 1), exact on polynomials of that degree;
+    a cell whose last solution failed is cold."""
+    from pkm_dhj.workspace import _extrapolate
+
+    sys = system(rps, "inverse")
+    rng = np.random.default_rng(3)
+    n, d = 5, rps.kinematics.ndof
+    coefficients = rng.normal(size=(4, n, d))  # theta_k = sum_j c_j k^j (cubic in the slice index k)
+
+    def theta(k: int, degree: int) -> np.ndarray:
+        return sum(coefficients[j] * float(k) ** j for j in range(degree + 1))
+
+    for degree in range(4):
+        history = []
+        for k in range(4):
+            state = sys.reference_state(n)
+            state.theta = theta(k, degree)
+            valid = np.ones(n, bool)
+            history.append((state, valid))
+        # cell 1: only its last two solutions valid (linear); cell 2: its last one failed (cold)
+        history[1][1][1] = False
+        history[3][1][2] = False
+        guess, cold = _extrapolate(history, sys)
+        assert cold.tolist() == [False, False, True, False, False]
+        exact = theta(4, degree)
+        for cell in (0, 3, 4):  # cubic: exact for every degree up to 3
+            np.testing.assert_allclose(guess.theta[cell], exact[cell], rtol=1e-9, atol=1e-9)
+        if degree <= 1:  # the linear cell: exact for lines only
+            np.testing.assert_allclose(guess.theta[1], exact[1], rtol=1e-9, atol=1e-9)
+        else:
+            assert not np.allclose(guess.theta[1], exact[1], rtol=1e-6)
+        np.testing.assert_array_equal(guess.theta[2], history[3][0].theta[2])  # cold: the last value, unused

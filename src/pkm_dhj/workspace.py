@@ -90,6 +90,7 @@ class _Sweeper:
     def solve_cells(self, cells: np.ndarray, start: PoseState | None, cold: np.ndarray | None = None):
         """Solve the given flat cells from ``start``; ``cold`` cells (or all, without start) from q = 0.
 
+        ``start``: the caller's own poses (solved in place where one batch takes them all).
         Returns the solved states and which of them are valid starting points.
         """
         states, valid = [], []
@@ -99,7 +100,7 @@ class _Sweeper:
             if start is None:
                 guess, cold_part = self.sys.reference_state(n), np.ones(n, bool)
             else:
-                guess = start.take(part)
+                guess = start if n == len(cells) else start.take(part)
                 cold_part = np.zeros(n, bool) if cold is None else cold[part]
             st, ok = self._solve(cells[part], guess, cold_part)
             states.append(st)
@@ -198,8 +199,9 @@ def _extrapolate(history: list[tuple[PoseState, np.ndarray]], sys) -> tuple[Pose
         run += alive
     last = states[-1]
     guess = last.take(slice(None))
+    order_of = np.minimum(run, max(_EXTRAPOLATE))  # the polynomial order of each cell (1: constant)
     for order in (2, 3, 4):
-        use = run >= order
+        use = order_of == order
         if not use.any():
             continue
         every = bool(use.all())  # (the common case: no masked copies)
@@ -211,9 +213,10 @@ def _extrapolate(history: list[tuple[PoseState, np.ndarray]], sys) -> tuple[Pose
                 setattr(guess, name, value)
             else:
                 getattr(guess, name)[use] = value
-        if sys.local_rotation and order == 2:  # repeat the last relative rotation, as an exact rotation
-            step = vee_antisym(last.R[use] @ np.swapaxes(states[-2].R[use], 1, 2))
-            guess.R[use] = rodrigues(step) @ last.R[use]
+    use = run >= 2
+    if sys.local_rotation and use.any():  # repeat the last relative rotation, as an exact rotation
+        step = vee_antisym(last.R[use] @ np.swapaxes(states[-2].R[use], 1, 2))
+        guess.R[use] = rodrigues(step) @ last.R[use]
     # (R of an angle-parametrised pose is not predicted: setting the task coordinates computes it from the angles)
     return guess, run == 0
 

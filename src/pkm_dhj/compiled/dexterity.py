@@ -38,8 +38,7 @@ SINGULAR_TOL = 1e-10  # as analysis.SINGULAR_TOL
 KAPPA_MAX = 1e10  # as analysis.KAPPA_MAX
 LIMB_TOL = 1e-4  # as jacobian.LIMB_TOL
 # status codes (analysis.STATUS)
-OK, UNREACHABLE, SINGULAR_LIMB, SINGULAR_CONSTRAINT, SINGULAR_ACTUATION, SINGULAR_POINTS = 0, 1, 2, 3, 4, 5
-JOINT_LIMIT, MODE_CHANGE = 6, 7
+OK, SINGULAR_LIMB, SINGULAR_CONSTRAINT, SINGULAR_ACTUATION, SINGULAR_POINTS, MODE_CHANGE = 0, 2, 3, 4, 5, 7
 # direction codes of the closure wrench table (tables.DIRECTIONS)
 EX, EY, EZ, AXIS, U, V, AXIS2, NORMAL12 = 0, 1, 2, 3, 4, 5, 6, 7
 
@@ -504,8 +503,8 @@ def evaluate_limbs(lt, fk, state, code, out, want_J_pa, ref_mode) -> None:
 
 @njit(**JIT)
 def evaluate_limb_pose(lt, w, R, p, axis, R_p, p_p, angles, i, code, out, want_J_pa, ref_mode) -> None:
-    """Pose ``i`` of :func:`evaluate_limbs`: placements R, p, axis, platform pose R_p, p_p (``angles``: unused, the
-    signature of every evaluator of :mod:`pkm_dhj.compiled.sweeps`); ``w``: the scratch.
+    """Pose ``i`` of :func:`evaluate_limbs`: placements R, p, axis, platform pose R_p, p_p (``angles``: unused,
+    the arguments of :func:`pkm_dhj.compiled.loops.evaluate_graph_pose`); ``w``: the scratch.
 
     Writes ``code[i]`` and row i of ``out`` (J_pa, singular values, kappa, mode, ``which``: the limb of a
     ``singular-limb``; for ``singular-actuation`` 0 (J loses rank) or 1 (eq. 14: J_ww singular)).

@@ -187,6 +187,18 @@ def frame_world(joint, fR, fp, R, p, R_state, p_state, R_out, p_out) -> None:
 
 
 @njit(**INLINE)
+def frame_point(joint, fp, R, p, p_state, p_out) -> None:
+    """The world origin of a frame fixed to ``joint`` (:func:`frame_world` without the orientation)."""
+    if joint < 0:
+        for a in range(3):
+            p_out[a] = p_state[a]
+        return
+    matvec3(R[joint], fp, p_out)
+    for a in range(3):
+        p_out[a] += p[joint, a]
+
+
+@njit(**INLINE)
 def platform_world(t, R, p, R_out, p_out) -> None:
     """The platform frame O' from the tree placements (``PoseSystem.platform_from_tree``)."""
     frame_world(t.plat_joint, t.plat_R, t.plat_p, R, p, R_out, p_out, R_out, p_out)
@@ -221,16 +233,18 @@ def residuals(t, theta, R_state, p_state, R, p, axis, r, w) -> None:
     R1, p1, R2, p2, d, v3, b3, A3, E = w.R1, w.p1, w.R2, w.p2, w.d3, w.v3, w.b3, w.A3, w.B3
     for e in range(e_frame1.shape[0]):
         f1, f2 = e_frame1[e], e_frame2[e]
+        row = e_row[e]
+        pos, rot = e_pos[e], e_rot[e]
+        if pos == POINT and rot == ROT_NONE:  # coincident points: the frames' origins only
+            frame_point(f_joint[f1], f_p[f1], R, p, p_state, p1)
+            frame_point(f_joint[f2], f_p[f2], R, p, p_state, p2)
+            for a in range(3):
+                r[row + a] = p2[a] - p1[a]
+            continue
         frame_world(f_joint[f1], f_R[f1], f_p[f1], R, p, R_state, p_state, R1, p1)
         frame_world(f_joint[f2], f_R[f2], f_p[f2], R, p, R_state, p_state, R2, p2)
-        row = e_row[e]
         for a in range(3):
             d[a] = p2[a] - p1[a]
-        pos, rot = e_pos[e], e_rot[e]
-        if pos == POINT and rot == ROT_NONE:
-            for a in range(3):
-                r[row + a] = d[a]
-            continue
         tmatvec3(R1, d, v3)
         if pos == POINT:
             for a in range(3):
@@ -367,10 +381,14 @@ def jacobian(t, R_state, p_state, angles, R, p, axis, J, w) -> None:
     J[:, :] = 0.0
     for e in range(e_frame1.shape[0]):
         f1, f2 = e_frame1[e], e_frame2[e]
-        frame_world(f_joint[f1], f_R[f1], f_p[f1], R, p, R_state, p_state, R1, p1)
-        frame_world(f_joint[f2], f_R[f2], f_p[f2], R, p, R_state, p_state, R2, p2)
         pos, rot = e_pos[e], e_rot[e]
         linear = rot == ROT_NONE and pos == POINT
+        if linear:  # coincident points: the frames' origins only
+            frame_point(f_joint[f1], f_p[f1], R, p, p_state, p1)
+            frame_point(f_joint[f2], f_p[f2], R, p, p_state, p2)
+        else:
+            frame_world(f_joint[f1], f_R[f1], f_p[f1], R, p, R_state, p_state, R1, p1)
+            frame_world(f_joint[f2], f_R[f2], f_p[f2], R, p, R_state, p_state, R2, p2)
         lo, hi = e_ptr[e], e_ptr[e + 1]  # the unknowns that move either frame: the row's support
         for kk in range(lo, hi):
             k = e_cols[kk]
@@ -677,8 +695,8 @@ def make_work(n_unknowns) -> Work:
 
 @njit(**ALLOC)
 def make_newton_scratch(n, t, base) -> NewtonScratch:
-    """The arrays of :func:`newton_rest` for a batch of n poses (pages of poses that never reach it stay
-    untouched: the batch-wide factors cost no memory traffic where every pose converges in its first steps)."""
+    """The residuals, factors and state of the Newton iterations of a batch of n poses (:func:`first_steps`
+    writes a pose's residuals and factors, :func:`newton_rest` reads them for the poses it goes on with)."""
     m, nu = t.n_equations, t.n_unknowns
     size = max(m, nu)
     b_ptr = t.b_ptr
@@ -749,6 +767,13 @@ def newton_loop(t, state, out, tol, stall_tol, max_iter, base, w, s) -> int:
     r, Jst, Ast, piv, Ab, pivb = s.r, s.J, s.A, s.piv, s.Ab, s.pivb
     kinds, err, prev, active, step, y = s.kinds, s.err, s.prev, s.active, s.step, s.y
     n = theta.shape[0]
+    if max_iter < 1:  # no iteration: nothing checked, nothing converged (as the numpy solver)
+        for i in range(n):
+            residual[i] = np.inf
+            worst[i] = 0
+            done[i] = False
+            flipped[i] = False
+        return 0
     iterations = 1
     left = 0
     for i in range(n):
