@@ -9,7 +9,8 @@ The arithmetic is that of :func:`pkm_dhj.graph.loop_equations` and
 * the feasible motions N: a Householder LQ of K, ``K Q = [L 0]``, whose last
   columns span null(K) when K keeps its generic rank (rates whose columns are
   zero in K, T and S to rounding are left out first: idle motions alone, which
-  add zero singular values only); ``C = [T N; S N]``.  Whether K lost rank is first decided by a
+  add zero singular values only); ``C = [T N; S N]``, the last columns of
+  ``[T; S] Q`` (the LQ's reflectors applied to the rows of [T; S]).  Whether K lost rank is first decided by a
   certificate (``1 / (||L||_F ||L^-1||_F) <= s_min / s_max``); where it does not
   decide, or where K is generically rank deficient, by the singular values of
   L (one-sided Jacobi, with vectors: the same singular values and right
@@ -59,7 +60,6 @@ from .svd import (
     lower_inverse_norm,
     lq_rows,
     pivoted_lq,
-    reflect,
 )
 
 if TYPE_CHECKING:
@@ -158,7 +158,7 @@ def loop_tables(mech: Mechanism, spec: DhjSpec) -> LoopTables:
     )
 
 
-GraphScratch = namedtuple("GraphScratch", "K G Kc Gc V beta X Lw W sK P Nt Cb Cx Vc bc used work s At Q Vq bq y")
+GraphScratch = namedtuple("GraphScratch", "K G Kc Gc V beta X Lw W sK P Cb Cx Vc bc used work s At Q Vq bq y")
 
 
 @njit(**ALLOC)
@@ -170,7 +170,7 @@ def make_graph_scratch(m, n, f, nf) -> GraphScratch:
         np.zeros((m, n)),  # K
         np.zeros((6 + f, n)),  # [T; S]
         np.zeros((m, n)),  # K without its idle columns, then the LQ's L
-        np.zeros((6 + f, n)),  # [T; S] without them (then [T; S] Q on the exact path)
+        np.zeros((6 + f, n)),  # [T; S] without them, then [T; S] Q
         np.zeros((r, n)),
         np.zeros(r),
         np.zeros((max(m, 1), max(m, 1))),
@@ -178,7 +178,6 @@ def make_graph_scratch(m, n, f, nf) -> GraphScratch:
         np.zeros((r, r)),
         np.zeros(r),
         np.zeros((6, n)),
-        np.zeros((nf, n)),  # N^T
         np.zeros((6 + f, nf)),  # C = [T N; S N], then C Q_C: [T N'; S N'] in its first f columns
         np.zeros((6 + f, nf)),
         np.zeros((nf, nf)),
@@ -277,15 +276,6 @@ def right_vectors_times(G, rows, W, r, c, out, col) -> None:
 
 
 @njit(**JIT)
-def transform_rates(g, r, n) -> None:
-    """g.Gc = [T; S] Q, Q the reflectors of the LQ of K (the exact path)."""
-    Gc, V, beta = g.Gc, g.V, g.beta
-    for k in range(r):
-        for a in range(Gc.shape[0]):
-            reflect(Gc[a], V[k], beta[k], k, n)
-
-
-@njit(**JIT)
 def platform_gain(lt, n, r, dropped, g) -> bool:
     """Where K lost rank: do the ``n_feasible + 1`` least constrained motions move the platform in more than f
     ways (``graph._platform_gain``)?  ``dropped``: idle columns left out (they move nothing); g.Gc holds
@@ -297,26 +287,6 @@ def platform_gain(lt, n, r, dropped, g) -> bool:
         right_vectors_times(g.Gc, 6, g.W, r, n - n_null + j, P, j)
     k = singular_values(P, 6, n_null, g.work, g.s) if n_null else 0
     return relative(g.s, f, k, 1.0) > lt.tol
-
-
-@njit(**JIT)
-def null_space_rates(g, m, n, nf) -> None:
-    """C = [T; S] N (g.Cb), N = Q[:, m:] the null space of K from the LQ's reflectors (K generically of full
-    row rank)."""
-    Nt, V, beta, Gc, Cb = g.Nt, g.V, g.beta, g.Gc, g.Cb
-    rows = Gc.shape[0]
-    for i in range(nf):
-        ni = Nt[i]
-        for c in range(n):
-            ni[c] = 0.0
-        ni[m + i] = 1.0
-    for k in range(m - 1, -1, -1):  # N = H_0 ... H_(m-1) [0; I]
-        vk, bk = V[k], beta[k]
-        for i in range(nf):
-            reflect(Nt[i], vk, bk, k, n)
-    for a in range(rows):
-        for i in range(nf):
-            Cb[a, i] = dot_range(Gc[a], Nt[i], 0, n)
 
 
 @njit(**JIT)
@@ -339,14 +309,18 @@ def feasible_motions(lt, g) -> tuple[int, int]:
             for j in range(n):
                 Cb[a, j] = Gc[a, j]
         return -1, n
-    r = lq_rows(Kc, m, n, Gc, 0, g.V, g.beta)
+    # the LQ K Q = [L 0], its reflectors applied to [T; S] as they come: g.Gc = [T; S] Q, whose last n - m
+    # columns are [T; S] N, N = Q[:, m:] a basis of null(K) where K has full row rank
+    r = lq_rows(Kc, m, n, Gc, rows, g.V, g.beta)
     decided = False
     if n_rank == m and m == r:  # generically of full row rank: try the certificate
         top = frobenius(Kc, m, m)
         inv = lower_inverse_norm(Kc, m, g.X)
         decided = top > 0.0 and inv < math.inf and 1.0 / (inv * top) >= tol
     if decided:
-        null_space_rates(g, m, n, nf)
+        for a in range(rows):
+            for j in range(nf):
+                Cb[a, j] = Gc[a, m + j]
         return -1, nf
     # the singular values and right singular vectors of K, from those of L: numpy's decision and basis
     Lw = g.Lw
@@ -354,7 +328,6 @@ def feasible_motions(lt, g) -> tuple[int, int]:
         for j in range(r):
             Lw[i, j] = Kc[i, j]
     jacobi_svd(Lw, m, r, g.W, g.sK)
-    transform_rates(g, r, n)
     if relative(g.sK, n_rank - 1, r, 0.0) < tol:
         return (LOOPS_GAIN if platform_gain(lt, n, r, dropped, g) else LOOPS_RANK), 0
     for j in range(nf):
