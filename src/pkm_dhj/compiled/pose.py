@@ -749,23 +749,29 @@ def newton(t, state, tol, stall_tol, max_iter, out) -> int:
     base = base_kind(t)
     work = make_work(t.n_unknowns)
     scratch = make_newton_scratch(n, t, base)
-    w, s = byref(work), byref(scratch)
-    iterations = newton_loop(t, unowned(state), unowned(out), tol, stall_tol, max_iter, base, w, s)
+    one = make_newton_scratch(1, t, base)
+    w, s, s1 = byref(work), byref(scratch), byref(one)
+    iterations = newton_loop(t, unowned(state), unowned(out), tol, stall_tol, max_iter, base, w, s, s1)
     # the arrays behind the unowned aliases stay alive up to here
-    return iterations + 0 * (work.t1.size + scratch.J.size)
+    return iterations + 0 * (work.t1.size + scratch.J.size + one.J.size)
 
 
 NewtonScratch = namedtuple("NewtonScratch", "r J A piv Ab pivb kinds err prev active step y")
 
 
 @njit(**JIT)
-def newton_loop(t, state, out, tol, stall_tol, max_iter, base, w, s) -> int:
+def newton_loop(t, state, out, tol, stall_tol, max_iter, base, w, s, s1) -> int:
     """The iterations of :func:`newton` over the batch (no allocation, no reference counting); ``s``: its
-    :data:`NewtonScratch`, ``base``: the factor kind of the system."""
+    :data:`NewtonScratch`, ``s1``: one pose's, ``base``: the factor kind of the system.
+
+    A pose's first steps work in ``s1`` (in cache); only a pose that goes on copies its residuals and factors
+    into ``s`` (so the batch's factor arrays are not written, nor their pages touched, where every pose
+    converges in its first steps)."""
     theta, R_s, p_s, angles = state
     fkR, fkp, fkax, residual, worst, done, flipped = out
     r, Jst, Ast, piv, Ab, pivb = s.r, s.J, s.A, s.piv, s.Ab, s.pivb
     kinds, err, prev, active, step, y = s.kinds, s.err, s.prev, s.active, s.step, s.y
+    r1, J1, A1, piv1, Ab1, pivb1 = s1.r[0], s1.J[0], s1.A[0], s1.piv[0], s1.Ab[0], s1.pivb[0]
     n = theta.shape[0]
     if max_iter < 1:  # no iteration: nothing checked, nothing converged (as the numpy solver)
         for i in range(n):
@@ -780,14 +786,17 @@ def newton_loop(t, state, out, tol, stall_tol, max_iter, base, w, s) -> int:
         flipped[i] = False
         b = i if base == BLOCK else 0
         stop, ok, e, at, e_prev, kind = first_steps(
-            t, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], r[i], Jst[i], Ast[i], piv[i], Ab[b],
-            pivb[b], tol, stall_tol, max_iter, base, w, step, y,
+            t, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], r1, J1, A1, piv1, Ab1, pivb1, tol,
+            stall_tol, max_iter, base, w, step, y,
         )  # fmt: skip
         residual[i] = e
         worst[i] = at
         done[i] = ok
         active[i] = stop == 0
         if stop == 0:
+            copy_factors(r1, J1, A1, piv1, r[i], Jst[i], Ast[i], piv[i])
+            if base == BLOCK:
+                copy_blocks(Ab1, pivb1, Ab[b], pivb[b])
             err[i], prev[i], kinds[i] = e, e_prev, kind
             left += 1
         elif stop > iterations:
@@ -799,6 +808,29 @@ def newton_loop(t, state, out, tol, stall_tol, max_iter, base, w, s) -> int:
             done[i] = False
             flipped[i] = True
     return iterations
+
+
+@njit(**JIT)
+def copy_factors(r1, J1, A1, piv1, r, J, A, piv) -> None:
+    """One pose's residuals r, Jacobian J and factors A, piv from :func:`first_steps` into the batch's rows."""
+    for a in range(J1.shape[0]):
+        r[a] = r1[a]
+        for b in range(J1.shape[1]):
+            J[a, b] = J1[a, b]
+    for a in range(A1.shape[0]):
+        piv[a] = piv1[a]
+        for b in range(A1.shape[1]):
+            A[a, b] = A1[a, b]
+
+
+@njit(**JIT)
+def copy_blocks(Ab1, pivb1, Ab, pivb) -> None:
+    """One pose's block factors into the batch's."""
+    for k in range(Ab1.shape[0]):
+        for a in range(Ab1.shape[1]):
+            pivb[k, a] = pivb1[k, a]
+            for b in range(Ab1.shape[2]):
+                Ab[k, a, b] = Ab1[k, a, b]
 
 
 @njit(**JIT)

@@ -43,6 +43,7 @@ class WarmBatches:
         self.free = np.asarray(sys.free_dofs, np.intp)
         self.clamp = np.asarray(sys.clamp[: len(self.free)], float)
         self.stall_tol = float(sys.stall_tol)
+        self._last: tuple | None = None
         self.unreachable = np.int8(STATUS.index("unreachable"))
         self.joint_limit = np.int8(STATUS.index("joint-limit"))
 
@@ -57,7 +58,7 @@ class WarmBatches:
         n = len(cells)
         arrays = _arrays(guess)
         predicted = arrays[0][:, self.free]
-        out = _outputs(self.cache, n)
+        out = self._outputs(n)
         # the targets set, then Newton to the sweep's tolerance (a continuation of one step of length zero:
         # ``PoseSystem.set_task`` and ``PoseSystem.solve`` in one kernel call)
         tol = float(sw.tol)
@@ -92,6 +93,13 @@ class WarmBatches:
         batch_values = (kappa, sv, code, residual, done, theta, p, angles)
         store_cells(cells, batch_values, (sw.kappa, sw.sv, sw.status, sw.residual, sw.joints, sw.pose))
         return guess, done.copy()
+
+    def _outputs(self, n: int) -> tuple:
+        """The solve kernel's outputs for a batch of n poses: the arrays of the last batch of that size, reused
+        (fresh arrays of several megabytes per batch cost a page fault per page written)."""
+        if self._last is None or len(self._last[3]) != n:
+            self._last = _outputs(self.cache, n)
+        return self._last
 
     @staticmethod
     def _put(idx, arrays, fk, residual, done, violation, solved: SolveResult) -> None:
