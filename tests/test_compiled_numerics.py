@@ -201,3 +201,40 @@ def test_symmetric_eigenvalues_equal_lapack():
         got = eigenvalues(A)
         scale = np.abs(A).max()
         assert np.all(np.abs(got - expected) <= 1e-14 * max(scale, 1e-300) * n), (n, kind, got, expected)
+
+
+def _singular_values_kernel():
+    from numba import njit
+
+    from pkm_dhj.compiled.dexterity import gram_singular_values
+
+    @njit(cache=False)
+    def singular_values(M):
+        k = M.shape[0]
+        out, G, work = np.zeros(k), np.zeros((k, k)), np.zeros((k, k))
+        gram_singular_values(M.copy(), k, G, work, out)
+        return out
+
+    return singular_values
+
+
+def test_singular_values_keep_relative_accuracy():
+    """The singular values of J_pa's inverse (both paths: ``analysis.singular_values`` and the kernels'
+    ``gram_singular_values``) against matrices U diag(s) V^T of known s, kappa 1.5 to 1e4: every s_i to a
+    relative 3e-15 kappa (14 eps kappa).  The Gram matrix's eigenvalues (error up to eps kappa^2 / 2 in s_min)
+    are used below kappa = 10 only; used up to kappa 100 they missed this by a factor of three at kappa 99."""
+    from pkm_dhj.analysis import GRAM_KAPPA_MAX, singular_values
+    from pkm_dhj.compiled import dexterity
+
+    assert dexterity.GRAM_KAPPA_MAX == GRAM_KAPPA_MAX
+    compiled_values = _singular_values_kernel()
+    rng = np.random.default_rng(41)
+    for n in (3, 6):
+        for kappa in (1.5, 9.9, 10.1, 30.0, 99.0, 1e3, 1e4):
+            for _ in range(20):
+                s = np.geomspace(1.0, 1.0 / kappa, n)
+                M = _rotation(rng, n) @ np.diag(s) @ _rotation(rng, n).T * rng.uniform(0.1, 10.0)
+                exact = s * np.linalg.norm(M, 2)  # (s[0] = 1: the norm is the scale factor)
+                for got in (singular_values(M[None])[0], compiled_values(np.ascontiguousarray(M))):
+                    relative = np.abs(got - exact) / exact
+                    assert relative.max() <= 3e-15 * kappa, (n, kappa, relative.max())

@@ -293,16 +293,20 @@ class DhjBatch:
         return out
 
 
+GRAM_KAPPA_MAX = 10.0  # singular values from the Gram matrix's eigenvalues below this condition number
+
+
 def singular_values(M: np.ndarray) -> np.ndarray:
     """Singular values (N, k) of square matrices M (N, k, k), descending.
 
-    From the eigenvalues of M^T M where the condition number is below 100 (the
-    error of s_min^2 is about eps s_max^2, so s_min keeps a relative accuracy of
-    ~1e-12), by SVD elsewhere.
+    From the eigenvalues of M^T M where the condition number is below
+    :data:`GRAM_KAPPA_MAX` (the error of s_min^2 is about eps s_max^2, so s_min
+    keeps a relative accuracy of eps kappa^2 / 2, 1e-14 at kappa = 10), by SVD
+    elsewhere.
     """
     eig = np.linalg.eigvalsh(np.swapaxes(M, 1, 2) @ M)[:, ::-1]
     s = np.sqrt(np.maximum(eig, 0.0))
-    rough = ~(s[:, -1] * 100.0 > s[:, 0])
+    rough = ~(s[:, -1] * GRAM_KAPPA_MAX > s[:, 0])
     if rough.any():
         s[rough] = np.linalg.svd(M[rough], compute_uv=False)
     return s

@@ -36,6 +36,7 @@ from .pose import REVOLUTE, frame_world
 
 SINGULAR_TOL = 1e-10  # as analysis.SINGULAR_TOL
 KAPPA_MAX = 1e10  # as analysis.KAPPA_MAX
+GRAM_KAPPA_MAX = 10.0  # as analysis.GRAM_KAPPA_MAX
 LIMB_TOL = 1e-4  # as jacobian.LIMB_TOL
 # status codes (analysis.STATUS)
 OK, SINGULAR_LIMB, SINGULAR_CONSTRAINT, SINGULAR_ACTUATION, SINGULAR_POINTS, MODE_CHANGE = 0, 2, 3, 4, 5, 7
@@ -176,14 +177,15 @@ def unit_free(J, m, L, out) -> None:
 def gram_singular_values(M, k, G, work, out) -> None:
     """Singular values of ``M[:k, :k]``, descending (``analysis.singular_values``).
 
-    From the eigenvalues of M^T M where the condition number is below 100, by a
+    From the eigenvalues of M^T M where the condition number is below
+    :data:`GRAM_KAPPA_MAX` (relative accuracy eps kappa^2 / 2), by a one-sided
     Jacobi SVD of M elsewhere.
     """
     gram(M, k, k, G)
     sym_eigvals(G, k, out)
     for i in range(k):
         out[i] = math.sqrt(max(out[i], 0.0))
-    if not (out[k - 1] * 100.0 > out[0]):
+    if not (out[k - 1] * GRAM_KAPPA_MAX > out[0]):
         singular_values(M, k, k, work, out)
 
 
