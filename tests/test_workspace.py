@@ -68,19 +68,19 @@ def test_rps_sweep_matches_the_closed_form(rps_sweep):
     """Every cell against the paper's eq. 12 with eqs. 17-19 (pkm_dhj.paper)."""
     Z, T, P = np.meshgrid(rps_sweep["z"].values, rps_sweep["theta"].values, rps_sweep["psi"].values, indexing="ij")
     _, kappa = paper.rps_dhj(Z.ravel(), T.ravel(), P.ravel())
-    np.testing.assert_allclose(rps_sweep["kappa"].values.ravel(), kappa, rtol=1e-9)
+    np.testing.assert_allclose(rps_sweep["kappa"].values.ravel(), kappa, rtol=1e-12)
     np.testing.assert_allclose(rps_sweep["pose"].sel(pose_coordinate="phi").values, -P, atol=1e-9)
 
 
 def test_tricept_sweep_matches_single_poses(tricept, tricept_sweep):
-    rng = np.random.default_rng(3)
+    """Every ok cell is the pose ``solve_pose`` gives (both solved to the same closure tolerance, 1e-12 m):
+    joints to 1e-11, kappa to 1e-12 relative (a sweep tolerance of 1e-10 m left joints 1e-10 apart)."""
     ds = tricept_sweep
-    for _ in range(6):
-        i, j, k = rng.integers(0, 9), rng.integers(0, 9), rng.integers(0, 3)
+    for i, j, k in zip(*np.nonzero(ds["status"].values == 0)):
         x, y, z = (float(ds[c].values[n]) for c, n in zip("xyz", (i, j, k)))
         conf = pkm_dhj.solve_pose(tricept, x=x, y=y, z=z, check_limits=False)
-        assert ds["kappa"].values[i, j, k] == pytest.approx(conf.dexterity().kappa, rel=1e-8)
-        np.testing.assert_allclose(ds["joints"].values[i, j, k], conf.theta, atol=1e-8)
+        assert ds["kappa"].values[i, j, k] == pytest.approx(conf.dexterity().kappa, rel=1e-12)
+        np.testing.assert_allclose(ds["joints"].values[i, j, k], conf.theta, rtol=0, atol=1e-11)
 
 
 @pytest.mark.parametrize("name", ["rps", "tricept"])

@@ -40,7 +40,7 @@ if TYPE_CHECKING:
 
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
 JUMP_LIMIT = 1.0  # a warm start that moves a joint by more than one Newton step limit is redone by continuation
-SWEEP_TOL = 1e-10  # closure residual accepted in sweeps [m or rad], times max(1, model size)
+SWEEP_TOL = 1e-12  # closure residual accepted in sweeps [m or rad], times max(1, model size): that of single poses
 
 
 class _Sweeper:
