@@ -311,3 +311,4 @@ def test_no_iteration_allowed_checks_nothing(mechanisms):
         assert result.iterations == 0
         assert not result.converged.any()
         assert np.isinf(result.residual).all()
+        assert not result.placements.p.any() and not result.placements.R.any()

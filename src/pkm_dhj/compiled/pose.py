@@ -773,8 +773,11 @@ def newton_loop(t, state, out, tol, stall_tol, max_iter, base, w, s, s1) -> int:
     kinds, err, prev, active, step, y = s.kinds, s.err, s.prev, s.active, s.step, s.y
     r1, J1, A1, piv1, Ab1, pivb1 = s1.r[0], s1.J[0], s1.A[0], s1.piv[0], s1.Ab[0], s1.pivb[0]
     n = theta.shape[0]
-    if max_iter < 1:  # no iteration: nothing checked, nothing converged (as the numpy solver)
+    if max_iter < 1:  # no iteration: nothing checked, nothing converged, no placements (as the numpy solver)
         for i in range(n):
+            fkR[i, :, :, :] = 0.0
+            fkp[i, :, :] = 0.0
+            fkax[i, :, :] = 0.0
             residual[i] = np.inf
             worst[i] = 0
             done[i] = False
