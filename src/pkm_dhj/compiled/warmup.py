@@ -27,7 +27,7 @@ import time
 from pathlib import Path
 from typing import TextIO
 
-COMPILE_ESTIMATE_S = 55  # measured from an empty cache on the 2-core development machine (49-56 s)
+COMPILE_ESTIMATE_S = 60  # measured from an empty cache on the 2-core development machine (54-62 s)
 NOTICE = f"compiling the kernels (once per installation, about {COMPILE_ESTIMATE_S} s)..."
 # the files whose numba cache entries are this package's
 MODULES = ("linalg", "svd", "pose", "dexterity", "loops", "sweeps")
