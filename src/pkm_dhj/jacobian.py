@@ -25,8 +25,8 @@ if TYPE_CHECKING:
 
 # Rank measure of a limb's (column-normalised) screw system below which it is called singular.  At a
 # fold of the limb (a leg stretched out) the solved configuration is only determined to about the square
-# root of the solver tolerance (1e-12 for single poses, 1e-10 in sweeps), so the measure there is about
-# 1e-6 to 1e-5, never 0: 1e-4 catches it in both.
+# root of the solver tolerance (1e-12, single poses and sweeps), so the measure there is about 1e-6,
+# never 0: 1e-4 catches it.
 LIMB_TOL = 1e-4
 
 
