@@ -23,11 +23,21 @@ from numba.extending import intrinsic, models, register_model
 # compiled with them (linked in, so a kernel loaded from the cache needs none of them) and have no
 # cache and no Python wrapper of their own: the wrapper that unboxes a table of ~45 arrays, generated
 # and optimised per helper, was a third of the compile time.
-KERNEL: dict[str, Any] = {"cache": True, "nogil": True, "error_model": "numpy"}
+# Every kernel and helper lets the compiler fuse a multiply and an add into one FMA instruction (LLVM's
+# ``contract`` flag alone: no reassociation, no approximations, NaN and infinity kept): one rounding instead
+# of two in every product sum, 8-12 % off the sweeps; the results differ from the numpy path's by rounding.
+CONTRACT: dict[str, Any] = {"fastmath": {"contract"}}
+KERNEL: dict[str, Any] = {"cache": True, "nogil": True, "error_model": "numpy", **CONTRACT}
 # The helpers allocate nothing and every array they see is owned by a kernel (or unowned): they are compiled
 # without reference counting (numba's ``_nrt=False``), which takes a call to NRT_incref / NRT_decref off every
 # view they make.  The few that allocate (a kernel's scratch arrays) keep it: ``ALLOC``.
-ALLOC: dict[str, Any] = {"nogil": True, "error_model": "numpy", "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
+ALLOC: dict[str, Any] = {
+    "nogil": True,
+    "error_model": "numpy",
+    "no_cpython_wrapper": True,
+    "no_cfunc_wrapper": True,
+    **CONTRACT,
+}
 JIT: dict[str, Any] = {**ALLOC, "_nrt": False} if hasattr(CPUTargetOptions, "_nrt") else dict(ALLOC)
 # Only the tiny leaf helpers (a 3 x 3 product, a cross product) are inlined in numba's IR: their call
 # would cost more than their arithmetic.  numba types an inlined function again at every call site:
