@@ -356,14 +356,7 @@ class PoseSystem:
 
     def limit_violations(self, theta: np.ndarray) -> np.ndarray:
         """Index of the first joint outside its URDF position limits (N,), -1 where none is."""
-        limits = self.limits
-        bounds = self._limit_bounds
-        if bounds is None or bounds[0] is not limits:  # the limits widened by their margin, computed once
-            lower, upper = limits
-            margin = 1e-9 * np.maximum(1.0, np.abs(upper - lower))
-            margin = np.where(np.isfinite(margin), margin, 0.0)
-            low, high = lower - margin, upper + margin
-            bounds = self._limit_bounds = (limits, low, high, list(zip(low.tolist(), high.tolist())))
+        bounds = self._bounds()
         if type(theta) is np.ndarray and theta.dtype == np.float64 and theta.shape == (1, len(bounds[3])):
             # one pose: the same comparisons on the same doubles, without the array calls
             for d, (value, (low, high)) in enumerate(zip(theta[0].tolist(), bounds[3])):
@@ -374,6 +367,24 @@ class PoseSystem:
         if bad.ndim == 2 and bad.shape[1] and not bad.any():  # the common case, no joint outside: as below
             return np.full(bad.shape[0], -1, np.intp)
         return np.where(bad.any(axis=1), bad.argmax(axis=1), -1)
+
+    def limit_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The bounds (low, high) (ndof,) :meth:`limit_violations` tests the joints against: the URDF limits
+        widened by 1e-9 of their range (at least 1e-9) against round-off, infinite where a joint has none."""
+        bounds = self._bounds()
+        return bounds[1], bounds[2]
+
+    def _bounds(self) -> tuple:
+        """The limits, the bounds of :meth:`limit_bounds`, and the same as a list of pairs (computed once)."""
+        limits = self.limits
+        bounds = self._limit_bounds
+        if bounds is None or bounds[0] is not limits:
+            lower, upper = limits
+            margin = 1e-9 * np.maximum(1.0, np.abs(upper - lower))
+            margin = np.where(np.isfinite(margin), margin, 0.0)
+            low, high = lower - margin, upper + margin
+            bounds = self._limit_bounds = (limits, low, high, list(zip(low.tolist(), high.tolist())))
+        return bounds
 
     @property
     def limits(self) -> tuple[np.ndarray, np.ndarray]:

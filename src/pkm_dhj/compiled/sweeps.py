@@ -28,6 +28,7 @@ if TYPE_CHECKING:
     from ..workspace import _Sweeper
 
 MAX_ITER = 40  # as PoseSystem.solve
+OK, UNREACHABLE, JOINT_LIMIT = 0, 1, 6  # status codes (analysis.STATUS)
 
 
 class WarmBatches:
@@ -40,12 +41,11 @@ class WarmBatches:
         self.cache = cache
         self.jump_limit = float(jump_limit)
         sys = sweeper.sys
-        self.free = np.asarray(sys.free_dofs, np.intp)
-        self.clamp = np.asarray(sys.clamp[: len(self.free)], float)
+        self.free = np.ascontiguousarray(sys.free_dofs, np.intp)
+        self.clamp = np.ascontiguousarray(sys.clamp[: len(self.free)], float)
         self.stall_tol = float(sys.stall_tol)
         self._last: tuple | None = None
-        self.unreachable = np.int8(STATUS.index("unreachable"))
-        self.joint_limit = np.int8(STATUS.index("joint-limit"))
+        assert STATUS[UNREACHABLE] == "unreachable" and STATUS[JOINT_LIMIT] == "joint-limit"
 
     def solve(self, cells: np.ndarray, guess: PoseState, cold: np.ndarray) -> tuple[PoseState, np.ndarray]:
         """``_Sweeper._solve`` of a batch predicted by ``guess`` (the caller's own arrays, solved in place):
@@ -64,17 +64,17 @@ class WarmBatches:
         tol = float(sw.tol)
         continuation(self.cache["tables"], arrays, values, np.zeros_like(values), 1, tol, tol, self.stall_tol, out)
         fk, residual, done = out[:3], out[3], out[5]
-        violation = sys.limit_violations(arrays[0])
+        violation, redo, code = np.empty(n, np.intp), np.empty(n, np.bool_), np.empty(n, np.int8)
+        low, high = sys.limit_bounds()
+        bounds = (_float64(low), _float64(high), self.jump_limit)
+        warm_checks(arrays[0], predicted, self.free, self.clamp, bounds, cold, done, (violation, redo, code))
         # continuation from q = 0 where there was no neighbour to start from, where Newton failed, or where it
         # jumped far from the prediction (it may have left the working mode)
-        jump = np.abs(arrays[0][:, self.free] - predicted)
-        jump /= self.clamp
-        redo = cold | ~done | (jump.max(axis=1, initial=0.0) > self.jump_limit)
         if redo.any():
             idx = np.flatnonzero(redo)
             self._put(idx, arrays, fk, residual, done, violation, sys.solve_from_reference(values[idx], tol))
-        code = np.where(done, np.int8(0), self.unreachable)
-        code[(violation >= 0) & done] = self.joint_limit
+            code[idx] = np.where(done[idx], np.int8(OK), np.int8(UNREACHABLE))
+            code[idx[(violation[idx] >= 0) & done[idx]]] = JOINT_LIMIT
         mech, spec = sw.mech, sw.spec
         theta, R, p, angles = arrays
         outputs = evaluate_arrays(mech, spec, fk, (R, p, angles), code, False)
@@ -152,3 +152,35 @@ def store_cells(cells, batch, sweep) -> None:
             for k in range(3):
                 out_pose[c, k] = p[i, k]
                 out_pose[c, 3 + k] = angles[i, k]
+
+
+@njit(**KERNEL)
+def warm_checks(theta, predicted, free, clamp, bounds, cold, done, checks) -> None:
+    """The tests of a solved warm batch (``workspace._Sweeper._solve``'s, pose by pose).
+
+    ``theta`` (n, ndof): the solved joints; ``predicted`` (n, nfree): the free joints as predicted; ``bounds``:
+    the widened joint limits (low, high) (``PoseSystem.limit_bounds``) and the jump limit; ``cold``, ``done``
+    (n,): poses without a prediction, converged poses.  Writes ``checks``: ``violation``, the first joint
+    outside its bounds or -1 (``PoseSystem.limit_violations``); ``redo``, cold, not converged, or a free
+    joint moved by more than the jump limit times its Newton step limit ``clamp`` (the largest such move is
+    NaN, and no jump, where one is NaN, as numpy's max); ``code``, the status so far (ok, unreachable,
+    joint-limit).
+    """
+    low, high, jump_limit = bounds
+    violation, redo, code = checks
+    for i in range(theta.shape[0]):
+        first = -1
+        for d in range(theta.shape[1]):
+            if theta[i, d] < low[d] or theta[i, d] > high[d]:
+                first = d
+                break
+        violation[i] = first
+        jump, finite = 0.0, True
+        for k in range(free.shape[0]):
+            x = abs(theta[i, free[k]] - predicted[i, k]) / clamp[k]
+            if x != x:
+                finite = False
+            elif x > jump:
+                jump = x
+        redo[i] = cold[i] or not done[i] or (finite and jump > jump_limit)
+        code[i] = (JOINT_LIMIT if first >= 0 else OK) if done[i] else UNREACHABLE
