@@ -256,8 +256,15 @@ def main(argv=None) -> int:
     Z, T, P = np.meshgrid(ds["z"].values, ds["theta"].values, ds["psi"].values, indexing="ij")
     z, theta, psi = Z.ravel(), T.ravel(), P.ravel()
     closed_form_vectorised(z[:10], theta[:10], psi[:10])
-    t_closed, kappa_closed = best_time(lambda: closed_form_vectorised(z, theta, psi), args.repeat)
-    t_paper, (_, kappa_paper) = best_time(lambda: paper.rps_dhj(z, theta, psi), args.repeat)
+    from pkm_dhj.workspace import sweep
+
+    t_closed = t_paper = np.inf
+    for _ in range(args.repeat):  # in turn, so that a burst of other load does not fall on one side only
+        t_generic = min(t_generic, best_time(lambda: sweep(mech, GRID, progress=False), 1)[0])
+        t, kappa_closed = best_time(lambda: closed_form_vectorised(z, theta, psi), 1)
+        t_closed = min(t_closed, t)
+        t, (_, kappa_paper) = best_time(lambda: paper.rps_dhj(z, theta, psi), 1)
+        t_paper = min(t_paper, t)
     kappa = ds["kappa"].values.ravel()
     rel = float(np.max(np.abs(kappa - kappa_closed) / kappa_closed))
     rel_paper = float(np.max(np.abs(kappa - kappa_paper) / kappa_paper))
@@ -268,7 +275,8 @@ def main(argv=None) -> int:
     )
     print("| case | generic | yardstick | ratio | goal | compiled vs numpy (max abs. diff. of kappa) |")
     print("| --- | --- | --- | --- | --- | --- |")
-    row("Fig. 4 grid, generic vs hand-vectorised closed form", f"{t_generic:.3f} s", f"{t_closed:.3f} s",
+    row("Fig. 4 grid, generic vs hand-vectorised closed form (runs alternating)", f"{t_generic:.3f} s",
+        f"{t_closed:.3f} s",
         t_generic / t_closed, "<= 1.0", agree)  # fmt: skip
     row("Fig. 4 grid, generic vs `paper.rps_dhj`", f"{t_generic:.3f} s", f"{t_paper:.3f} s", t_generic / t_paper,
         "-", agree)  # fmt: skip
