@@ -238,3 +238,58 @@ def test_singular_values_keep_relative_accuracy():
                 for got in (singular_values(M[None])[0], compiled_values(np.ascontiguousarray(M))):
                     relative = np.abs(got - exact) / exact
                     assert relative.max() <= 3e-15 * kappa, (n, kappa, relative.max())
+
+
+def _factor_kernel():
+    from numba import njit
+
+    from pkm_dhj.compiled.pose import factor, newton_step
+
+    @njit(cache=False)
+    def step_of(kind, J, r, damping):
+        m, n = J.shape
+        size = max(m, n)
+        A, piv = np.zeros((size, size)), np.zeros(size, np.int64)
+        r_ptr = np.arange(m + 1) * n  # every column in every row's support
+        r_cols = np.zeros(m * n, np.int64)
+        for i in range(m):
+            for j in range(n):
+                r_cols[i * n + j] = j
+        used = factor(kind, J, A, piv, r_ptr, r_cols, damping)
+        step, y = np.zeros(n), np.zeros(m)
+        newton_step(used, J, A, piv, r, np.full(n, np.inf), step, y)
+        return used, step, y
+
+    return step_of
+
+
+def test_damped_gram_steps_by_cholesky_and_its_lu_fallback():
+    """The normal-equation and minimum-norm Newton steps (Cholesky of the damped Gram matrix) against numpy's
+    solve of the same damped systems; a rank-deficient J without damping, whose Gram matrix rounds to an
+    indefinite one, takes the LU instead (the ``_LU`` kinds) and still solves its system."""
+    from pkm_dhj.compiled import pose
+
+    step_of = _factor_kernel()
+    rng = np.random.default_rng(8)
+    for m, n, kind in ((9, 6, pose.NORMAL), (6, 9, pose.MINNORM), (18, 24, pose.MINNORM), (24, 18, pose.NORMAL)):
+        for _ in range(20):
+            J, r = rng.normal(size=(m, n)), rng.normal(size=m)
+            used, step, _ = step_of(kind, J, r, 1e-13)
+            assert used == kind
+            G = J.T @ J if kind == pose.NORMAL else J @ J.T
+            G = G + (1e-13 * np.trace(G) / len(G) + 1e-300) * np.eye(len(G))
+            expected = -np.linalg.solve(G, J.T @ r) if kind == pose.NORMAL else -J.T @ np.linalg.solve(G, r)
+            np.testing.assert_allclose(step, expected, rtol=1e-10, atol=1e-12 * np.abs(expected).max())
+    fallbacks = 0
+    for _ in range(200):
+        J = rng.normal(size=(6, 2)) @ rng.normal(size=(2, 9))  # rank 2: J J^T (6 x 6) singular
+        r = J @ rng.normal(size=9)  # a consistent right-hand side
+        used, step, y = step_of(pose.MINNORM, J, r, 0.0)
+        assert used in (pose.MINNORM, pose.MINNORM_LU)
+        if used == pose.MINNORM_LU:  # y solves (J J^T + 1e-300 I) y = r, backward stably (A rebuilt for the LU)
+            fallbacks += 1
+            G = J @ J.T
+            if np.isfinite(y).all():
+                assert np.linalg.norm(G @ y - r) <= 1e-12 * np.linalg.norm(G) * np.linalg.norm(y) + 1e-12
+            np.testing.assert_allclose(step, -J.T @ y, rtol=1e-12, atol=1e-300)
+    assert fallbacks > 0, "no damped Gram matrix rounded to an indefinite one: the LU fallback went untested"

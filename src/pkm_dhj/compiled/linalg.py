@@ -199,6 +199,43 @@ def lu_factor(A, n, piv) -> bool:
 
 
 @njit(**JIT)
+def cholesky(A, n) -> bool:
+    """Cholesky factor L (lower, ``A = L L^T``) of the symmetric ``A[:n, :n]`` into its lower triangle, in place
+    (the strict upper triangle is left as it was); False where a pivot is not positive (or NaN): A is not
+    numerically positive definite, and its diagonal and lower triangle are spoilt."""
+    for j in range(n):
+        s = A[j, j]
+        for k in range(j):
+            s -= A[j, k] * A[j, k]
+        if not s > 0.0:
+            return False
+        d = math.sqrt(s)
+        A[j, j] = d
+        inv = 1.0 / d
+        for i in range(j + 1, n):
+            t = A[i, j]
+            for k in range(j):
+                t -= A[i, k] * A[j, k]
+            A[i, j] = t * inv
+    return True
+
+
+@njit(**JIT)
+def cholesky_solve(L, n, b) -> None:
+    """Solve ``L L^T x = b`` in place (``b`` (n,)) from :func:`cholesky`'s factor."""
+    for i in range(n):
+        s = b[i]
+        for j in range(i):
+            s -= L[i, j] * b[j]
+        b[i] = s / L[i, i]
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, n):
+            s -= L[j, i] * b[j]
+        b[i] = s / L[i, i]
+
+
+@njit(**JIT)
 def lu_solve(LU, n, piv, b) -> None:
     """Solve ``A x = b`` in place (``b`` (n,)) from :func:`lu_factor`'s output."""
     for k in range(n):

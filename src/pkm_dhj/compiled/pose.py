@@ -22,6 +22,8 @@ from .linalg import (
     JIT,
     KERNEL,
     byref,
+    cholesky,
+    cholesky_solve,
     cross3,
     lu_factor,
     lu_solve,
@@ -38,7 +40,8 @@ REVOLUTE, PRISMATIC, FREEFLYER = 0, 1, 2
 POINT, LINE, PLANE = 0, 1, 2
 ROT_NONE, ROT_FULL, ROT_AXIS, ROT_NORMAL = 0, 1, 2, 3
 # factor kinds of the Newton step
-SQUARE, NORMAL, MINNORM, BLOCK = 0, 1, 2, 3
+# (NORMAL and MINNORM: Cholesky factors of the damped Gram matrix; the _LU kinds: its LU, where Cholesky failed)
+SQUARE, NORMAL, MINNORM, BLOCK, NORMAL_LU, MINNORM_LU = 0, 1, 2, 3, 4, 5
 
 
 @njit(**INLINE)
@@ -466,8 +469,10 @@ def factor(kind, J, A, piv, r_ptr, r_cols, damping) -> int:
     """Factor the Newton system of one pose; returns the factor kind used (``PoseSystem._factor``).
 
     SQUARE: LU of J (an exactly singular J falls back to NORMAL, as the numpy step does); NORMAL:
-    LU of ``J^T J + mu I``; MINNORM: LU of ``J J^T + mu I``, mu = damping trace / size + 1e-300
-    (``PoseSystem.damping``).
+    ``J^T J + mu I``; MINNORM: ``J J^T + mu I``, mu = damping trace / size + 1e-300
+    (``PoseSystem.damping``).  Those are symmetric positive definite: their Cholesky factor (half the
+    work of the numpy path's LU, the same solution to rounding), or their LU where Cholesky finds a pivot
+    that is not positive (NORMAL_LU, MINNORM_LU).
     ``r_cols[r_ptr[i]:r_ptr[i + 1]]``: the columns where row i of J can be nonzero (ascending), the only
     terms of the products of row i in J J^T (the others are exact zeros, so the sums are the same).
     """
@@ -479,6 +484,18 @@ def factor(kind, J, A, piv, r_ptr, r_cols, damping) -> int:
         if lu_factor(A, n, piv):
             return SQUARE
         kind = NORMAL
+    k = damped_gram(kind, J, A, r_ptr, r_cols, damping)
+    if cholesky(A, k):
+        return kind
+    damped_gram(kind, J, A, r_ptr, r_cols, damping)  # (the failed Cholesky spoilt A's lower triangle)
+    lu_factor(A, k, piv)
+    return NORMAL_LU if kind == NORMAL else MINNORM_LU
+
+
+@njit(**JIT)
+def damped_gram(kind, J, A, r_ptr, r_cols, damping) -> int:
+    """``J^T J + mu I`` (NORMAL) or ``J J^T + mu I`` (MINNORM) into ``A[:k, :k]``; returns k."""
+    m, n = J.shape
     k = n if kind == NORMAL else m
     trace = 0.0
     for i in range(k):
@@ -497,8 +514,7 @@ def factor(kind, J, A, piv, r_ptr, r_cols, damping) -> int:
     mu = damping * trace / max(1, k) + 1e-300
     for i in range(k):
         A[i, i] += mu
-    lu_factor(A, k, piv)
-    return kind
+    return k
 
 
 @njit(**JIT)
@@ -509,17 +525,23 @@ def newton_step(kind, J, A, piv, r, clamp, step, y) -> None:
         for i in range(n):
             step[i] = r[i]
         lu_solve(A, n, piv, step)
-    elif kind == NORMAL:
+    elif kind == NORMAL or kind == NORMAL_LU:
         for i in range(n):
             s = 0.0
             for q in range(m):
                 s += J[q, i] * r[q]
             step[i] = s
-        lu_solve(A, n, piv, step)
+        if kind == NORMAL:
+            cholesky_solve(A, n, step)
+        else:
+            lu_solve(A, n, piv, step)
     else:
         for i in range(m):
             y[i] = r[i]
-        lu_solve(A, m, piv, y)
+        if kind == MINNORM:
+            cholesky_solve(A, m, y)
+        else:
+            lu_solve(A, m, piv, y)
         for i in range(n):
             s = 0.0
             for q in range(m):
