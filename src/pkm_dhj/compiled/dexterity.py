@@ -488,25 +488,22 @@ def evaluate_limbs(lt, fk, state, code, out, want_J_pa, ref_mode) -> None:
     """
     ltr = byref(lt)
     fkR, fkp, fkax = unowned(fk)
-    R_s, p_s, angles = unowned(state)
+    R_s, p_s, _ = unowned(state)
     code = unowned(code)
     out = unowned(out)
     owned = make_scratch(ltr.f + ltr.n_constraint_rows, ltr.l_ptr.shape[0] - 1)
     w = byref(owned)
     for i in range(fkR.shape[0]):
         if code[i] == OK:
-            evaluate_limb_pose(
-                ltr, w, fkR[i], fkp[i], fkax[i], R_s[i], p_s[i], angles[i], i, code, out, want_J_pa, ref_mode
-            )
+            evaluate_limb_pose(ltr, w, fkR[i], fkp[i], fkax[i], R_s[i], p_s[i], i, code, out, want_J_pa, ref_mode)
     # the arrays behind the unowned aliases stay alive up to here
     if fkR.shape[0]:
         code[0] += 0 * owned.J.size
 
 
 @njit(**JIT)
-def evaluate_limb_pose(lt, w, R, p, axis, R_p, p_p, angles, i, code, out, want_J_pa, ref_mode) -> None:
-    """Pose ``i`` of :func:`evaluate_limbs`: placements R, p, axis, platform pose R_p, p_p (``angles``: unused,
-    the arguments of :func:`pkm_dhj.compiled.loops.evaluate_graph_pose`); ``w``: the scratch.
+def evaluate_limb_pose(lt, w, R, p, axis, R_p, p_p, i, code, out, want_J_pa, ref_mode) -> None:
+    """Pose ``i`` of :func:`evaluate_limbs`: placements R, p, axis, platform pose R_p, p_p; ``w``: the scratch.
 
     Writes ``code[i]`` and row i of ``out`` (J_pa, singular values, kappa, mode, ``which``: the limb of a
     ``singular-limb``; for ``singular-actuation`` 0 (J loses rank) or 1 (eq. 14: J_ww singular)).

@@ -61,6 +61,7 @@ from .svd import (
     lq_rows,
     pivoted_lq,
 )
+from .tables import _f, _i
 
 if TYPE_CHECKING:
     from ..analysis import DhjSpec
@@ -112,14 +113,6 @@ LoopTables = namedtuple(
         "actuator_scale",
     ],
 )
-
-
-def _f(a) -> np.ndarray:
-    return np.ascontiguousarray(np.asarray(a, dtype=np.float64))
-
-
-def _i(a) -> np.ndarray:
-    return np.ascontiguousarray(np.asarray(a, dtype=np.int64).reshape(-1))
 
 
 def loop_tables(mech: Mechanism, spec: DhjSpec) -> LoopTables:

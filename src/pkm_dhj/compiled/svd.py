@@ -75,6 +75,17 @@ def reflector(x, lo, hi, v) -> tuple[float, float]:
 
 
 @njit(**JIT)
+def row_reflector(row, lo, hi, v) -> float:
+    """The reflector of ``row[lo:hi]`` (:func:`reflector`, into v) applied to that row: ``row[lo] = alpha``, the
+    rest of ``row[lo:hi]`` zero; returns b."""
+    alpha, b = reflector(row, lo, hi, v)
+    row[lo] = alpha
+    for c in range(lo + 1, hi):
+        row[c] = 0.0
+    return b
+
+
+@njit(**JIT)
 def lq_rows(A, m, n, X, n_extra, V, beta) -> int:
     """Householder LQ of ``A[:m, :n]`` in place: ``A Q = [L 0]``, Q = H_0 ... H_(r-1), r = min(m, n).
 
@@ -86,11 +97,8 @@ def lq_rows(A, m, n, X, n_extra, V, beta) -> int:
     r = min(m, n)
     for k in range(r):
         vk = V[k]
-        alpha, b = reflector(A[k], k, n, vk)
+        b = row_reflector(A[k], k, n, vk)
         beta[k] = b
-        A[k, k] = alpha
-        for c in range(k + 1, n):
-            A[k, c] = 0.0
         if b == 0.0:
             continue
         for j in range(k + 1, m):
@@ -122,11 +130,8 @@ def pivoted_lq(C, rows, cols, steps, V, beta, used) -> float:
             break
         used[at] = True
         vk = V[k]
-        alpha, b = reflector(C[at], k, cols, vk)
+        b = row_reflector(C[at], k, cols, vk)
         beta[k] = b
-        C[at, k] = alpha
-        for c in range(k + 1, cols):
-            C[at, c] = 0.0
         if b == 0.0:
             continue
         for r in range(rows):

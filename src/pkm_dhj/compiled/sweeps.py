@@ -20,14 +20,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
-from . import _arrays, _float64, _outputs, _system_cache, _write_back, enabled, evaluate_arrays
+from . import _arrays, _float64, _outputs, _system_cache, _write_back, evaluate_arrays
 from .linalg import KERNEL, unowned
 
 if TYPE_CHECKING:
     from ..poses import PoseState, SolveResult
     from ..workspace import _Sweeper
 
-MAX_ITER = 40  # as PoseSystem.solve
 OK, UNREACHABLE, JOINT_LIMIT = 0, 1, 6  # status codes (analysis.STATUS)
 
 
@@ -115,9 +114,8 @@ class WarmBatches:
 
 
 def warm_batches(sweeper: _Sweeper, jump_limit: float) -> WarmBatches | None:
-    """The compiled warm batches of a sweeper, or None where the kernels do not cover its model (numpy path)."""
-    if not enabled():
-        return None
+    """The compiled warm batches of a sweeper (the compiled path on), or None where the kernels do not cover its
+    model (numpy path)."""
     cache = _system_cache(sweeper.sys)
     if cache is None or sweeper.sys.mode != "inverse":
         return None
