@@ -78,19 +78,18 @@ def tree_screws(lo, hi, l_joint, l_sign, l_kind, R, p, axis, origin, S) -> int:
     for s in range(lo, hi):
         j = l_joint[s]
         sign = l_sign[s]
-        a = axis[j]
+        ax, ay, az = axis[j, 0], axis[j, 1], axis[j, 2]
         if l_kind[s] == REVOLUTE:
             dx, dy, dz = p[j, 0] - origin[0], p[j, 1] - origin[1], p[j, 2] - origin[2]
-            S[0, n] = sign * (dy * a[2] - dz * a[1])
-            S[1, n] = sign * (dz * a[0] - dx * a[2])
-            S[2, n] = sign * (dx * a[1] - dy * a[0])
-            S[3, n] = sign * a[0]
-            S[4, n] = sign * a[1]
-            S[5, n] = sign * a[2]
+            S[0, n] = sign * (dy * az - dz * ay)
+            S[1, n] = sign * (dz * ax - dx * az)
+            S[2, n] = sign * (dx * ay - dy * ax)
+            S[3, n] = sign * ax
+            S[4, n] = sign * ay
+            S[5, n] = sign * az
         else:
-            for k in range(3):
-                S[k, n] = sign * a[k]
-                S[3 + k, n] = 0.0
+            S[0, n], S[1, n], S[2, n] = sign * ax, sign * ay, sign * az
+            S[3, n], S[4, n], S[5, n] = 0.0, 0.0, 0.0
         n += 1
     return n
 

@@ -93,44 +93,36 @@ def angles_from_rotation(convention, R, out) -> None:
 
 
 @njit(**JIT)
-def angular_axes(convention, a, out, T, E, tmp) -> None:
-    """World angular velocity per unit rate of each angle, rows (:func:`pkm_dhj.rotations.angular_axes`)."""
-    # the elementary sequence: zxz = (z, 0), (x, 1), (z, 2); rpy = (z, 2), (y, 1), (x, 0)
-    for i in range(3):
-        for j in range(3):
-            T[i, j] = 1.0 if i == j else 0.0
-    for step in range(3):
-        if convention == 0:
-            axis = 2 if step != 1 else 0
-            k = step
-        else:
-            axis = 2 - step
-            k = 2 - step
-        for i in range(3):
-            out[k, i] = T[i, axis]
-        c, s = math.cos(a[k]), math.sin(a[k])
-        for i in range(3):
-            for j in range(3):
-                E[i, j] = 0.0
-        i1, i2 = (axis + 1) % 3, (axis + 2) % 3
-        E[axis, axis] = 1.0
-        E[i1, i1] = c
-        E[i2, i2] = c
-        E[i1, i2] = -s
-        E[i2, i1] = s
-        matmul3(T, E, tmp)
-        for i in range(3):
-            for j in range(3):
-                T[i, j] = tmp[i, j]
+def angular_axes(convention, a, out) -> None:
+    """World angular velocity per unit rate of each angle, rows (:func:`pkm_dhj.rotations.angular_axes`).
+
+    For ``R = R_1 R_2 R_3`` the rates give ``w = e_1 d1 + R_1 e_2 d2 + R_1 R_2 e_3 d3``, in closed form:
+    zxz (R_z(a0) R_x(a1) R_z(a2)): rows z, ``(c0, s0, 0)``, ``(s0 s1, -c0 s1, c1)``; rpy (R_z(a2) R_y(a1)
+    R_x(a0)): row 2 z, row 1 ``(-s2, c2, 0)``, row 0 ``(c2 c1, s2 c1, -s1)``.
+    """
+    if convention == 0:
+        c0, s0, c1, s1 = math.cos(a[0]), math.sin(a[0]), math.cos(a[1]), math.sin(a[1])
+        out[0, 0], out[0, 1], out[0, 2] = 0.0, 0.0, 1.0
+        out[1, 0], out[1, 1], out[1, 2] = c0, s0, 0.0
+        out[2, 0], out[2, 1], out[2, 2] = s0 * s1, -c0 * s1, c1
+    else:
+        c1, s1, c2, s2 = math.cos(a[1]), math.sin(a[1]), math.cos(a[2]), math.sin(a[2])
+        out[2, 0], out[2, 1], out[2, 2] = 0.0, 0.0, 1.0
+        out[1, 0], out[1, 1], out[1, 2] = -s2, c2, 0.0
+        out[0, 0], out[0, 1], out[0, 2] = c2 * c1, s2 * c1, -s1
 
 
 @njit(**JIT)
-def forward(parent, kind, dof, R_place, p_place, local_axis, theta, R_ff, p_ff, R, p, axis, Rp, K, v) -> None:
+def forward(parent, kind, dof, place, theta, R_ff, p_ff, R, p, axis) -> None:
     """World placements R (J, 3, 3), p (J, 3) and joint axes (J, 3) of one pose (``TreeKinematics.forward``).
 
-    Every joint frame is composed with full 3 x 3 products, whatever its orientation.
-    Rp, K (3, 3) and v (3,): work space.
+    ``place``: the joints' placement tables (R_place, p_place, R_cross, R_cross2, place_axis of
+    :data:`~pkm_dhj.compiled.tables.SolverTables`); a revolute joint's frame is
+    ``R_parent (R_place + sin(theta) R_place [u]x + (1 - cos(theta)) R_place [u]x^2)`` (Rodrigues'
+    formula, its products with R_place taken once in the tables), composed with full 3 x 3 products,
+    whatever its orientation (a prismatic joint's: R_parent R_place).
     """
+    R_place, p_place, R_cross, R_cross2, place_axis = place
     for i in range(3):
         p[0, i] = 0.0
         axis[0, i] = 0.0
@@ -144,34 +136,32 @@ def forward(parent, kind, dof, R_place, p_place, local_axis, theta, R_ff, p_ff, 
                 for b in range(3):
                     R[j, a, b] = R_ff[a, b]
             continue
+        # the parent's placement in locals (scalar reads: a view of a row would cost a reference count)
         par = parent[j]
-        matmul3(R[par], R_place[j], Rp)
-        matvec3(R[par], p_place[j], v)
-        for a in range(3):
-            v[a] += p[par, a]
-        matvec3(Rp, local_axis[j], axis[j])
+        r00, r01, r02 = R[par, 0, 0], R[par, 0, 1], R[par, 0, 2]
+        r10, r11, r12 = R[par, 1, 0], R[par, 1, 1], R[par, 1, 2]
+        r20, r21, r22 = R[par, 2, 0], R[par, 2, 1], R[par, 2, 2]
+        x, y, z = p_place[j, 0], p_place[j, 1], p_place[j, 2]
+        px = r00 * x + r01 * y + r02 * z + p[par, 0]
+        py = r10 * x + r11 * y + r12 * z + p[par, 1]
+        pz = r20 * x + r21 * y + r22 * z + p[par, 2]
+        x, y, z = place_axis[j, 0], place_axis[j, 1], place_axis[j, 2]
+        ax, ay, az = r00 * x + r01 * y + r02 * z, r10 * x + r11 * y + r12 * z, r20 * x + r21 * y + r22 * z
+        axis[j, 0], axis[j, 1], axis[j, 2] = ax, ay, az
         value = theta[dof[j]]
         if kind[j] == REVOLUTE:
             s, c = math.sin(value), 1.0 - math.cos(value)
-            u = local_axis[j]
-            # exp([u]x value) = I + s [u]x + (1 - cos) [u]x^2
-            K[0, 0] = 1.0 - c * (u[1] * u[1] + u[2] * u[2])
-            K[1, 1] = 1.0 - c * (u[0] * u[0] + u[2] * u[2])
-            K[2, 2] = 1.0 - c * (u[0] * u[0] + u[1] * u[1])
-            K[0, 1] = -s * u[2] + c * u[0] * u[1]
-            K[1, 0] = s * u[2] + c * u[0] * u[1]
-            K[0, 2] = s * u[1] + c * u[0] * u[2]
-            K[2, 0] = -s * u[1] + c * u[0] * u[2]
-            K[1, 2] = -s * u[0] + c * u[1] * u[2]
-            K[2, 1] = s * u[0] + c * u[1] * u[2]
-            matmul3(Rp, K, R[j])
-            for a in range(3):
-                p[j, a] = v[a]
         else:
-            for a in range(3):
-                p[j, a] = v[a] + value * axis[j, a]
-                for b in range(3):
-                    R[j, a, b] = Rp[a, b]
+            s, c = 0.0, 0.0
+            px, py, pz = px + value * ax, py + value * ay, pz + value * az
+        p[j, 0], p[j, 1], p[j, 2] = px, py, pz
+        for b in range(3):  # column b of R_place exp([u]x theta), then of R_parent times it
+            k0 = R_place[j, 0, b] + s * R_cross[j, 0, b] + c * R_cross2[j, 0, b]
+            k1 = R_place[j, 1, b] + s * R_cross[j, 1, b] + c * R_cross2[j, 1, b]
+            k2 = R_place[j, 2, b] + s * R_cross[j, 2, b] + c * R_cross2[j, 2, b]
+            R[j, 0, b] = r00 * k0 + r01 * k1 + r02 * k2
+            R[j, 1, b] = r10 * k0 + r11 * k1 + r12 * k2
+            R[j, 2, b] = r20 * k0 + r21 * k1 + r22 * k2
 
 
 @njit(**INLINE)
@@ -183,22 +173,24 @@ def frame_world(joint, fR, fp, R, p, R_state, p_state, R_out, p_out) -> None:
             for b in range(3):
                 R_out[a, b] = R_state[a, b]
         return
-    matmul3(R[joint], fR, R_out)
-    matvec3(R[joint], fp, p_out)
-    for a in range(3):
-        p_out[a] += p[joint, a]
+    for a in range(3):  # (scalar reads of R and p: a view of R[joint] would cost a reference count)
+        r0, r1, r2 = R[joint, a, 0], R[joint, a, 1], R[joint, a, 2]
+        p_out[a] = r0 * fp[0] + r1 * fp[1] + r2 * fp[2] + p[joint, a]
+        for b in range(3):
+            R_out[a, b] = r0 * fR[0, b] + r1 * fR[1, b] + r2 * fR[2, b]
 
 
 @njit(**INLINE)
-def frame_point(joint, fp, R, p, p_state, p_out) -> None:
-    """The world origin of a frame fixed to ``joint`` (:func:`frame_world` without the orientation)."""
+def frame_point(joint, f_p, f, R, p, p_state, p_out) -> None:
+    """The world origin of frame ``f`` (its offset ``f_p[f]``) fixed to ``joint`` (:func:`frame_world` without
+    the orientation)."""
     if joint < 0:
         for a in range(3):
             p_out[a] = p_state[a]
         return
-    matvec3(R[joint], fp, p_out)
+    x, y, z = f_p[f, 0], f_p[f, 1], f_p[f, 2]
     for a in range(3):
-        p_out[a] += p[joint, a]
+        p_out[a] = R[joint, a, 0] * x + R[joint, a, 1] * y + R[joint, a, 2] * z + p[joint, a]
 
 
 @njit(**INLINE)
@@ -214,7 +206,7 @@ def platform_world(t, R, p, R_out, p_out) -> None:
 @njit(**JIT)
 def pose_forward(t, theta, R_state, p_state, R, p, axis, w) -> None:
     """Tree placements of one pose; a floating platform's free-flyer is placed from the pose."""
-    R_ff, p_ff, A3, B3, v3 = w.R_ff, w.p_ff, w.A3, w.B3, w.v3
+    R_ff, p_ff = w.R_ff, w.p_ff
     if t.floating:
         plat_R = t.plat_R
         for a in range(3):
@@ -223,7 +215,8 @@ def pose_forward(t, theta, R_state, p_state, R, p, axis, w) -> None:
         matvec3(R_ff, t.plat_p, p_ff)
         for a in range(3):
             p_ff[a] = p_state[a] - p_ff[a]
-    forward(t.parent, t.kind, t.dof, t.R_place, t.p_place, t.local_axis, theta, R_ff, p_ff, R, p, axis, A3, B3, v3)
+    place = (t.R_place, t.p_place, t.R_cross, t.R_cross2, t.place_axis)
+    forward(t.parent, t.kind, t.dof, place, theta, R_ff, p_ff, R, p, axis)
 
 
 @njit(**JIT)
@@ -239,8 +232,8 @@ def residuals(t, theta, R_state, p_state, R, p, axis, r, w) -> None:
         row = e_row[e]
         pos, rot = e_pos[e], e_rot[e]
         if pos == POINT and rot == ROT_NONE:  # coincident points: the frames' origins only
-            frame_point(f_joint[f1], f_p[f1], R, p, p_state, p1)
-            frame_point(f_joint[f2], f_p[f2], R, p, p_state, p2)
+            frame_point(f_joint[f1], f_p, f1, R, p, p_state, p1)
+            frame_point(f_joint[f2], f_p, f2, R, p, p_state, p2)
             for a in range(3):
                 r[row + a] = p2[a] - p1[a]
             continue
@@ -362,7 +355,7 @@ def rotation_axes(t, angles, w) -> None:
                 waxes[k, a] = 1.0 if k == a else 0.0
     elif free_angles.shape[0]:
         all_axes = w.all_axes
-        angular_axes(t.convention, angles, all_axes, w.A3, w.B3, w.C3)
+        angular_axes(t.convention, angles, all_axes)
         for k in range(free_angles.shape[0]):
             for a in range(3):
                 waxes[k, a] = all_axes[free_angles[k], a]
@@ -387,8 +380,8 @@ def jacobian(t, R_state, p_state, angles, R, p, axis, J, w) -> None:
         pos, rot = e_pos[e], e_rot[e]
         linear = rot == ROT_NONE and pos == POINT
         if linear:  # coincident points: the frames' origins only
-            frame_point(f_joint[f1], f_p[f1], R, p, p_state, p1)
-            frame_point(f_joint[f2], f_p[f2], R, p, p_state, p2)
+            frame_point(f_joint[f1], f_p, f1, R, p, p_state, p1)
+            frame_point(f_joint[f2], f_p, f2, R, p, p_state, p2)
         else:
             frame_world(f_joint[f1], f_R[f1], f_p[f1], R, p, R_state, p_state, R1, p1)
             frame_world(f_joint[f2], f_R[f2], f_p[f2], R, p, R_state, p_state, R2, p2)

@@ -36,7 +36,11 @@ SolverTables = namedtuple(
         "dof",
         "R_place",
         "p_place",
-        "local_axis",
+        # R_place [u]x and R_place [u]x^2 of a revolute's unit axis u, and R_place u: the joint's rotation
+        # R_place exp([u]x theta) = R_place + sin(theta) R_place [u]x + (1 - cos(theta)) R_place [u]x^2
+        "R_cross",
+        "R_cross2",
+        "place_axis",
         # the platform frame O' on its joint
         "plat_joint",
         "plat_R",
@@ -149,7 +153,9 @@ def solver_tables(sys: PoseSystem) -> SolverTables:
     kin = sys.kin
     J = kin.njoints
     kind = [-1] + [JOINT_KINDS[str(k)] for k in kin.kind[1:]]
-    axes = [np.zeros(3) if a is None else a for a in kin.local_axis]
+    axes = np.array([np.zeros(3) if a is None else a for a in kin.local_axis], dtype=float).reshape(J, 3)
+    R_place = np.asarray(kin.R_place, dtype=float).reshape(J, 3, 3)
+    cross = np.array([_cross_matrix(u) for u in axes]).reshape(J, 3, 3)
     dof = [max(d, 0) for d in kin.dof_of_joint]
     equations = sys._equations()
     frames: list[FrameRef] = []
@@ -198,9 +204,11 @@ def solver_tables(sys: PoseSystem) -> SolverTables:
         parent=_i(kin.parent),
         kind=_i(kind),
         dof=_i(dof),
-        R_place=_f(kin.R_place).reshape(J, 3, 3),
+        R_place=_f(R_place),
         p_place=_f(kin.p_place).reshape(J, 3),
-        local_axis=_f(axes).reshape(J, 3),
+        R_cross=_f(R_place @ cross),
+        R_cross2=_f(R_place @ cross @ cross),
+        place_axis=_f(np.einsum("jab,jb->ja", R_place, axes)),
         plat_joint=int(plat.joint),
         plat_R=_f(plat.R),
         plat_p=_f(plat.p),
@@ -250,6 +258,11 @@ def solver_tables(sys: PoseSystem) -> SolverTables:
         forward_mode=sys.mode == "forward",
         targets=_i(targets),
     )
+
+
+def _cross_matrix(u: np.ndarray) -> np.ndarray:
+    """``[u]x``: the matrix of ``v -> u x v``."""
+    return np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
 
 
 def _equation_columns(sys: PoseSystem, frames: tuple[int, int], s_ptr, s_col, with_platform) -> list[int]:
