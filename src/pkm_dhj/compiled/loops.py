@@ -37,6 +37,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
+from .bordered import IDLE_COLUMN_TOL, bordered_motions, make_border_scratch
 from .dexterity import (
     MODE_CHANGE,
     OK,
@@ -61,11 +62,12 @@ from .svd import (
     lq_rows,
     pivoted_lq,
 )
-from .tables import _f, _i
+from .tables import _f, _i, column_components
 
 if TYPE_CHECKING:
     from ..analysis import DhjSpec
     from ..mechanism import Mechanism
+    from .tables import SolverTables
 
 SERIAL_TOL = 1e-4  # as graph.SERIAL_TOL
 # Remainder eps of C's pivoted LQ (unit-free, entries of order one) below which the idle mobilities are certified
@@ -73,7 +75,6 @@ SERIAL_TOL = 1e-4  # as graph.SERIAL_TOL
 # its [T N'; S N'] differs from that of numpy's top f right singular vectors by O(eps^2 / s_f) only (the idle
 # spins of S-S rods written with 12 digits leave eps ~ 1e-12).  Above it: numpy's SVDs, by Jacobi.
 IDLE_FAST_TOL = 1e-11
-IDLE_COLUMN_TOL = 1e-14  # a rate moving no closure row, platform or actuator by more: an idle mobility alone
 
 # the reasons a pose is flagged, by index (``which``): graph.loop_jacobian's flags, then analysis.evaluate's
 GRAPH_REASONS = (
@@ -111,19 +112,30 @@ LoopTables = namedtuple(
         "row_scale",
         "twist_scale",
         "actuator_scale",
+        # K bordered block diagonal (compiled.bordered): each block's rows and own columns (CSR), the border
+        # (the floating platform's rates) and the free columns (in no closure); no blocks: the whole K
+        "bb_row_ptr",
+        "bb_rows",
+        "bb_col_ptr",
+        "bb_cols",
+        "border",
+        "free_cols",
     ],
 )
 
 
-def loop_tables(mech: Mechanism, spec: DhjSpec) -> LoopTables:
+def loop_tables(mech: Mechanism, spec: DhjSpec, vt: SolverTables) -> LoopTables:
     """The tables of :func:`evaluate_graph` for one mechanism and J_pa spec (from ``graph.loop_equations``'s
-    pose system, scaling and structure)."""
+    pose system, scaling and structure; ``vt``: that system's tables)."""
     from ..graph import _column_is_length, _row_is_length
     from ..kinematics import PRISMATIC
     from ..solve import system
 
     sys = system(mech, "velocity")
     L = mech.length_scale
+    n_rank = int(sys.n_unknowns - mech.structure.n_feasible)
+    blocks = _border_blocks(vt) if n_rank == sys.n_equations else None
+    block_rows, block_cols, border, free = blocks if blocks is not None else ([], [], [], [])
     if mech.floating:  # T selects the platform's own twist unknowns
         joint, rev, rev_cols, pri, pri_cols, moves = -1, [], [], [], [], True
     else:  # T: the twist of the platform body's joint at O'
@@ -132,7 +144,7 @@ def loop_tables(mech: Mechanism, spec: DhjSpec) -> LoopTables:
     return LoopTables(
         f=int(mech.f),
         n_feasible=int(mech.structure.n_feasible),
-        n_rank=int(sys.n_unknowns - mech.structure.n_feasible),
+        n_rank=n_rank,
         tol=float(mech.pose_rank_tolerance),
         length_scale=float(L),
         method=0 if spec.method == "eq12" else 1,
@@ -148,17 +160,61 @@ def loop_tables(mech: Mechanism, spec: DhjSpec) -> LoopTables:
         row_scale=_f(np.where(_row_is_length(mech), 1.0 / L, 1.0)),
         twist_scale=_f([1.0 / L] * 3 + [1.0] * 3),
         actuator_scale=_f([1.0 / L if k == PRISMATIC else 1.0 for k in mech.actuator_kinds]),
+        bb_row_ptr=_i(np.cumsum([0] + [len(r) for r in block_rows])),
+        bb_rows=_i([k for r in block_rows for k in r]),
+        bb_col_ptr=_i(np.cumsum([0] + [len(c) for c in block_cols])),
+        bb_cols=_i([k for c in block_cols for k in c]),
+        border=_i(border),
+        free_cols=_i(free),
     )
 
 
-GraphScratch = namedtuple("GraphScratch", "K G Kc Gc V beta X Lw W sK P Cb Cx Vc bc used work s At Q Vq bq y")
+def _border_blocks(vt: SolverTables) -> tuple[list, list, list, list] | None:
+    """The blocks of a bordered block-diagonal K (:mod:`pkm_dhj.compiled.bordered`): the rows and the own
+    columns of each block, the border (the floating platform's rate columns) and the columns in no equation;
+    None where there is no border, an equation moves the border alone, or fewer than two blocks are left.
+
+    Equations sharing a rate other than the border's belong to one block (connected components of the
+    equation-rate graph without the border columns).
+    """
+    border = sorted({int(c) for c in vt.pos_cols} | {int(c) for c in vt.rot_cols})
+    if not border:
+        return None
+    on_border = set(border)
+    n, m = int(vt.n_unknowns), int(vt.n_equations)
+    starts = [int(r) for r in vt.e_row] + [m]
+    equations = []
+    for e in range(len(vt.e_row)):
+        own = [int(c) for c in vt.e_cols[vt.e_ptr[e] : vt.e_ptr[e + 1]] if int(c) not in on_border]
+        if not own:
+            return None
+        equations.append((range(starts[e], starts[e + 1]), own))
+    root = column_components([own for _, own in equations], n)
+    groups: dict[int, tuple[list[int], set[int]]] = {}
+    for rows, own in equations:
+        block_rows, block_cols = groups.setdefault(root[own[0]], ([], set()))
+        block_rows.extend(rows)
+        block_cols.update(own)
+    if len(groups) < 2:
+        return None
+    used = set(on_border).union(*(c for _, c in groups.values()))
+    free = [c for c in range(n) if c not in used]
+    return [sorted(r) for r, _ in groups.values()], [sorted(c) for _, c in groups.values()], border, free
+
+
+GraphScratch = namedtuple("GraphScratch", "K G Kc Gc V beta X Lw W sK P Cb Cx Vc bc used work s At Q Vq bq y border")
 
 
 @njit(**ALLOC)
-def make_graph_scratch(m, n, f, nf) -> GraphScratch:
-    """Scratch arrays of one pose (m closure rows, n rate unknowns, f DOF, nf feasible motions), once per batch."""
+def make_graph_scratch(m, n, f, nf, lt) -> GraphScratch:
+    """Scratch arrays of one pose (m closure rows, n rate unknowns, f DOF, nf feasible motions, the blocks of
+    the loop tables ``lt``), once per batch."""
     r = max(min(m, n), 1)
     big = max(n, m, 6 + f, nf)
+    mb, nbc = 0, 0
+    for k in range(lt.bb_row_ptr.shape[0] - 1):
+        mb = max(mb, lt.bb_row_ptr[k + 1] - lt.bb_row_ptr[k])
+        nbc = max(nbc, lt.bb_col_ptr[k + 1] - lt.bb_col_ptr[k])
     return GraphScratch(
         np.zeros((m, n)),  # K
         np.zeros((6 + f, n)),  # [T; S]
@@ -183,6 +239,7 @@ def make_graph_scratch(m, n, f, nf) -> GraphScratch:
         np.zeros((f, 6)),
         np.zeros(6),
         np.zeros(6),
+        make_border_scratch(m, n, 6 + f, mb, nbc, lt.border.shape[0]),
     )
 
 
@@ -290,6 +347,10 @@ def feasible_motions(lt, g) -> tuple[int, int]:
 
     Reads g.K and g.G as :func:`loop_equations` left them.
     """
+    if lt.bb_row_ptr.shape[0] > 2:  # K bordered block diagonal: block by block, where its certificate holds
+        nf = bordered_motions(lt, g, g.border)
+        if nf >= 0:
+            return -1, nf
     n_rank, tol = lt.n_rank, lt.tol
     m = g.K.shape[0]
     n = drop_idle_columns(g)
@@ -433,7 +494,7 @@ def evaluate_graph(vt, lt, fk, state, code, out, want_J_pa, ref_mode) -> None:
     code = unowned(code)
     out = unowned(out)
     owned_w = make_work(vt.n_unknowns)
-    owned_g = make_graph_scratch(vt.n_equations, vt.n_unknowns, lt.f, lt.n_feasible)
+    owned_g = make_graph_scratch(vt.n_equations, vt.n_unknowns, lt.f, lt.n_feasible, lt)
     owned_d = make_scratch(6, 0)
     w, g, d = byref(owned_w), byref(owned_g), byref(owned_d)
     et, ew = (vt, lt), (w, g, d)
@@ -511,5 +572,6 @@ def graph_tables(mech: Mechanism, spec: DhjSpec) -> tuple:
     cache = per_object(mech)
     key = ("loop tables", spec)
     if key not in cache:
-        cache[key] = (solver_tables(system(mech, "velocity")), loop_tables(mech, spec))
+        vt = solver_tables(system(mech, "velocity"))
+        cache[key] = (vt, loop_tables(mech, spec, vt))
     return cache[key]

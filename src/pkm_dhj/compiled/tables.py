@@ -276,6 +276,23 @@ def _equation_columns(sys: PoseSystem, frames: tuple[int, int], s_ptr, s_col, wi
     return sorted(cols)
 
 
+def column_components(column_lists: list[list[int]], n: int) -> list[int]:
+    """The connected component (a representative column) of each of n columns, where the columns of one list
+    are connected (union-find)."""
+    owner = list(range(n))
+
+    def root(k: int) -> int:
+        while owner[k] != k:
+            owner[k] = owner[owner[k]]
+            k = owner[k]
+        return k
+
+    for cols in column_lists:
+        for k in cols[1:]:
+            owner[root(k)] = root(cols[0])
+    return [root(k) for k in range(n)]
+
+
 def _blocks(e_cols: list[list[int]], rows: list[int], counts: list[int], n_unknowns: int) -> list:
     """The diagonal blocks ``(rows, columns)`` of a square system that decouples, or [] when it does not.
 
@@ -285,22 +302,12 @@ def _blocks(e_cols: list[list[int]], rows: list[int], counts: list[int], n_unkno
     instead of one of the whole system.  [] where there is one block, or a
     block is not square (the system is then solved whole).
     """
-    owner = list(range(n_unknowns))
-
-    def root(k: int) -> int:
-        while owner[k] != k:
-            owner[k] = owner[owner[k]]
-            k = owner[k]
-        return k
-
-    for cols in e_cols:
-        for k in cols[1:]:
-            owner[root(k)] = root(cols[0])
+    if not all(e_cols):
+        return []
+    root = column_components(e_cols, n_unknowns)
     groups: dict[int, tuple[list[int], set[int]]] = {}
     for cols, row, count in zip(e_cols, rows, counts):
-        if not cols:
-            return []
-        block_rows, block_cols = groups.setdefault(root(cols[0]), ([], set()))
+        block_rows, block_cols = groups.setdefault(root[cols[0]], ([], set()))
         block_rows.extend(range(row, row + count))
         block_cols.update(cols)
     blocks = [(sorted(r), sorted(c)) for r, c in groups.values()]

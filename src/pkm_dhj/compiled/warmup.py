@@ -30,7 +30,7 @@ from typing import TextIO
 COMPILE_ESTIMATE_S = 60  # measured from an empty cache on the 2-core development machine (54-62 s)
 NOTICE = f"compiling the kernels (once per installation, about {COMPILE_ESTIMATE_S} s)..."
 # the files whose numba cache entries are this package's
-MODULES = ("linalg", "svd", "pose", "dexterity", "loops", "sweeps")
+MODULES = ("linalg", "svd", "pose", "dexterity", "bordered", "loops", "sweeps")
 MARKER_PREFIX = "pkm_dhj-kernels-"
 
 # A planar five-bar (2 DOF): base joints A1 = (-0.1, 0), A2 = (0.1, 0), elbows (-0.2, 0.2) and (0.2, 0.2),
