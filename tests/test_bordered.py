@@ -124,7 +124,10 @@ def test_refused_where_the_certificate_cannot_hold(kernel):
     rank flag from the singular values)."""
     from pkm_dhj.compiled.loops import graph_tables
 
-    mech, solved = _solved("delta", 10, seed=2)
+    mech = pkm_dhj.load(MODELS / "delta.urdf")
+    rng = np.random.default_rng(2)  # inside the workspace (the benchmark's box), where every pose is taken
+    values = np.column_stack([rng.uniform(-0.1, 0.1, 10), rng.uniform(-0.1, 0.1, 10), rng.uniform(-0.52, -0.44, 10)])
+    solved = mech.system("inverse").solve_from_reference(values, tol=1e-12)
     vt, lt = graph_tables(mech, make_spec(mech))
     strict = lt._replace(tol=0.9)
     fk, st = solved.placements, solved.state
@@ -133,3 +136,33 @@ def test_refused_where_the_certificate_cannot_hold(kernel):
         assert nf == -1
         nf, *_ = kernel(vt, lt, fk.R[i], fk.p[i], fk.axis[i], st.R[i], st.p[i], st.angles[i])
         assert nf >= 0
+
+
+def test_next_to_the_workspace_boundary(kernel):
+    """Delta poses 1e-8 to 1e-4 m inside its workspace boundary (found by bisection on rays from the centre): a
+    limb's own block is nearly singular there while K is not, so the x part's Gram matrix grows large; the block
+    path either keeps numpy's span to 1e-13 or leaves the pose to the whole-matrix path."""
+    mech = pkm_dhj.load(MODELS / "delta.urdf")
+    inverse = mech.system("inverse")
+    rng = np.random.default_rng(7)
+    centre = np.array([0.0, 0.0, -0.5])
+    rays = rng.standard_normal((8, 3))
+    rays /= np.linalg.norm(rays, axis=1)[:, None]
+    inside, outside = np.zeros(len(rays)), np.full(len(rays), 2.0)
+    for _ in range(40):
+        mid = 0.5 * (inside + outside)
+        reached = inverse.solve_from_reference(centre + mid[:, None] * rays, tol=1e-12).converged
+        inside, outside = np.where(reached, mid, inside), np.where(reached, outside, mid)
+    depths = (1e-8, 1e-6, 1e-4)
+    poses = np.concatenate([centre + (inside - d)[:, None] * rays for d in depths])
+    solved = inverse.solve_from_reference(poses, tol=1e-12)
+    assert solved.converged.sum() >= 0.9 * len(poses)
+    refused = 0
+    for lt, (nf, C, K, G) in _poses(kernel, mech, solved):
+        if nf < 0:
+            refused += 1
+            continue
+        expected = _numpy_C(K, G, lt.n_rank)
+        scale = max(1.0, float(np.abs(expected).max()) ** 2)
+        assert np.abs(C @ C.T - expected @ expected.T).max() <= 1e-13 * scale
+    assert refused > 0  # the poses closest to the boundary go to the whole-matrix path

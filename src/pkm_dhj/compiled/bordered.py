@@ -22,14 +22,15 @@ some 30 000 flops); here it is taken limb by limb (METHOD.md sec. 7, the same sp
   orthonormal by the Cholesky factor of its Gram matrix ``I + N_E^T (sum Y_i^T Y_i) N_E`` (eigenvalues >= 1).
 
 C = [T N; S N] comes from the same pieces: each step's reflector is applied to the rows of [T; S] as it
-comes (``G_i Q_i``), the x part is ``(G_B - sum G_i Q_i[:, :r_i] Y_i) N_E`` times the inverse Cholesky factor.
+comes (``G_i Q_i``), the x part is ``(G_B - sum G_i Q_i[:, :r_i] Y_i) N_E L_M^-T`` (``M = L_M L_M^T``).
 
 Numpy decides whether K kept its rank from its singular values.  Here a certificate decides it: with
 ``a = max ||L_i^-1||_F``, ``w = max ||W_i||_F``, ``e = ||L_E^-1||_F``, ``b = ||B||_F``, every e with
 ``||e|| = 1`` has a solution of ``K' [q; x] = e`` (K' = K without the remainders) of norm at most
 ``xb = a (1 + b e (1 + w)) + e (1 + w)``, so ``s_min(K) >= 1 / xb - ||R||_F`` (Weyl) and
-``s_max(K) <= ||K||_F``.  Where it does not decide, or the remainders or the conditioning are too large for
-the span to be the whole-matrix path's to rounding, the caller takes the whole-matrix path.
+``s_max(K) <= ||K||_F``.  Where it does not decide, or the remainders, ``||K||_F xb`` or M's trace are too
+large for the span to be the whole-matrix path's to rounding (see :data:`FAST_COND`, :data:`GRAM_MAX`), the
+caller takes the whole-matrix path.
 """
 
 from __future__ import annotations
@@ -45,11 +46,14 @@ from .svd import dot_range, lower_inverse_norm, lq_rows, reflect
 
 IDLE_COLUMN_TOL = 1e-14  # a rate moving no closure row, platform or actuator by more: an idle mobility alone
 # a pivot row of norm below this times ||K||_F ends a block's LQ: the rest of its rows depend on the pivot rows,
-# to rounding (a Delta's parallelogram rows leave 1e-18 to 6e-17)
+# to rounding (a Delta's parallelogram rows leave 1e-18 to 6e-17); their remainder counts against the same bound
 REMAINDER_TOL = 1e-14
-# the block path's span must be the whole-matrix path's to rounding: rounding (the remainders included) is
-# amplified by at most about ||K||_F xb (an overestimate of K's condition number by some 10 to 100)
+# the block path's span must be the whole-matrix path's to rounding.  The block LQs and eliminations amplify
+# rounding by at most about ||K||_F xb (an overestimate of K's condition number, by some 20 to 130 on random
+# bordered matrices); the Cholesky factor of the x part's Gram matrix M by about lambda_max(M) <= trace(M),
+# large where a limb's own block is nearly singular while K is not (a limb near its serial singularity)
 FAST_COND = 1e6
+GRAM_MAX = 1e3
 
 BorderScratch = namedtuple("BorderScratch", "idle kept g_row Kb Gb Bb Vb used order Lw Xw Y w E PM S VE betaE XE M")
 
@@ -109,12 +113,15 @@ def block_lq(Kb, mi, ni, Gb, rows, b, limit) -> int:
         order[k] = at
         # the reflector H = I - beta v v^T with Kb[at, k:] H = alpha e_k (dlarfg's signs, as svd.reflector)
         x0 = Kb[at, k]
-        tail = best - x0 * x0
+        tail = 0.0  # summed, not best - x0^2 (which cancels to 0 for a tail below sqrt(eps) |x0|)
+        for c in range(k + 1, ni):
+            tail += Kb[at, c] * Kb[at, c]
         for c in range(k, ni):
             V[k, c] = Kb[at, c]
         if not tail > 0.0:
             continue
-        alpha = -math.sqrt(best) if x0 >= 0.0 else math.sqrt(best)
+        norm = math.sqrt(x0 * x0 + tail)
+        alpha = -norm if x0 >= 0.0 else norm
         V[k, k] = x0 - alpha
         beta = 2.0 / (V[k, k] * V[k, k] + tail)
         Kb[at, k] = alpha
@@ -194,8 +201,8 @@ def bordered_motions(lt, g, b) -> int:
                 for i in range(mi):
                     Kb[i, ni] = K[brows[row_ptr[blk] + i], c]
                 ni += 1
-        # the rows of [T; S] that the block's rates move (its actuator's; the platform twist's where the
-        # platform is not the border), compacted: the other rows stay zero under the block's reflectors
+        # the rows of [T; S] that the block's rates move (its actuator's: T moves the border only), compacted:
+        # the other rows stay zero under the block's reflectors
         ng = 0
         for a in range(rows):
             moved = False
@@ -308,10 +315,12 @@ def bordered_motions(lt, g, b) -> int:
             for c in range(nb):
                 reflect(S[c], b.VE[k], b.betaE[k], k, nb)
     k_E = nb - ne
+    trace = 0.0
     for i in range(k_E):
         for j in range(k_E):
             M[i, j] = S[ne + i, ne + j] + (1.0 if i == j else 0.0)
-    if not cholesky(M, k_E):
+        trace += M[i, i]
+    if not trace <= GRAM_MAX or not cholesky(M, k_E):  # (its rounding, eps lambda_max(M), would reach C)
         return -1
     # C's x part: (P Q_E)[:, ne:] L^-T, row by row (c L^T = p)
     for a in range(rows):

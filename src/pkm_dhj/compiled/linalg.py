@@ -223,16 +223,16 @@ def cholesky(A, n) -> bool:
 @njit(**JIT)
 def cholesky_solve(L, n, b) -> None:
     """Solve ``L L^T x = b`` in place (``b`` (n,)) from :func:`cholesky`'s factor."""
-    for i in range(n):
+    for i in range(n):  # (times the reciprocals, as lu_solve)
         s = b[i]
         for j in range(i):
             s -= L[i, j] * b[j]
-        b[i] = s / L[i, i]
+        b[i] = s * (1.0 / L[i, i])
     for i in range(n - 1, -1, -1):
         s = b[i]
         for j in range(i + 1, n):
             s -= L[j, i] * b[j]
-        b[i] = s / L[i, i]
+        b[i] = s * (1.0 / L[i, i])
 
 
 @njit(**JIT)
@@ -249,11 +249,11 @@ def lu_solve(LU, n, piv, b) -> None:
         for j in range(i):
             s -= LU[i, j] * b[j]
         b[i] = s
-    for i in range(n - 1, -1, -1):
+    for i in range(n - 1, -1, -1):  # (times the reciprocal: the division leaves the chain of dependent steps)
         s = b[i]
         for j in range(i + 1, n):
             s -= LU[i, j] * b[j]
-        b[i] = s / LU[i, i]
+        b[i] = s * (1.0 / LU[i, i])
 
 
 @njit(**INLINE)
@@ -430,8 +430,9 @@ def tridiagonal_eigvals(A, n, d) -> None:
                     e[m] = 0.0
                     deflated = True
                     break
-                s = f / r
-                c = g / r
+                inv = 1.0 / r  # (one division for both: s and c are then rounded twice, their c^2 + s^2 = 1 to 2 ulp)
+                s = f * inv
+                c = g * inv
                 g = d[i + 1] - p
                 r = (d[i] - g) * s + 2.0 * c * b
                 p = s * r
