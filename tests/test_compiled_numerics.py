@@ -250,12 +250,13 @@ def _factor_kernel():
         m, n = J.shape
         size = max(m, n)
         A, piv = np.zeros((size, size)), np.zeros(size, np.int64)
-        r_ptr = np.arange(m + 1) * n  # every column in every row's support
-        r_cols = np.zeros(m * n, np.int64)
-        for i in range(m):
+        pairs = m * (m + 1) // 2
+        p_ptr = np.arange(pairs + 1) * n  # every column in the support of every pair of rows
+        p_cols = np.zeros(pairs * n, np.int64)
+        for q in range(pairs):
             for j in range(n):
-                r_cols[i * n + j] = j
-        used = factor(kind, J, A, piv, r_ptr, r_cols, damping)
+                p_cols[q * n + j] = j
+        used = factor(kind, J, A, piv, p_ptr, p_cols, damping)
         step, y = np.zeros(n), np.zeros(m)
         newton_step(used, J, A, piv, r, np.full(n, np.inf), step, y)
         return used, step, y

@@ -458,7 +458,7 @@ def jacobian(t, R_state, p_state, angles, R, p, axis, J, w) -> None:
 
 
 @njit(**JIT)
-def factor(kind, J, A, piv, r_ptr, r_cols, damping) -> int:
+def factor(kind, J, A, piv, p_ptr, p_cols, damping) -> int:
     """Factor the Newton system of one pose; returns the factor kind used (``PoseSystem._factor``).
 
     SQUARE: LU of J (an exactly singular J falls back to NORMAL, as the numpy step does); NORMAL:
@@ -466,8 +466,9 @@ def factor(kind, J, A, piv, r_ptr, r_cols, damping) -> int:
     (``PoseSystem.damping``).  Those are symmetric positive definite: their Cholesky factor (half the
     work of the numpy path's LU, the same solution to rounding), or their LU where Cholesky finds a pivot
     that is not positive (NORMAL_LU, MINNORM_LU).
-    ``r_cols[r_ptr[i]:r_ptr[i + 1]]``: the columns where row i of J can be nonzero (ascending), the only
-    terms of the products of row i in J J^T (the others are exact zeros, so the sums are the same).
+    ``p_cols[p_ptr[q]:p_ptr[q + 1]]``: the columns where rows i and j of J can both be nonzero (ascending), for
+    the q-th pair i <= j (row-major), the only terms of their product in J J^T (the others are exact zeros,
+    so the sums are the same).
     """
     m, n = J.shape
     if kind == SQUARE:
@@ -477,20 +478,21 @@ def factor(kind, J, A, piv, r_ptr, r_cols, damping) -> int:
         if lu_factor(A, n, piv):
             return SQUARE
         kind = NORMAL
-    k = damped_gram(kind, J, A, r_ptr, r_cols, damping)
+    k = damped_gram(kind, J, A, p_ptr, p_cols, damping)
     if cholesky(A, k):
         return kind
-    damped_gram(kind, J, A, r_ptr, r_cols, damping)  # (the failed Cholesky spoilt A's lower triangle)
+    damped_gram(kind, J, A, p_ptr, p_cols, damping)  # (the failed Cholesky spoilt A's lower triangle)
     lu_factor(A, k, piv)
     return NORMAL_LU if kind == NORMAL else MINNORM_LU
 
 
 @njit(**JIT)
-def damped_gram(kind, J, A, r_ptr, r_cols, damping) -> int:
+def damped_gram(kind, J, A, p_ptr, p_cols, damping) -> int:
     """``J^T J + mu I`` (NORMAL) or ``J J^T + mu I`` (MINNORM) into ``A[:k, :k]``; returns k."""
     m, n = J.shape
     k = n if kind == NORMAL else m
     trace = 0.0
+    pair = 0
     for i in range(k):
         for j in range(i, k):
             s = 0.0
@@ -498,9 +500,10 @@ def damped_gram(kind, J, A, r_ptr, r_cols, damping) -> int:
                 for q in range(m):
                     s += J[q, i] * J[q, j]
             else:
-                for qq in range(r_ptr[i], r_ptr[i + 1]):
-                    q = r_cols[qq]
+                for qq in range(p_ptr[pair], p_ptr[pair + 1]):
+                    q = p_cols[qq]
                     s += J[i, q] * J[j, q]
+                pair += 1
             A[i, j] = s
             A[j, i] = s
         trace += A[i, i]
@@ -872,7 +875,7 @@ def first_steps(
     if base == BLOCK and block_factor(t.b_ptr, t.b_rows, t.b_cols, J, Ab, pivb):
         kind = BLOCK
     else:  # an exactly singular block: the whole system's step, as without blocks
-        kind = factor(SQUARE if base == BLOCK else base, J, A, piv, t.r_ptr, t.r_cols, t.damping)
+        kind = factor(SQUARE if base == BLOCK else base, J, A, piv, t.p_ptr, t.p_cols, t.damping)
     if kind == BLOCK:
         block_step(t.b_ptr, t.b_rows, t.b_cols, Ab, pivb, r, t.clamp, step, y)
     else:
@@ -899,7 +902,7 @@ def newton_rest(t, state, out, tol, stall_tol, max_iter, base, w, s) -> int:
     n = theta.shape[0]
     clamp = t.clamp
     quadratic_below = 1e-6 * max(1.0, t.length_scale)
-    b_ptr, b_rows, b_cols, r_ptr, r_cols, damping = t.b_ptr, t.b_rows, t.b_cols, t.r_ptr, t.r_cols, t.damping
+    b_ptr, b_rows, b_cols, p_ptr, p_cols, damping = t.b_ptr, t.b_rows, t.b_cols, t.p_ptr, t.p_cols, t.damping
     it = 2
     while True:
         quadratic = True  # (a factor exists: every active pose has made a step)
@@ -920,7 +923,7 @@ def newton_rest(t, state, out, tol, stall_tol, max_iter, base, w, s) -> int:
                 if base == BLOCK and block_factor(b_ptr, b_rows, b_cols, Jst[i], Ab[b], pivb[b]):
                     kinds[i] = BLOCK
                 else:  # an exactly singular block: the whole system's step, as without blocks
-                    kinds[i] = factor(SQUARE if base == BLOCK else base, Jst[i], Ast[i], piv[i], r_ptr, r_cols, damping)
+                    kinds[i] = factor(SQUARE if base == BLOCK else base, Jst[i], Ast[i], piv[i], p_ptr, p_cols, damping)
             prev[i] = err[i]
             if kinds[i] == BLOCK:
                 block_step(b_ptr, b_rows, b_cols, Ab[b], pivb[b], r[i], clamp, step, y)

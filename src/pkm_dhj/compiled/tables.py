@@ -69,12 +69,12 @@ SolverTables = namedtuple(
         "e_R12",
         "e_b0",
         "e_ref",
-        # the unknowns each equation (e_) and each residual row (r_) depends on (CSR), and the blocks of a
-        # block-diagonal square system
+        # the unknowns each equation depends on (CSR), those two residual rows i <= j both depend on (p_, CSR
+        # over the pairs, row-major), and the blocks of a block-diagonal square system
         "e_ptr",
         "e_cols",
-        "r_ptr",
-        "r_cols",
+        "p_ptr",
+        "p_cols",
         "n_blocks",
         "b_ptr",
         "b_rows",
@@ -194,6 +194,8 @@ def solver_tables(sys: PoseSystem) -> SolverTables:
     e_cols = [_equation_columns(sys, e, s_ptr, s_col, with_platform) for e in zip(e1, e2)]
     counts = [closure.n_constraints for closure, _ in equations]
     blocks = _blocks(e_cols, rows, counts, sys.n_unknowns)
+    row_cols = [set(c) for c, n in zip(e_cols, counts) for _ in range(n)]
+    pairs = [sorted(row_cols[i] & row_cols[j]) for i in range(len(row_cols)) for j in range(i, len(row_cols))]
     names = mech.pose_coordinates
     if sys.mode == "forward":
         targets = list(mech.actuators)
@@ -236,8 +238,8 @@ def solver_tables(sys: PoseSystem) -> SolverTables:
         e_ref=_f([_normal_reference(c) for c, _ in equations]),
         e_ptr=_i(np.cumsum([0] + [len(c) for c in e_cols])),
         e_cols=_i([k for c in e_cols for k in c]),
-        r_ptr=_i(np.cumsum([0] + [len(c) for c, n in zip(e_cols, counts) for _ in range(n)])),
-        r_cols=_i([k for c, n in zip(e_cols, counts) for _ in range(n) for k in c]),
+        p_ptr=_i(np.cumsum([0] + [len(c) for c in pairs])),
+        p_cols=_i([k for c in pairs for k in c]),
         n_blocks=len(blocks),
         b_ptr=_i(np.cumsum([0] + [len(cols) for _, cols in blocks])),
         b_rows=_i([k for block_rows, _ in blocks for k in block_rows]),
