@@ -128,6 +128,7 @@ def test_refused_where_the_certificate_cannot_hold(kernel):
     rng = np.random.default_rng(2)  # inside the workspace (the benchmark's box), where every pose is taken
     values = np.column_stack([rng.uniform(-0.1, 0.1, 10), rng.uniform(-0.1, 0.1, 10), rng.uniform(-0.52, -0.44, 10)])
     solved = mech.system("inverse").solve_from_reference(values, tol=1e-12)
+    assert solved.converged.all()
     vt, lt = graph_tables(mech, make_spec(mech))
     strict = lt._replace(tol=0.9)
     fk, st = solved.placements, solved.state
@@ -141,7 +142,8 @@ def test_refused_where_the_certificate_cannot_hold(kernel):
 def test_next_to_the_workspace_boundary(kernel):
     """Delta poses 1e-8 to 1e-4 m inside its workspace boundary (found by bisection on rays from the centre): a
     limb's own block is nearly singular there while K is not, so the x part's Gram matrix grows large; the block
-    path either keeps numpy's span to 1e-13 or leaves the pose to the whole-matrix path."""
+    path either keeps numpy's span to 1e-13 or leaves the pose to the whole-matrix path (those 1e-2 m inside
+    it takes)."""
     mech = pkm_dhj.load(MODELS / "delta.urdf")
     inverse = mech.system("inverse")
     rng = np.random.default_rng(7)
@@ -153,16 +155,17 @@ def test_next_to_the_workspace_boundary(kernel):
         mid = 0.5 * (inside + outside)
         reached = inverse.solve_from_reference(centre + mid[:, None] * rays, tol=1e-12).converged
         inside, outside = np.where(reached, mid, inside), np.where(reached, outside, mid)
-    depths = (1e-8, 1e-6, 1e-4)
+    depths = (1e-8, 1e-6, 1e-4, 1e-2)
     poses = np.concatenate([centre + (inside - d)[:, None] * rays for d in depths])
     solved = inverse.solve_from_reference(poses, tol=1e-12)
     assert solved.converged.sum() >= 0.9 * len(poses)
-    refused = 0
+    taken = refused = 0
     for lt, (nf, C, K, G) in _poses(kernel, mech, solved):
         if nf < 0:
             refused += 1
             continue
+        taken += 1
         expected = _numpy_C(K, G, lt.n_rank)
         scale = max(1.0, float(np.abs(expected).max()) ** 2)
         assert np.abs(C @ C.T - expected @ expected.T).max() <= 1e-13 * scale
-    assert refused > 0  # the poses closest to the boundary go to the whole-matrix path
+    assert refused > 0 and taken > 0  # the poses closest to the boundary go to the whole-matrix path

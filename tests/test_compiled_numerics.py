@@ -294,3 +294,32 @@ def test_damped_gram_steps_by_cholesky_and_its_lu_fallback():
                 assert np.linalg.norm(G @ y - r) <= 1e-12 * np.linalg.norm(G) * np.linalg.norm(y) + 1e-12
             np.testing.assert_allclose(step, -J.T @ y, rtol=1e-12, atol=1e-300)
     assert fallbacks > 0, "no damped Gram matrix rounded to an indefinite one: the LU fallback went untested"
+
+
+def test_lu_solve_with_a_subnormal_pivot():
+    """A nonzero pivot below the smallest normal double: its reciprocal overflows, so the solve divides there;
+    the solution is the exact one (1e-300 / 1e-310 = 1e10) and the other pivots' reciprocals are used."""
+    from numba import njit
+
+    from pkm_dhj.compiled.linalg import lu_factor, lu_solve
+
+    @njit(cache=False)
+    def factor_and_solve(A, b):
+        piv = np.zeros(A.shape[0], np.int64)
+        regular = lu_factor(A, A.shape[0], piv)
+        lu_solve(A, A.shape[0], piv, b)
+        return regular, b
+
+    def solve(A, b):
+        regular, x = factor_and_solve(A, b)
+        assert regular
+        return x
+
+    x = solve(np.array([[1e-310, 0.0], [0.0, 4.0]]), np.array([1e-300, 1.0]))
+    assert np.isfinite(x).all()
+    assert x[0] == pytest.approx(1e10, rel=1e-12) and x[1] == 0.25
+    rng = np.random.default_rng(4)  # and ordinary systems to rounding
+    for _ in range(20):
+        A = rng.standard_normal((7, 7))
+        b = rng.standard_normal(7)
+        assert np.allclose(solve(A.copy(), b.copy()), np.linalg.solve(A, b), rtol=1e-10, atol=1e-12)

@@ -93,7 +93,7 @@ def block_lq(Kb, mi, ni, Gb, rows, b, limit) -> int:
     where no remaining row has a norm above ``limit``.  Returns the rank r (pivot rows in ``b.order[:r]``;
     the other rows hold ``W L`` in their first r columns and the remainder after).
 
-    Rows are indexed in the 2-d arrays (no row views: each would cost a reference count).
+    Rows are indexed in the 2-d arrays.
     """
     used, order, V = b.used, b.order, b.Vb
     for r in range(mi):

@@ -19,6 +19,8 @@ from numba.core.imputils import impl_ret_borrowed, lower_getattr_generic
 from numba.core.typing.templates import AttributeTemplate, infer_getattr
 from numba.extending import intrinsic, models, register_model
 
+SMALLEST_NORMAL = 2.2250738585072014e-308  # the smallest normal double
+
 # The kernels (the entry points called from Python) are cached on disk; the helpers they call are
 # compiled with them (linked in, so a kernel loaded from the cache needs none of them) and have no
 # cache and no Python wrapper of their own: the wrapper that unboxes a table of ~45 arrays, generated
@@ -190,7 +192,7 @@ def lu_factor(A, n, piv) -> bool:
                 A[p, j] = t
         inv = 1.0 / A[k, k]
         for i in range(k + 1, n):
-            A[i, k] *= inv
+            A[i, k] = A[i, k] * inv if big >= SMALLEST_NORMAL else A[i, k] / A[k, k]  # (see lu_solve)
             f = A[i, k]
             if f != 0.0:
                 for j in range(k + 1, n):
@@ -253,7 +255,8 @@ def lu_solve(LU, n, piv, b) -> None:
         s = b[i]
         for j in range(i + 1, n):
             s -= LU[i, j] * b[j]
-        b[i] = s * (1.0 / LU[i, i])
+        d = LU[i, i]
+        b[i] = s * (1.0 / d) if abs(d) >= SMALLEST_NORMAL else s / d  # (a subnormal pivot's reciprocal overflows)
 
 
 @njit(**INLINE)
@@ -430,7 +433,7 @@ def tridiagonal_eigvals(A, n, d) -> None:
                     e[m] = 0.0
                     deflated = True
                     break
-                inv = 1.0 / r  # (one division for both: s and c are then rounded twice, their c^2 + s^2 = 1 to 2 ulp)
+                inv = 1.0 / r  # (one division for both: s and c are rounded twice, c^2 + s^2 = 1 to a few ulp)
                 s = f * inv
                 c = g * inv
                 g = d[i + 1] - p

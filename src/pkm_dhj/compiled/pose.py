@@ -136,7 +136,8 @@ def forward(parent, kind, dof, place, theta, R_ff, p_ff, R, p, axis) -> None:
                 for b in range(3):
                     R[j, a, b] = R_ff[a, b]
             continue
-        # the parent's placement in locals (scalar reads: a view of a row would cost a reference count)
+        # the parent's placement in locals, read once (the writes to R[j] below could alias R[par] for the
+        # compiler, which would then read it again after each)
         par = parent[j]
         r00, r01, r02 = R[par, 0, 0], R[par, 0, 1], R[par, 0, 2]
         r10, r11, r12 = R[par, 1, 0], R[par, 1, 1], R[par, 1, 2]
@@ -173,7 +174,7 @@ def frame_world(joint, fR, fp, R, p, R_state, p_state, R_out, p_out) -> None:
             for b in range(3):
                 R_out[a, b] = R_state[a, b]
         return
-    for a in range(3):  # (scalar reads of R and p: a view of R[joint] would cost a reference count)
+    for a in range(3):  # (a row of R read into locals once per output row)
         r0, r1, r2 = R[joint, a, 0], R[joint, a, 1], R[joint, a, 2]
         p_out[a] = r0 * fp[0] + r1 * fp[1] + r2 * fp[2] + p[joint, a]
         for b in range(3):

@@ -36,8 +36,9 @@ SolverTables = namedtuple(
         "dof",
         "R_place",
         "p_place",
-        # R_place [u]x and R_place [u]x^2 of a revolute's unit axis u, and R_place u: the joint's rotation
-        # R_place exp([u]x theta) = R_place + sin(theta) R_place [u]x + (1 - cos(theta)) R_place [u]x^2
+        # R_place [u]x and R_place [u]x^2 of a joint's unit axis u, and R_place u: a revolute joint's rotation
+        # R_place exp([u]x theta) = R_place + sin(theta) R_place [u]x + (1 - cos(theta)) R_place [u]x^2 (a
+        # prismatic joint's: R_place; its axis R_place u either way)
         "R_cross",
         "R_cross2",
         "place_axis",
