@@ -71,7 +71,8 @@ SolverTables = namedtuple(
         "e_b0",
         "e_ref",
         # the unknowns each equation depends on (CSR), those two residual rows i <= j both depend on (p_, CSR
-        # over the pairs, row-major), and the blocks of a block-diagonal square system
+        # over the pairs, row-major; built for minimum-norm systems only, the others never form J J^T), and the
+        # blocks of a block-diagonal square system
         "e_ptr",
         "e_cols",
         "p_ptr",
@@ -195,8 +196,11 @@ def solver_tables(sys: PoseSystem) -> SolverTables:
     e_cols = [_equation_columns(sys, e, s_ptr, s_col, with_platform) for e in zip(e1, e2)]
     counts = [closure.n_constraints for closure, _ in equations]
     blocks = _blocks(e_cols, rows, counts, sys.n_unknowns)
-    row_cols = [set(c) for c, n in zip(e_cols, counts) for _ in range(n)]
-    pairs = [sorted(row_cols[i] & row_cols[j]) for i in range(len(row_cols)) for j in range(i, len(row_cols))]
+    square_step = bool(sys.n_equations == sys.n_unknowns and sys.full_rank and sys.stall_tol == 0)
+    pairs: list[list[int]] = []
+    if not square_step and sys.n_equations <= sys.n_unknowns:  # minimum-norm steps (pose.base_kind): J J^T
+        row_cols = [set(c) for c, n in zip(e_cols, counts) for _ in range(n)]
+        pairs = [sorted(row_cols[i] & row_cols[j]) for i in range(len(row_cols)) for j in range(i, len(row_cols))]
     names = mech.pose_coordinates
     if sys.mode == "forward":
         targets = list(mech.actuators)
@@ -247,7 +251,7 @@ def solver_tables(sys: PoseSystem) -> SolverTables:
         b_cols=_i([k for _, cols in blocks for k in cols]),
         n_unknowns=int(sys.n_unknowns),
         n_equations=int(sys.n_equations),
-        square_step=bool(sys.n_equations == sys.n_unknowns and sys.full_rank and sys.stall_tol == 0),
+        square_step=square_step,
         damping=float(sys.damping),
         free_dofs=_i(sys.free_dofs),
         pos_coord=_i(sys.free_positions),
