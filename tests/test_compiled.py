@@ -312,3 +312,20 @@ def test_no_iteration_allowed_checks_nothing(mechanisms):
         assert not result.converged.any()
         assert np.isinf(result.residual).all()
         assert not result.placements.p.any() and not result.placements.R.any()
+
+
+def test_the_compile_command_announces_a_compilation_once(capsys, monkeypatch, tmp_path):
+    """A compilation (here: a marker not yet written, the kernels already in memory) is announced once, before,
+    and reported once, after; the first kernel call inside the warm-up does not start a second warm-up."""
+    from pkm_dhj import cli
+    from pkm_dhj.compiled import warmup
+
+    monkeypatch.setattr(warmup, "marker", lambda: tmp_path / "pkm_dhj-kernels-test.ready")
+    monkeypatch.setattr(warmup, "_forget", lambda folder: None)  # (the real cache stays)
+    monkeypatch.setattr(compiled, "_checked", False)
+    assert cli.main(["compile"]) == 0
+    captured = capsys.readouterr()
+    both = captured.out + captured.err
+    assert both.count("compiling the kernels") == 1, both
+    assert both.count("compiled the kernels in") == 1, both
+    assert (tmp_path / "pkm_dhj-kernels-test.ready").is_file()

@@ -6,8 +6,9 @@ The arithmetic is that of :func:`pkm_dhj.graph.loop_equations` and
 
 * K, T and S (unit-free) from the closure Jacobian of the velocity pose system
   (:func:`pkm_dhj.compiled.pose.jacobian`, the loader's equations);
-* the feasible motions N: a Householder LQ of K, ``K Q = [L 0]``, whose last
-  columns span null(K) when K keeps its generic rank (rates whose columns are
+* the feasible motions N: limb by limb where the limbs meet at a floating platform only
+  (:mod:`pkm_dhj.compiled.bordered`, where its certificate holds); otherwise a Householder LQ
+  of K, ``K Q = [L 0]``, whose last columns span null(K) when K keeps its generic rank (rates whose columns are
   zero in K, T and S to rounding are left out first: idle motions alone, which
   add zero singular values only); ``C = [T N; S N]``, the last columns of
   ``[T; S] Q`` (the LQ's reflectors applied to the rows of [T; S]).  Whether K lost rank is first decided by a

@@ -147,6 +147,9 @@ def command() -> int:
 
 def _warm(stream: TextIO | None) -> tuple[float, bool]:
     """:func:`warm`; also whether it compiled (rather than loaded from the cache)."""
+    from .. import compiled
+
+    compiled._checked = True  # (this is the process's check: the first kernel call must not warm up again)
     import pkm_dhj
 
     from ..workspace import sweep
