@@ -76,6 +76,24 @@ def _poses(kernel, mech, solved):
         yield lt, kernel(vt, lt, fk.R[i], fk.p[i], fk.axis[i], st.R[i], st.p[i], st.angles[i])
 
 
+def _split(kernel, mech, solved) -> tuple[list, int]:
+    """The converged poses the block path takes, each as (its column count, its C, numpy's C), and the number
+    of those it leaves to the whole-matrix path."""
+    taken, refused = [], 0
+    for lt, (nf, C, K, G) in _poses(kernel, mech, solved):
+        if nf < 0:
+            refused += 1
+        else:
+            taken.append((nf, C, _numpy_C(K, G, lt.n_rank)))
+    return taken, refused
+
+
+def _assert_same_span(C: np.ndarray, expected: np.ndarray, what: str) -> None:
+    """C C^T (the same for every orthonormal basis of the span) as numpy's, to 1e-13 of its scale."""
+    scale = max(1.0, float(np.abs(expected).max()) ** 2)
+    assert np.abs(C @ C.T - expected @ expected.T).max() <= 1e-13 * scale, what
+
+
 def test_the_delta_splits_into_its_limbs():
     from pkm_dhj.compiled.loops import graph_tables
 
@@ -103,20 +121,14 @@ def test_the_limb_by_limb_span_is_the_null_space(kernel, name):
     """C C^T of the block path equals that of numpy's null-space basis, and the block path takes (nearly) every
     pose in and past the workspace."""
     mech, solved = _solved(name, 120, seed=5)
-    taken = refused = 0
-    for lt, (nf, C, K, G) in _poses(kernel, mech, solved):
-        if nf < 0:
-            refused += 1
-            continue
-        taken += 1
-        expected = _numpy_C(K, G, lt.n_rank)
+    taken, refused = _split(kernel, mech, solved)
+    for nf, C, expected in taken:
         assert nf == expected.shape[1], name
-        scale = max(1.0, float(np.abs(expected).max()) ** 2)
-        assert np.abs(C @ C.T - expected @ expected.T).max() <= 1e-13 * scale, name
+        _assert_same_span(C, expected, name)
         # and the same singular values (basis-invariant for an orthonormal basis)
         s1, s2 = np.linalg.svd(C, compute_uv=False), np.linalg.svd(expected, compute_uv=False)
         assert np.allclose(s1, s2, rtol=0.0, atol=1e-12 * max(1.0, s2.max())), name
-    assert taken >= 0.9 * (taken + refused) and taken > 20, (name, taken, refused)
+    assert len(taken) >= 0.9 * (len(taken) + refused) and len(taken) > 20, (name, len(taken), refused)
 
 
 def test_refused_where_the_certificate_cannot_hold(kernel):
@@ -159,13 +171,7 @@ def test_next_to_the_workspace_boundary(kernel):
     poses = np.concatenate([centre + (inside - d)[:, None] * rays for d in depths])
     solved = inverse.solve_from_reference(poses, tol=1e-12)
     assert solved.converged.sum() >= 0.9 * len(poses)
-    taken = refused = 0
-    for lt, (nf, C, K, G) in _poses(kernel, mech, solved):
-        if nf < 0:
-            refused += 1
-            continue
-        taken += 1
-        expected = _numpy_C(K, G, lt.n_rank)
-        scale = max(1.0, float(np.abs(expected).max()) ** 2)
-        assert np.abs(C @ C.T - expected @ expected.T).max() <= 1e-13 * scale
-    assert refused > 0 and taken > 0  # the poses closest to the boundary go to the whole-matrix path
+    taken, refused = _split(kernel, mech, solved)
+    for _, C, expected in taken:
+        _assert_same_span(C, expected, "next to the boundary")
+    assert refused > 0 and taken  # the poses closest to the boundary go to the whole-matrix path

@@ -41,8 +41,8 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from .linalg import ALLOC, INLINE, JIT, cholesky
-from .svd import dot_range, lower_inverse_norm, lq_rows, reflect
+from .linalg import ALLOC, JIT, cholesky
+from .svd import dot_range, largest_row, lower_inverse_norm, lq_rows, reflect, row_reflector
 
 IDLE_COLUMN_TOL = 1e-14  # a rate moving no closure row, platform or actuator by more: an idle mobility alone
 # a pivot row of norm below this times ||K||_F ends a block's LQ: the rest of its rows depend on the pivot rows,
@@ -88,63 +88,57 @@ def make_border_scratch(m, n, rows, mb, nbc, nb) -> BorderScratch:
 
 
 @njit(**JIT)
+def idle_columns(K, G, idle) -> int:
+    """Flag in ``idle`` the rates whose columns are zero in K and [T; S] (G) to rounding (none of their entries
+    above :data:`IDLE_COLUMN_TOL`, NaN counting as above; a column's scan ends at its first such entry);
+    returns the number of the others."""
+    m, n = K.shape
+    kept = 0
+    for c in range(n):
+        moves = False
+        for i in range(m):
+            if not abs(K[i, c]) <= IDLE_COLUMN_TOL:
+                moves = True
+                break
+        if not moves:
+            for a in range(G.shape[0]):
+                if not abs(G[a, c]) <= IDLE_COLUMN_TOL:
+                    moves = True
+                    break
+        idle[c] = not moves
+        if moves:
+            kept += 1
+    return kept
+
+
+@njit(**JIT)
 def block_lq(Kb, mi, ni, Gb, rows, b, limit) -> int:
     """Row-pivoted Householder LQ of ``Kb[:mi, :ni]`` in place, its reflectors applied to ``Gb[:rows]``; stops
     where no remaining row has a norm above ``limit``.  Returns the rank r (pivot rows in ``b.order[:r]``;
     the other rows hold ``W L`` in their first r columns and the remainder after).
 
-    Rows are indexed in the 2-d arrays.
+    :func:`~pkm_dhj.compiled.svd.pivoted_lq` with a stop on the remaining norm instead of a number of steps,
+    and the pivot order kept.
     """
     used, order, V = b.used, b.order, b.Vb
     for r in range(mi):
         used[r] = False
     for k in range(min(mi, ni)):
-        best, at = -1.0, -1
-        for r in range(mi):
-            if not used[r]:
-                norm2 = 0.0
-                for c in range(k, ni):
-                    norm2 += Kb[r, c] * Kb[r, c]
-                if norm2 > best:
-                    best, at = norm2, r
+        best, at = largest_row(Kb, mi, used, k, ni)
         if not best > limit * limit:
             return k
         used[at] = True
         order[k] = at
-        # the reflector H = I - beta v v^T with Kb[at, k:] H = alpha e_k (dlarfg's signs, as svd.reflector)
-        x0 = Kb[at, k]
-        tail = 0.0  # summed, not best - x0^2 (which cancels to 0 for a tail below sqrt(eps) |x0|)
-        for c in range(k + 1, ni):
-            tail += Kb[at, c] * Kb[at, c]
-        for c in range(k, ni):
-            V[k, c] = Kb[at, c]
-        if not tail > 0.0:
+        vk = V[k]
+        beta = row_reflector(Kb[at], k, ni, vk)
+        if beta == 0.0:
             continue
-        norm = math.sqrt(x0 * x0 + tail)
-        alpha = -norm if x0 >= 0.0 else norm
-        V[k, k] = x0 - alpha
-        beta = 2.0 / (V[k, k] * V[k, k] + tail)
-        Kb[at, k] = alpha
-        for c in range(k + 1, ni):
-            Kb[at, c] = 0.0
         for r in range(mi):
             if not used[r]:
-                _reflect(Kb, r, V, k, beta, ni)
+                reflect(Kb[r], vk, beta, k, ni)
         for r in range(rows):
-            _reflect(Gb, r, V, k, beta, ni)
+            reflect(Gb[r], vk, beta, k, ni)
     return min(mi, ni)
-
-
-@njit(**INLINE)
-def _reflect(A, r, V, k, beta, n) -> None:
-    """``A[r, k:n] -= beta (A[r, k:n] . V[k, k:n]) V[k, k:n]``."""
-    s = 0.0
-    for c in range(k, n):
-        s += A[r, c] * V[k, c]
-    s *= beta
-    if s != 0.0:
-        for c in range(k, n):
-            A[r, c] -= s * V[k, c]
 
 
 @njit(**JIT)
@@ -159,22 +153,7 @@ def bordered_motions(lt, g, b) -> int:
     Kb, Gb, Bb, Lw, Y, w, E, PM = b.Kb, b.Gb, b.Bb, b.Lw, b.Y, b.w, b.E, b.PM
     row_ptr, brows, col_ptr, bcols = lt.bb_row_ptr, lt.bb_rows, lt.bb_col_ptr, lt.bb_cols
     border, free_cols = lt.border, lt.free_cols
-    # the idle columns (zero in K and [T; S] to rounding: a column's scan ends at its first larger entry)
-    n_kept = 0
-    for c in range(n):
-        moves = False
-        for i in range(m):
-            if not abs(K[i, c]) <= IDLE_COLUMN_TOL:
-                moves = True
-                break
-        if not moves:
-            for a in range(rows):
-                if not abs(G[a, c]) <= IDLE_COLUMN_TOL:
-                    moves = True
-                    break
-        idle[c] = not moves
-        if moves:
-            n_kept += 1
+    n_kept = idle_columns(K, G, idle)
     norm2 = 0.0
     for i in range(m):
         for c in range(n):

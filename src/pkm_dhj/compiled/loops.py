@@ -38,7 +38,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
-from .bordered import IDLE_COLUMN_TOL, bordered_motions, make_border_scratch
+from .bordered import bordered_motions, idle_columns, make_border_scratch
 from .dexterity import (
     MODE_CHANGE,
     OK,
@@ -276,22 +276,18 @@ def loop_equations(vt, lt, R, p, axis, R_s, p_s, angles, w, g) -> None:
 def drop_idle_columns(g) -> int:
     """Copy into g.Kc and g.Gc the columns of K and [T; S] that are not zero in both; returns their number.
 
-    A rate whose column is zero in K, T and S (below :data:`IDLE_COLUMN_TOL`,
-    unit-free) is a feasible motion that moves nothing, an idle mobility (the
+    A rate whose column is zero in K, T and S (below ``IDLE_COLUMN_TOL``, unit-free:
+    :func:`~pkm_dhj.compiled.bordered.idle_columns`) is a feasible motion that moves nothing, an idle mobility (the
     spin of an S-S rod): it adds zero singular values only, and removing it
     perturbs K, T and S by less than that.
     """
-    K, G, Kc, Gc = g.K, g.G, g.Kc, g.Gc
+    K, G, Kc, Gc, idle = g.K, g.G, g.Kc, g.Gc, g.border.idle
     m, n = K.shape
     rows = G.shape[0]
+    idle_columns(K, G, idle)
     kept = 0
     for c in range(n):
-        big = 0.0
-        for i in range(m):
-            big = max(big, abs(K[i, c]))
-        for a in range(rows):
-            big = max(big, abs(G[a, c]))
-        if not big <= IDLE_COLUMN_TOL:
+        if not idle[c]:
             for i in range(m):
                 Kc[i, kept] = K[i, c]
             for a in range(rows):

@@ -109,6 +109,19 @@ def lq_rows(A, m, n, X, n_extra, V, beta) -> int:
 
 
 @njit(**JIT)
+def largest_row(C, rows, used, lo, hi) -> tuple[float, int]:
+    """The row of ``C[:rows]`` not ``used`` with the largest ``||C[r, lo:hi]||^2``: (that square, r); (-1, -1)
+    where every row is used."""
+    best, at = -1.0, -1
+    for r in range(rows):
+        if not used[r]:
+            norm2 = dot_range(C[r], C[r], lo, hi)
+            if norm2 > best:
+                best, at = norm2, r
+    return best, at
+
+
+@njit(**JIT)
 def pivoted_lq(C, rows, cols, steps, V, beta, used) -> float:
     """``steps`` Householder LQ steps on ``C[:rows, :cols]`` in place, each on the remaining row of largest norm.
 
@@ -120,12 +133,7 @@ def pivoted_lq(C, rows, cols, steps, V, beta, used) -> float:
     for r in range(rows):
         used[r] = False
     for k in range(min(steps, cols)):
-        best, at = -1.0, -1
-        for r in range(rows):
-            if not used[r]:
-                norm2 = dot_range(C[r], C[r], k, cols)
-                if norm2 > best:
-                    best, at = norm2, r
+        _, at = largest_row(C, rows, used, k, cols)
         if at < 0:
             break
         used[at] = True
