@@ -148,6 +148,40 @@ def test_sweeps_run_the_compiled_batches(mechanisms, monkeypatch):
         assert counts["batches"] == 0
 
 
+def test_batch_sizes_leave_a_sweep_unchanged(mechanisms, monkeypatch):
+    """Batches that do not divide the slices (the solve kernel's outputs reused as leading slices of the
+    largest batch's) give the default batches' sweep; the default batch size is the path's."""
+    from pkm_dhj.compiled import sweeps
+    from pkm_dhj.workspace import CHUNK_SIZE, COMPILED_CHUNK_SIZE, _Sweeper, batch_size
+
+    mech = mechanisms["3rps"]
+    sizes: list[int] = []
+    solve = sweeps.WarmBatches.solve
+
+    def recorded(self, cells, guess, cold):
+        sizes.append(len(cells))
+        return solve(self, cells, guess, cold)
+
+    monkeypatch.setattr(sweeps.WarmBatches, "solve", recorded)
+    default = sweep(mech, GRIDS["3rps"], progress=False)
+    assert max(sizes) == 35  # (slices of 5 x 7 cells, each one batch)
+    sizes.clear()
+    small = sweep(mech, GRIDS["3rps"], chunk_size=8, progress=False)
+    assert max(sizes) == 8 and 3 in sizes  # 35 = 4 x 8 + 3
+    assert np.array_equal(default["status"].values, small["status"].values)
+    for variable in ("kappa", "singular_values", "joints", "pose"):
+        _close(default[variable].values, small[variable].values, f"3rps {variable}")
+    assert batch_size(None, True) == COMPILED_CHUNK_SIZE and batch_size(None, False) == CHUNK_SIZE
+    assert batch_size(7, True) == 7
+    from pkm_dhj.analysis import make_spec
+    from pkm_dhj.grid import parse_axis
+
+    axes = [parse_axis(a) for a in GRIDS["3rps"]]
+    assert _Sweeper(mech, make_spec(mech), axes, None, None).chunk_size == COMPILED_CHUNK_SIZE
+    with compiled.disabled():
+        assert _Sweeper(mech, make_spec(mech), axes, None, None).chunk_size == CHUNK_SIZE
+
+
 @pytest.mark.parametrize("name", ["3rps", "stewart", "3rrr"])
 def test_single_poses_agree(mechanisms, name):
     """``solve_pose(...).dexterity()``, cold and warm, and the forward problem, on both paths."""

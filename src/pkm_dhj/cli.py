@@ -341,7 +341,7 @@ def cmd_kappa(args) -> int:
 def cmd_sweep(args) -> int:
     from .grid import parse_axis
     from .results import figures_of_merit, save
-    from .workspace import CHUNK_SIZE, sweep, sweep_poses
+    from .workspace import sweep, sweep_poses
 
     if str(args.output).lower().rstrip("/").endswith(".zarr"):
         return study_cli.sweep_to_zarr(args)
@@ -352,11 +352,9 @@ def cmd_sweep(args) -> int:
     mech = load_model(args)
     spec = _spec(mech, args)
     if args.poses:
-        ds = sweep_poses(
-            mech, read_poses(mech, args.poses), spec, chunk_size=args.chunk or CHUNK_SIZE, progress=args.progress
-        )
+        ds = sweep_poses(mech, read_poses(mech, args.poses), spec, chunk_size=args.chunk, progress=args.progress)
     else:
-        ds = sweep(mech, axes, spec, chunk_size=args.chunk or CHUNK_SIZE, workers=args.workers, progress=args.progress)
+        ds = sweep(mech, axes, spec, chunk_size=args.chunk, workers=args.workers, progress=args.progress)
     ds.attrs["command"] = "pkm-dhj " + " ".join(args.argv)
     save(ds, args.output)
     merit = figures_of_merit(ds)

@@ -42,7 +42,6 @@ from .analysis import STATUS
 from .errors import ModelError, OptionError, PkmError
 from .grid import Axis
 from .units import ANGLE_UNITS, LENGTH_UNITS, parse_quantity, unit_of
-from .workspace import CHUNK_SIZE
 
 if TYPE_CHECKING:
     from .analysis import DhjSpec
@@ -225,7 +224,8 @@ class Study:
         maps: what is kept per cell: ``"all"`` (a sweep: every variable of a
             sweep dataset), ``"kappa"`` (kappa and status) or ``"none"`` (merits only).
         block: the block (chunk) shape over the workspace grid.
-        chunk_size: poses solved in one batch inside a block.
+        chunk_size: poses solved in one batch inside a block (None: the solver path's default,
+            :func:`pkm_dhj.workspace.batch_size`).
     """
 
     mech: Mechanism
@@ -235,7 +235,7 @@ class Study:
     spec_options: Mapping[str, Any] = field(default_factory=dict)
     maps: str = "kappa"
     block: tuple[int, ...] = ()
-    chunk_size: int = CHUNK_SIZE
+    chunk_size: int | None = None
 
     @property
     def model_digest(self) -> str:
@@ -342,7 +342,7 @@ def make_study(
     spec_options: Mapping[str, Any] | None = None,
     maps: str = "kappa",
     block_poses: int = BLOCK_POSES,
-    chunk_size: int = CHUNK_SIZE,
+    chunk_size: int | None = None,
 ) -> Study:
     """A checked study: the design arguments declared by the model, the first design loaded, the grid checked.
 
@@ -352,7 +352,8 @@ def make_study(
         grid: workspace grid axes (:class:`~pkm_dhj.grid.Axis` or ``"z=536.4mm:736.4mm:5"``).
         args: design arguments held fixed; load_options: keywords of :func:`pkm_dhj.load`;
         spec_options: keywords of :func:`pkm_dhj.make_spec`; maps: ``"all"``,
-        ``"kappa"`` or ``"none"``; block_poses: poses per task; chunk_size: poses per solver batch.
+        ``"kappa"`` or ``"none"``; block_poses: poses per task; chunk_size: poses per solver batch
+        (default: the solver path's).
 
     Raises:
         OptionError, CoordinateError, ModelError: naming the model file and the argument or axis.
@@ -366,7 +367,7 @@ def make_study(
     fixed = dict(args or {})
     if design_axes:
         check_params(str(model), design_axes, fixed)
-    if int(block_poses) < 1 or int(chunk_size) < 1:
+    if int(block_poses) < 1 or (chunk_size is not None and int(chunk_size) < 1):
         raise OptionError(f"poses per task and per batch must be positive, got {block_poses} and {chunk_size}")
     first = {p.name: float(p.values[0]) for p in design_axes}
     mech = load(model, args={**fixed, **first} or None, **dict(load_options or {}))
@@ -374,7 +375,16 @@ def make_study(
     options = dict(spec_options or {})
     make_spec(mech, **options)  # refuse bad J_pa options before any work
     shape = tuple(len(a.values) for a in axes)
-    return Study(mech, design_axes, axes, fixed, options, maps, block_shape(shape, int(block_poses)), int(chunk_size))
+    return Study(
+        mech,
+        design_axes,
+        axes,
+        fixed,
+        options,
+        maps,
+        block_shape(shape, int(block_poses)),
+        None if chunk_size is None else int(chunk_size),
+    )
 
 
 # ----- the tasks ---------------------------------------------------------------------
@@ -392,7 +402,7 @@ class BlockJob:
     load_options: tuple
     spec_options: tuple
     axes: tuple[Axis, ...]
-    chunk_size: int
+    chunk_size: int | None
     maps: str
 
     @property

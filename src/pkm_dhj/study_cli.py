@@ -22,6 +22,8 @@ from .study import BLOCK_POSES, MERITS, Study, best_design, design_text, merits,
 
 def run_options(p) -> None:
     """How a sweep or a study runs: ``--workers``, ``--scheduler``, ``--block``, ``--chunk``, progress, ``--json``."""
+    from .workspace import CHUNK_SIZE, COMPILED_CHUNK_SIZE
+
     p.add_argument("--workers", type=positive_int, default=1, help="processes to use (default 1: this one)")
     p.add_argument(
         "--scheduler",
@@ -34,7 +36,12 @@ def run_options(p) -> None:
         default=None,
         help=f"poses per task and per stored chunk of a Zarr store (default {BLOCK_POSES})",
     )
-    p.add_argument("--chunk", type=positive_int, default=None, help="poses solved per batch")
+    p.add_argument(
+        "--chunk",
+        type=positive_int,
+        default=None,
+        help=f"poses solved per batch (default {COMPILED_CHUNK_SIZE} on the compiled path, {CHUNK_SIZE} on numpy's)",
+    )
     p.add_argument("--progress", dest="progress", action="store_true", default=None, help="show a progress bar")
     p.add_argument("--no-progress", dest="progress", action="store_false", help="hide the progress bar")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -81,7 +88,6 @@ def _study(args, params, maps: str) -> Study:
     from .engine import check_options
     from .grid import parse_axis
     from .study import make_study
-    from .workspace import CHUNK_SIZE
 
     check_options(args.workers, args.scheduler)
     axes = [_in_file(args.model, parse_axis, text) for text in args.grid]
@@ -100,7 +106,7 @@ def _study(args, params, maps: str) -> Study:
         spec_options,
         maps=maps,
         block_poses=args.block or BLOCK_POSES,
-        chunk_size=args.chunk or CHUNK_SIZE,
+        chunk_size=args.chunk,
     )
 
 

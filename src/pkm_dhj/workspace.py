@@ -15,8 +15,10 @@ slice is swept the same way along its own shortest axis, down to a line of
 poses solved by continuation from the reference configuration.  A cell whose
 Newton solve fails, or moves a joint by more than one step limit from its
 prediction, is redone by continuation from q = 0.  Poses are solved and
-evaluated in batches of ``chunk_size`` (1024), so working memory is bounded by
-the batch; the result arrays take about ``8 (f + ndof + 9)`` bytes per pose.
+evaluated in batches of ``chunk_size`` (by default 1024 on the numpy path, 4096
+on the compiled one, whose per-batch cost is Python's and so worth spreading
+over more poses), so working memory is bounded by the batch; the result arrays
+take about ``8 (f + ndof + 9)`` bytes per pose.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ if TYPE_CHECKING:
     from .mechanism import Mechanism
 
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
+COMPILED_CHUNK_SIZE = 4096  # ... on the compiled path (a batch's Python costs ~0.1 ms whatever its size)
 JUMP_LIMIT = 1.0  # a warm start that moves a joint by more than one Newton step limit is redone by continuation
 SWEEP_TOL = 1e-12  # closure residual accepted in sweeps [m or rad], times max(1, model size): that of single poses
 
@@ -51,7 +54,7 @@ class _Sweeper:
         mech: Mechanism,
         spec: DhjSpec,
         axes: list[Axis],
-        chunk_size: int,
+        chunk_size: int | None,
         progress,
         tol: float | None = None,
         poses: np.ndarray | None = None,
@@ -61,7 +64,6 @@ class _Sweeper:
         self.tol = SWEEP_TOL * max(1.0, mech.length_scale) if tol is None else tol
         self.sys = system(mech, "inverse")
         self.mode = reference_mode(mech, spec)  # sign of det(J_pa) in the reference configuration's mode
-        self.chunk_size = chunk_size
         self.progress = progress
         shape = tuple(len(a.values) for a in axes)
         self.shape = shape
@@ -76,6 +78,7 @@ class _Sweeper:
         from . import compiled
 
         self.warm = compiled.warm_batches(self, JUMP_LIMIT)  # the compiled warm batches, where they apply
+        self.chunk_size = batch_size(chunk_size, self.warm is not None)
 
     def task_values(self, flat_index: np.ndarray) -> np.ndarray:
         """Task coordinates (n, f) of cells given by flat index: grid points, or rows of the pose list."""
@@ -257,7 +260,15 @@ def _run_block(args):
     return sweep_arrays(mech, spec, axes, chunk_size)
 
 
-def sweep_arrays(mech: Mechanism, spec: DhjSpec, axes: list[Axis], chunk_size: int = CHUNK_SIZE):
+def batch_size(chunk_size: int | None, compiled: bool) -> int:
+    """Poses per solver batch: ``chunk_size``, or by default :data:`CHUNK_SIZE` on the numpy path and
+    :data:`COMPILED_CHUNK_SIZE` on the compiled one."""
+    if chunk_size is not None:
+        return int(chunk_size)
+    return COMPILED_CHUNK_SIZE if compiled else CHUNK_SIZE
+
+
+def sweep_arrays(mech: Mechanism, spec: DhjSpec, axes: list[Axis], chunk_size: int | None = None):
     """The result arrays of a sweep over the grid of ``axes``, without a dataset or a progress bar.
 
     Returns ``(kappa, singular_values, status, residual, joints, pose)``, flat
@@ -272,7 +283,7 @@ def sweep(
     mech: Mechanism,
     axes,
     spec: DhjSpec | None = None,
-    chunk_size: int = CHUNK_SIZE,
+    chunk_size: int | None = None,
     workers: int = 1,
     progress: bool | None = None,
 ):
@@ -284,7 +295,8 @@ def sweep(
             ``"z=536.4mm:736.4mm:21"``), one per task coordinate, in the order of
             the dataset's dimensions.
         spec: how J_pa is formed (default: the model's, see :func:`make_spec`).
-        chunk_size: largest number of poses solved in one batch.
+        chunk_size: largest number of poses solved in one batch (default: 1024 on the numpy path, 4096
+            on the compiled one).
         workers: processes to use (the last axis is split between them).
         progress: show a progress bar (default: when stderr is a terminal).
     """
@@ -293,7 +305,7 @@ def sweep(
         for a in axes
     ]
     check_axes(mech, axes)
-    if int(chunk_size) < 1 or int(workers) < 1:
+    if (chunk_size is not None and int(chunk_size) < 1) or int(workers) < 1:
         raise CoordinateError(f"chunk_size and workers must be positive, got {chunk_size} and {workers}")
     spec = spec or make_spec(mech)
     shape = tuple(len(a.values) for a in axes)
@@ -404,7 +416,7 @@ def sweep_poses(
     mech: Mechanism,
     poses: np.ndarray,
     spec: DhjSpec | None = None,
-    chunk_size: int = CHUNK_SIZE,
+    chunk_size: int | None = None,
     progress: bool | None = None,
 ):
     """kappa(J_pa) at an explicit list of task poses (P, f) [SI], in ``mech.task`` order.

@@ -94,11 +94,11 @@ class WarmBatches:
         return guess, done.copy()
 
     def _outputs(self, n: int) -> tuple:
-        """The solve kernel's outputs for a batch of n poses: the arrays of the last batch of that size, reused
-        (fresh arrays of several megabytes per batch cost a page fault per page written)."""
-        if self._last is None or len(self._last[3]) != n:
+        """The solve kernel's outputs for a batch of n poses: leading slices of arrays kept for the largest batch
+        so far (fresh arrays of several megabytes per batch cost a page fault per page written)."""
+        if self._last is None or len(self._last[3]) < n:
             self._last = _outputs(self.cache, n)
-        return self._last
+        return tuple(a[:n] for a in self._last)
 
     @staticmethod
     def _put(idx, arrays, fk, residual, done, violation, solved: SolveResult) -> None:
