@@ -128,9 +128,9 @@ def test_sweeps_run_the_compiled_batches(mechanisms, monkeypatch):
     counts = {"batches": 0, "redone": 0}
     solve, put = sweeps.WarmBatches.solve, sweeps.WarmBatches._put
 
-    def counted_solve(self, cells, guess, cold):
+    def counted_solve(self, cells, guess, cold, carry):
         counts["batches"] += 1
-        return solve(self, cells, guess, cold)
+        return solve(self, cells, guess, cold, carry)
 
     def counted_put(idx, *args):
         counts["redone"] += len(idx)
@@ -148,6 +148,26 @@ def test_sweeps_run_the_compiled_batches(mechanisms, monkeypatch):
         assert counts["batches"] == 0
 
 
+@pytest.mark.parametrize("name", ["3rps", "stewart", "delta", "3rrr", "spm"])
+def test_carried_prediction_errors_leave_a_sweep_unchanged(mechanisms, name, monkeypatch):
+    """A sweep past the workspace whose poses start from their predictions moved by their line neighbours'
+    prediction errors (the default) has the statuses, kappa, joints and poses of the same sweep without."""
+    from pkm_dhj.workspace import _Sweeper
+
+    mech = mechanisms[name]
+    carried = sweep(mech, GRIDS[name], progress=False)
+    solve_cells = _Sweeper.solve_cells
+
+    def without(self, cells, start, cold=None, line=1):
+        return solve_cells(self, cells, start, cold, 1)
+
+    monkeypatch.setattr(_Sweeper, "solve_cells", without)
+    plain = sweep(mech, GRIDS[name], progress=False)
+    assert np.array_equal(carried["status"].values, plain["status"].values), name
+    for variable in ("kappa", "singular_values", "joints", "pose"):
+        _close(carried[variable].values, plain[variable].values, f"{name} {variable}")
+
+
 def test_batch_sizes_leave_a_sweep_unchanged(mechanisms, monkeypatch):
     """Batches that do not divide the slices (the solve kernel's outputs reused as leading slices of the
     largest batch's) give the default batches' sweep; the default batch size is the path's."""
@@ -158,9 +178,9 @@ def test_batch_sizes_leave_a_sweep_unchanged(mechanisms, monkeypatch):
     sizes: list[int] = []
     solve = sweeps.WarmBatches.solve
 
-    def recorded(self, cells, guess, cold):
+    def recorded(self, cells, guess, cold, carry):
         sizes.append(len(cells))
-        return solve(self, cells, guess, cold)
+        return solve(self, cells, guess, cold, carry)
 
     monkeypatch.setattr(sweeps.WarmBatches, "solve", recorded)
     default = sweep(mech, GRIDS["3rps"], progress=False)

@@ -235,3 +235,48 @@ def test_batch_take_put_concatenate(mechanisms):
     target.put(np.array([0]), ref)
     assert np.array_equal(target.state.theta[0], ref.state.theta[0]) and (target.state.theta[1] == 7.0).all()
     assert len(PoseState(np.zeros((3, 2)), np.zeros((3, 3, 3)), np.zeros((3, 3)), np.zeros((3, 3)))) == 3
+
+
+def test_the_convergence_rule():
+    """``solve.converged``: below refine x tol at once; below tol (or the CAD stall tolerance) once a step no
+    longer halves the residual; below tol at the last iteration; refine = 1 is the plain test."""
+    from pkm_dhj.solve import converged
+
+    err = np.array([5e-15, 5e-13, 5e-13, 2e-12, 2e-12, np.nan])
+    before = np.array([1e-8, 6e-13, 1e-8, 3e-12, 3e-12, 1e-3])
+    assert converged(err, None, 1e-12, 0.0, 0.01, False).tolist() == [True] + [False] * 5
+    assert converged(err, before, 1e-12, 0.0, 0.01, False).tolist() == [True, True, False, False, False, False]
+    assert converged(err, before, 1e-12, 0.0, 0.01, True).tolist() == [True, True, True, False, False, False]
+    assert converged(err, before, 1e-12, 1e-11, 0.01, False).tolist() == [True, True, False, True, True, False]
+    assert converged(err, before, 1e-12, 0.0, 1.0, False).tolist() == [True, True, True, False, False, False]
+
+
+@pytest.mark.parametrize("which", ["compiled", "numpy"])
+def test_newton_goes_on_below_the_tolerance(mechanisms, which):
+    """Poses solved to the refined residual: kappa of a sweep of the 3-RRR (its kappa the most sensitive to the
+    residual of the bundled models: 5e-11 off at a residual just below the tolerance) equals that of the same
+    sweep solved to a hundredth of the tolerance, to 1e-12; and a model whose closures hold only to ~2e-13 (the
+    spherical manipulator) is still solved, its residuals accepted where Newton stalls."""
+    from pkm_dhj.grid import parse_axis
+    from pkm_dhj.workspace import _Sweeper
+
+    for name, grid in (
+        ("3rrr", ["x=-0.2:0.2:7", "y=-0.2:0.2:7", "yaw=0:40deg:3"]),
+        ("spm", ["roll=-1.2:1.2:6", "pitch=-1.2:1.2:6", "yaw=-1:1:3"]),
+    ):
+        mech = mechanisms[name]
+        axes = [parse_axis(a) for a in grid]
+        tol = 1e-12 * max(1.0, mech.length_scale)
+        with compiled.disabled() if which == "numpy" else nullcontext():
+            default = _Sweeper(mech, make_spec(mech), axes, None, None)
+            default.run()
+            fine = _Sweeper(mech, make_spec(mech), axes, None, None, tol=tol / 100)
+            fine.run()
+        ok = default.status == 0
+        assert ok.sum() >= 30 and (default.residual[ok] < tol).all(), name
+        if name == "3rrr":
+            assert np.array_equal(default.status, fine.status)
+            rel = np.abs(default.kappa[ok] - fine.kappa[ok]) / fine.kappa[ok]
+            assert rel.max() < 1e-12, rel.max()
+        else:
+            assert np.median(default.residual[ok]) > tol / 100  # (the floor this case is about)

@@ -190,7 +190,7 @@ def _homotopy(
         left = 1.0 - k / steps
         closures = [_shifted(c, left * r, left * t) for c, (r, t) in zip(mech.closures, offsets)]
         step_system = PoseSystem(replace(mech, closures=closures), "velocity")
-        state = step_system.solve(state, max_iter=20, tol=1e-6 * max(1.0, mech.length_scale)).state
+        state = step_system.solve(state, max_iter=20, tol=1e-6 * max(1.0, mech.length_scale), refine=1.0).state
     return system.solve(state, max_iter=60, tol=tol, stall_tol=stall).state
 
 

@@ -39,6 +39,7 @@ if TYPE_CHECKING:
 MAX_STEP_ANGLE = 0.3  # [rad] largest change of an angle per iteration
 MAX_STEP_LENGTH = 0.3  # [length_scale] largest change of a length per iteration
 MAX_CONTINUATION_STEPS = 200  # continuation steps at most (30 deg or 10 % of the model size each)
+REFINE = 0.01  # Newton goes on below the accepted residual, while it halves it, down to this fraction of it
 
 
 class PoseSystem:
@@ -267,26 +268,37 @@ class PoseSystem:
 
     # ----- Newton ------------------------------------------------------------
     def solve(
-        self, state: PoseState, max_iter: int = 40, tol: float | None = None, stall_tol: float | None = None
+        self,
+        state: PoseState,
+        max_iter: int = 40,
+        tol: float | None = None,
+        stall_tol: float | None = None,
+        refine: float = REFINE,
     ) -> SolveResult:
         """Drive the residuals of ``state`` (modified in place) to zero.
 
         Damped Gauss-Newton; once the residual falls quadratically the last
-        Jacobian is reused for the final (chord) steps.
+        Jacobian is reused for the final (chord) steps.  A pose is solved when
+        its largest residual is below ``refine * tol``, or below ``tol`` (or
+        ``stall_tol``) once a step no longer halves it (:func:`converged`): a
+        residual just under ``tol`` would leave kappa wrong in its eleventh digit,
+        and one step more (from there a chord step) takes it to rounding.
 
         Args:
             state: starting poses; on return, the solved poses.
-            max_iter: iteration limit.
+            max_iter: iteration limit (at the last iteration a residual below ``tol`` is accepted).
             tol: largest accepted residual [m or rad] (default ``self.tol``).
             stall_tol: a residual below it is accepted too once Newton stops reducing it (a least-squares
                 solution: closures of a CAD model that hold only to its round-off); default
                 ``self.stall_tol``, 0 for models whose closures hold exactly.
+            refine: the residual aimed at, as a fraction of ``tol`` (1: stop as soon as it is below ``tol``,
+                for the intermediate steps of a continuation).
         """
         tol = self.tol if tol is None else tol
         stall_tol = self.stall_tol if stall_tol is None else stall_tol
         from . import compiled
 
-        fast = compiled.solve(self, state, max_iter, tol, stall_tol)
+        fast = compiled.solve(self, state, max_iter, tol, stall_tol, refine)
         if fast is not None:
             return fast
         n = state.theta.shape[0]
@@ -303,9 +315,7 @@ class PoseSystem:
         previous = None
         for iterations in range(1, max_iter + 1):
             err = np.abs(r).max(axis=1) if r.shape[1] else np.zeros(len(active))
-            ok = err < tol
-            if stall_tol > 0 and previous is not None:
-                ok |= (err < stall_tol) & (err > 0.5 * previous)
+            ok = converged(err, previous, tol, stall_tol, refine, iterations == max_iter)
             residual[active] = err
             worst[active] = np.abs(r).argmax(axis=1) if r.shape[1] else 0
             if ok.any():
@@ -511,7 +521,10 @@ class PoseSystem:
             self.set_targets(state, start + delta * (k / steps))
             final = k == steps
             result = self.solve(
-                state, tol=tol if final else 1e-6 * max(1.0, self.mech.length_scale), max_iter=40 if final else 12
+                state,
+                tol=tol if final else 1e-6 * max(1.0, self.mech.length_scale),
+                max_iter=40 if final else 12,
+                refine=REFINE if final else 1.0,
             )
             state = result.state
         assert result is not None  # steps >= 1
@@ -579,6 +592,23 @@ class PoseSystem:
             self.set_task(state, values)
         else:
             self.set_actuators(state, values)
+
+
+def converged(
+    err: np.ndarray, previous: np.ndarray | None, tol: float, stall_tol: float, refine: float, last: bool
+) -> np.ndarray:
+    """Which poses Newton has solved (the rule of :meth:`PoseSystem.solve`; ``compiled.pose.converged`` for one
+    pose): a largest residual ``err`` below ``refine * tol``; below ``tol`` (or ``stall_tol``, where larger)
+    once the last step did not halve it (``previous``: the residuals before that step, None before the first;
+    with ``refine`` = 1 only a positive ``stall_tol`` counts there); below ``tol`` at the ``last`` iteration.
+    """
+    ok = err < refine * tol
+    plateau = max(tol, stall_tol) if refine < 1.0 else stall_tol
+    if plateau > 0 and previous is not None:
+        ok |= (err < plateau) & (err > 0.5 * previous)
+    if last:
+        ok |= err < tol
+    return ok
 
 
 def continuation_steps(delta: np.ndarray, scale: np.ndarray) -> int:

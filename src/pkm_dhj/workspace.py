@@ -90,13 +90,16 @@ class _Sweeper:
             values[:, self.mech.task.index(axis.name)] = axis.values[idx]
         return values
 
-    def solve_cells(self, cells: np.ndarray, start: PoseState | None, cold: np.ndarray | None = None):
+    def solve_cells(self, cells: np.ndarray, start: PoseState | None, cold: np.ndarray | None = None, line: int = 1):
         """Solve the given flat cells from ``start``; ``cold`` cells (or all, without start) from q = 0.
 
-        ``start``: the caller's own poses (solved in place where one batch takes them all).
+        ``start``: the caller's own poses (solved in place where one batch takes them all); ``line``: the
+        cells run along grid lines of this many cells (consecutive cells of a line are neighbours: the
+        compiled path carries a prediction's error over to the next cell of its line).
         Returns the solved states and which of them are valid starting points.
         """
         states, valid = [], []
+        carry = np.arange(len(cells)) % max(int(line), 1) != 0
         for lo in range(0, len(cells), self.chunk_size):
             part = slice(lo, lo + self.chunk_size)
             n = len(cells[part])
@@ -105,16 +108,16 @@ class _Sweeper:
             else:
                 guess = start if n == len(cells) else start.take(part)
                 cold_part = np.zeros(n, bool) if cold is None else cold[part]
-            st, ok = self._solve(cells[part], guess, cold_part)
+            st, ok = self._solve(cells[part], guess, cold_part, carry[part])
             states.append(st)
             valid.append(ok)
             if self.progress is not None:
                 self.progress.update(n)
         return PoseState.concatenate(states), np.concatenate(valid)
 
-    def _solve(self, cells: np.ndarray, guess: PoseState, cold: np.ndarray):
+    def _solve(self, cells: np.ndarray, guess: PoseState, cold: np.ndarray, carry: np.ndarray):
         if self.warm is not None and not cold.all():
-            return self.warm.solve(cells, guess, cold)
+            return self.warm.solve(cells, guess, cold, carry)
         values = self.task_values(cells)
         sys = self.sys
         if cold.all():
@@ -178,7 +181,8 @@ class _Sweeper:
         history = [first]  # the last four solved slices with their validity, oldest first
         for k in range(1, cells.shape[0]):
             guess, cold_k = _extrapolate(history, self.sys)
-            history = history[-3:] + [self.solve_cells(cells[k].ravel(), guess, cold_k)]
+            line = cells.shape[-1]  # (the lines of a slice run along its last axis)
+            history = history[-3:] + [self.solve_cells(cells[k].ravel(), guess, cold_k, line)]
             if collect:
                 kept.append(history[-1])
         if not collect:

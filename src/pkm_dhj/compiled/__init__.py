@@ -203,7 +203,9 @@ def _outputs(cache: dict[str, Any], n: int) -> tuple:
     )
 
 
-def solve(sys: PoseSystem, state: PoseState, max_iter: int, tol: float, stall_tol: float) -> SolveResult | None:
+def solve(
+    sys: PoseSystem, state: PoseState, max_iter: int, tol: float, stall_tol: float, refine: float
+) -> SolveResult | None:
     """``PoseSystem.solve`` on the compiled path; None where it does not apply (the caller runs numpy)."""
     cache = _system_cache(sys)
     if cache is None:
@@ -212,7 +214,7 @@ def solve(sys: PoseSystem, state: PoseState, max_iter: int, tol: float, stall_to
 
     arrays = _arrays(state)
     out = _outputs(cache, state.theta.shape[0])
-    iterations = newton(cache["tables"], arrays, float(tol), float(stall_tol), int(max_iter), out)
+    iterations = newton(cache["tables"], arrays, float(tol), float(stall_tol), float(refine), int(max_iter), out)
     _write_back(state, arrays)
     return _result(sys, cache, state, out, int(iterations))
 
@@ -227,7 +229,7 @@ def continue_from(
     cache = _system_cache(sys)
     if cache is None:
         return None
-    from ..solve import continuation_steps
+    from ..solve import REFINE, continuation_steps
     from .pose import continuation
 
     delta = values - start
@@ -245,6 +247,7 @@ def continue_from(
         float(sys.tol if tol is None else tol),
         cache["step tol"],
         float(sys.stall_tol),
+        REFINE,
         out,
     )
     _write_back(state, arrays)

@@ -42,6 +42,9 @@ ROT_NONE, ROT_FULL, ROT_AXIS, ROT_NORMAL = 0, 1, 2, 3
 # factor kinds of the Newton step
 # (NORMAL and MINNORM: Cholesky factors of the damped Gram matrix; the _LU kinds: its LU, where Cholesky failed)
 SQUARE, NORMAL, MINNORM, BLOCK, NORMAL_LU, MINNORM_LU = 0, 1, 2, 3, 4, 5
+# a sweep's pose starts from its prediction moved by its neighbour's prediction error where that error moves no
+# unknown by more than this many Newton step limits (:func:`warm_newton`)
+CARRY_LIMIT = 0.5
 
 
 @njit(**INLINE)
@@ -667,6 +670,18 @@ def is_flipped(t, R_state, p_state, R, p, w) -> bool:
 
 
 @njit(**INLINE)
+def converged(e, e_prev, stepped, tol, stall_tol, refine, last) -> bool:
+    """Whether one pose is solved, its largest residual ``e`` (``e_prev`` before the last step, where
+    ``stepped``): ``pkm_dhj.solve.converged``, the rule of both paths."""
+    if e < refine * tol:
+        return True
+    plateau = max(tol, stall_tol) if refine < 1.0 else stall_tol
+    if plateau > 0.0 and stepped and e < plateau and e > 0.5 * e_prev:
+        return True
+    return last and e < tol
+
+
+@njit(**INLINE)
 def max_abs(r) -> tuple[float, int]:
     """Largest |r_k| and its first index, NaN (and its index) if any entry is NaN; (0, 0) when empty."""
     best, at = 0.0, 0
@@ -750,12 +765,13 @@ def base_kind(t) -> int:
 
 
 @njit(**KERNEL)
-def newton(t, state, tol, stall_tol, max_iter, out) -> int:
+def newton(t, state, tol, stall_tol, refine, max_iter, out) -> int:
     """Damped Gauss-Newton on a batch of poses (``PoseSystem.solve``), in place; returns the iterations.
 
     ``state``: the poses (theta, R, p, angles), solved in place.  A pose leaves when its
-    largest residual is below ``tol`` (or below ``stall_tol`` once Newton stops
-    reducing it, for models that close only to a CAD tolerance).  The first two
+    largest residual is below ``refine * tol``, or below ``tol`` (``stall_tol``, for
+    models that close only to a CAD tolerance, where larger) once a step no longer
+    halves it (:func:`converged`).  The first two
     iterations of a pose decide nothing over the batch and run pose by pose
     (:func:`first_steps`); the poses left then iterate in lock step
     (:func:`newton_rest`), where the last Jacobians are reused (chord steps)
@@ -763,25 +779,57 @@ def newton(t, state, tol, stall_tol, max_iter, out) -> int:
     solver.  ``out``: the placements at the solved poses (R, p, axes), the residual and the
     index of the worst equation, converged (``done``) and ``flipped`` flags.
     """
-    t = byref(t)
+    return newton_batch(byref(t), state, np.zeros(0, np.bool_), (tol, stall_tol, refine), max_iter, out)
+
+
+@njit(**KERNEL)
+def warm_newton(t, state, values, carry, tol, stall_tol, refine, out) -> int:
+    """Newton from a sweep's predictions (``workspace._Sweeper._solve``): each pose's targets set to
+    ``values`` (n, f), then :func:`newton`'s iterations (at most 40), where a pose that ``carry`` marks as the
+    next along a grid line after the previous one starts from its prediction moved by the previous pose's
+    prediction error (its unknowns after its first steps, converged or one Newton step on, less their
+    predicted values) where that error moves no unknown by more than :data:`CARRY_LIMIT` step limits.  A
+    prediction extrapolated along the sweep misses by nearly the same amount at neighbouring cells: on the
+    first slices after a sweep's start (constant and linear predictions), and on coarse grids, a Newton step
+    or two fewer.
+    """
+    tr = byref(t)
+    theta, R_s, p_s, angles = unowned(state)
+    values = unowned(values)
+    for i in range(theta.shape[0]):
+        set_targets(tr, values[i], theta[i], R_s[i], angles[i], p_s[i])
+    return newton_batch(tr, state, carry, (tol, stall_tol, refine), 40, out)
+
+
+@njit(**ALLOC)
+def newton_batch(t, state, carry, tols, max_iter, out) -> int:
+    """:func:`newton` with its scratch arrays (the kernels' shared body); ``tols``: tol, stall_tol and refine;
+    ``carry``: see :func:`warm_newton` (empty: no pose moved)."""
+    tol, stall_tol, refine = tols
     n = state[0].shape[0]
     base = base_kind(t)
     work = make_work(t.n_unknowns)
     scratch = make_newton_scratch(n, t, base)
     one = make_newton_scratch(1, t, base)
+    shift = np.empty((2, t.n_unknowns))
     w, s, s1 = byref(work), byref(scratch), byref(one)
-    iterations = newton_loop(t, unowned(state), unowned(out), tol, stall_tol, max_iter, base, w, s, s1)
+    loop_state, loop_out = unowned(state), unowned(out)
+    iterations = newton_loop(
+        t, loop_state, loop_out, tol, stall_tol, refine, max_iter, base, w, s, s1, carry, shift
+    )  # fmt: skip
     # the arrays behind the unowned aliases stay alive up to here
-    return iterations + 0 * (work.t1.size + scratch.J.size + one.J.size)
+    return iterations + 0 * (work.t1.size + scratch.J.size + one.J.size + shift.size)
 
 
 NewtonScratch = namedtuple("NewtonScratch", "r J A piv Ab pivb kinds err prev active step y")
 
 
 @njit(**JIT)
-def newton_loop(t, state, out, tol, stall_tol, max_iter, base, w, s, s1) -> int:
+def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s, s1, carry, shift) -> int:
     """The iterations of :func:`newton` over the batch (no allocation, no reference counting); ``s``: its
-    :data:`NewtonScratch`, ``s1``: one pose's, ``base``: the factor kind of the system.
+    :data:`NewtonScratch`, ``s1``: one pose's, ``base``: the factor kind of the system; ``carry`` (n,) or
+    empty: see :func:`warm_newton`; ``shift`` (2, n_unknowns): work space (a pose's predicted unknowns and
+    its prediction error).
 
     A pose's first steps work in ``s1`` (in cache); only a pose that goes on copies its residuals and factors
     into ``s`` (so the batch's factor arrays are not written, nor their pages touched, where every pose
@@ -804,13 +852,23 @@ def newton_loop(t, state, out, tol, stall_tol, max_iter, base, w, s, s1) -> int:
         return 0
     iterations = 1
     left = 0
+    carrying = carry.shape[0] > 0
+    predicted, error = shift[0], shift[1]
+    carried = False  # whether ``error`` holds the previous pose's prediction error, small enough to carry
     for i in range(n):
         flipped[i] = False
         b = i if base == BLOCK else 0
+        if carrying:
+            read_unknowns(t, theta[i], p_s[i], angles[i], predicted)
+            if carried and carry[i]:
+                update(t, theta[i], R_s[i], p_s[i], angles[i], error, w)
         stop, ok, e, at, e_prev, kind = first_steps(
             t, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], r1, J1, A1, piv1, Ab1, pivb1, tol,
-            stall_tol, max_iter, base, w, step, y,
+            stall_tol, refine, max_iter, base, w, step, y,
         )  # fmt: skip
+        if carrying:
+            # (a pose that goes on has made a Newton step: its error is already the prediction's to second order)
+            carried = (stop == 0 or ok) and prediction_error(t, theta[i], p_s[i], angles[i], predicted, error)
         residual[i] = e
         worst[i] = at
         done[i] = ok
@@ -824,12 +882,45 @@ def newton_loop(t, state, out, tol, stall_tol, max_iter, base, w, s, s1) -> int:
         elif stop > iterations:
             iterations = stop
     if left:
-        iterations = newton_rest(t, state, out, tol, stall_tol, max_iter, base, w, s)
+        iterations = newton_rest(t, state, out, tol, stall_tol, refine, max_iter, base, w, s)
     for i in range(n):
         if done[i] and is_flipped(t, R_s[i], p_s[i], fkR[i], fkp[i], w):
             done[i] = False
             flipped[i] = True
     return iterations
+
+
+@njit(**INLINE)
+def read_unknowns(t, theta, p_state, angles, x) -> None:
+    """The unknowns of one pose in Newton's columns (x, n_unknowns): its free joints, positions and angles
+    (0 for the columns of a local rotation, which has no coordinates: a prediction error of none is carried)."""
+    free_dofs, pos_coord, pos_cols, rot_cols, free_angles = (
+        t.free_dofs,
+        t.pos_coord,
+        t.pos_cols,
+        t.rot_cols,
+        t.free_angles,
+    )
+    for k in range(free_dofs.shape[0]):
+        x[k] = theta[free_dofs[k]]
+    for k in range(pos_cols.shape[0]):
+        x[pos_cols[k]] = p_state[pos_coord[k]]
+    for k in range(rot_cols.shape[0]):
+        x[rot_cols[k]] = 0.0 if t.local_rotation else angles[free_angles[k]]
+
+
+@njit(**JIT)
+def prediction_error(t, theta, p_state, angles, predicted, error) -> bool:
+    """A solved pose's unknowns less their ``predicted`` values, into ``error``; whether every entry is within
+    :data:`CARRY_LIMIT` step limits (and finite)."""
+    read_unknowns(t, theta, p_state, angles, error)
+    clamp = t.clamp
+    small = True
+    for k in range(error.shape[0]):
+        error[k] -= predicted[k]
+        if not abs(error[k]) <= CARRY_LIMIT * clamp[k]:
+            small = False
+    return small
 
 
 @njit(**JIT)
@@ -857,8 +948,9 @@ def copy_blocks(Ab1, pivb1, Ab, pivb) -> None:
 
 @njit(**JIT)
 def first_steps(
-    t, theta, R_s, p_s, angles, fkR, fkp, fkax, r, J, A, piv, Ab, pivb, tol, stall_tol, max_iter, base, w, step, y
-) -> tuple[int, bool, float, int, float, int]:
+    t, theta, R_s, p_s, angles, fkR, fkp, fkax, r, J, A, piv, Ab, pivb, tol, stall_tol, refine, max_iter, base, w,
+    step, y,
+) -> tuple[int, bool, float, int, float, int]:  # fmt: skip
     """Newton's first two iterations of one pose, which take no decision over the batch (no chord step can come
     before the second): the residual at the start, a step with a new Jacobian, the residual after it.
 
@@ -869,9 +961,10 @@ def first_steps(
     """
     residuals(t, theta, R_s, p_s, fkR, fkp, fkax, r, w)
     e, at = max_abs(r)
-    if e < tol or max_iter <= 1:
+    ok = converged(e, 0.0, False, tol, stall_tol, refine, max_iter <= 1)
+    if ok or max_iter <= 1:
         finish(t, R_s, p_s, angles, fkR, fkp, w)
-        return 1, e < tol, e, at, 0.0, 0
+        return 1, ok, e, at, 0.0, 0
     jacobian(t, R_s, p_s, angles, fkR, fkp, fkax, J, w)
     if base == BLOCK and block_factor(t.b_ptr, t.b_rows, t.b_cols, J, Ab, pivb):
         kind = BLOCK
@@ -885,15 +978,15 @@ def first_steps(
     residuals(t, theta, R_s, p_s, fkR, fkp, fkax, r, w)
     e_prev = e
     e, at = max_abs(r)
-    converged = e < tol or (stall_tol > 0.0 and e < stall_tol and e > 0.5 * e_prev)
-    if converged or max_iter <= 2:
+    ok = converged(e, e_prev, True, tol, stall_tol, refine, max_iter <= 2)
+    if ok or max_iter <= 2:
         finish(t, R_s, p_s, angles, fkR, fkp, w)
-        return 2, converged, e, at, e_prev, kind
+        return 2, ok, e, at, e_prev, kind
     return 0, False, e, at, e_prev, kind
 
 
 @njit(**JIT)
-def newton_rest(t, state, out, tol, stall_tol, max_iter, base, w, s) -> int:
+def newton_rest(t, state, out, tol, stall_tol, refine, max_iter, base, w, s) -> int:
     """The iterations after the second of the poses still ``active`` (their residuals, factors, ``err`` and
     ``prev`` as :func:`first_steps` left them), in lock step; returns the last iteration."""
     theta, R_s, p_s, angles = state
@@ -941,7 +1034,7 @@ def newton_rest(t, state, out, tol, stall_tol, max_iter, base, w, s) -> int:
             residual[i] = e
             worst[i] = at
             err[i] = e
-            if e < tol or (stall_tol > 0.0 and e < stall_tol and e > 0.5 * prev[i]):
+            if converged(e, prev[i], True, tol, stall_tol, refine, it >= max_iter):
                 finish(t, R_s[i], p_s[i], angles[i], fkR[i], fkp[i], w)
                 done[i] = True
                 active[i] = False
@@ -975,7 +1068,7 @@ def set_targets(t, values, theta, R_s, angles_s, p_s) -> None:
 
 
 @njit(**KERNEL)
-def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, out) -> int:
+def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, refine, out) -> int:
     """Solve by continuation from solved poses at targets ``start`` to ``start + delta`` (``continue_from``).
 
     ``steps`` equal steps; the intermediate ones to ``step_tol`` in at most 12
@@ -995,5 +1088,7 @@ def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, out) -
                 values[c] = start[i, c] + delta[i, c] * fraction
             set_targets(tr, values, theta[i], R_s[i], angles[i], p_s[i])
         final = k == steps
-        iterations = newton(t, state, tol if final else step_tol, stall_tol, 40 if final else 12, out)
+        iterations = newton(
+            t, state, tol if final else step_tol, stall_tol, refine if final else 1.0, 40 if final else 12, out
+        )
     return iterations

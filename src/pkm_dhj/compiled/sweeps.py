@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
+from ..solve import REFINE
 from . import _arrays, _float64, _outputs, _system_cache, _write_back, evaluate_arrays
 from .linalg import KERNEL, unowned
 
@@ -46,10 +47,16 @@ class WarmBatches:
         self._last: tuple | None = None
         assert STATUS[UNREACHABLE] == "unreachable" and STATUS[JOINT_LIMIT] == "joint-limit"
 
-    def solve(self, cells: np.ndarray, guess: PoseState, cold: np.ndarray) -> tuple[PoseState, np.ndarray]:
+    def solve(
+        self, cells: np.ndarray, guess: PoseState, cold: np.ndarray, carry: np.ndarray
+    ) -> tuple[PoseState, np.ndarray]:
         """``_Sweeper._solve`` of a batch predicted by ``guess`` (the caller's own arrays, solved in place):
-        stores the cells' results in the sweeper; returns the solved poses and which are valid starts."""
-        from .pose import continuation
+        stores the cells' results in the sweeper; returns the solved poses and which are valid starts.
+
+        ``carry`` (n,): the cells that follow the previous one along a grid line (its prediction error is
+        carried over, :func:`pkm_dhj.compiled.pose.warm_newton`).
+        """
+        from .pose import warm_newton
 
         sw = self.sweeper
         sys = sw.sys
@@ -58,10 +65,12 @@ class WarmBatches:
         arrays = _arrays(guess)
         predicted = arrays[0][:, self.free]
         out = self._outputs(n)
-        # the targets set, then Newton to the sweep's tolerance (a continuation of one step of length zero:
-        # ``PoseSystem.set_task`` and ``PoseSystem.solve`` in one kernel call)
+        # the targets set, then Newton to the sweep's tolerance (``PoseSystem.set_task`` and ``PoseSystem.solve``
+        # in one kernel call), each pose's prediction moved by its line neighbour's prediction error
         tol = float(sw.tol)
-        continuation(self.cache["tables"], arrays, values, np.zeros_like(values), 1, tol, tol, self.stall_tol, out)
+        carried = carry & ~cold  # (neither the cell nor the one before it cold)
+        carried[1:] &= ~cold[:-1]
+        warm_newton(self.cache["tables"], arrays, values, carried, tol, self.stall_tol, REFINE, out)
         fk, residual, done = out[:3], out[3], out[5]
         violation, redo, code = np.empty(n, np.intp), np.empty(n, np.bool_), np.empty(n, np.int8)
         low, high = sys.limit_bounds()
