@@ -151,6 +151,27 @@ def test_failed_cells_and_colour_scale_are_the_viewers(rps_sweep, tmp_path):
     assert red > 50, "the failed cells are not drawn in the failed colour"
 
 
+@pytest.mark.parametrize("which", ["stewart", "3rps"])
+def test_log_scale_ticks_are_plain_numbers(stewart_sweep, rps_sweep, tmp_path, which):
+    """A log colour scale's tick labels read 1, 10, 100 (matplotlib's own are math text, which these figures
+    show as written: ``$\\mathdefault{10^{2}}$``); over less than a decade the minor ticks carry the numbers."""
+    ds = stewart_sweep if which == "stewart" else rps_sweep
+    fig = plot_sweep(ds, tmp_path / f"{which}.png", scale="log")
+    fig.canvas.draw()
+    bar = next(ax for ax in fig.axes if ax.get_label() == "<colorbar>")
+    lo, hi = bar.get_ylim()
+    ticks = [
+        (loc, label.get_text())
+        for minor in (False, True)
+        for loc, label in zip(bar.yaxis.get_ticklocs(minor=minor), bar.yaxis.get_ticklabels(minor=minor))
+    ]
+    assert not any("$" in text or "mathdefault" in text for _, text in ticks), ticks
+    shown = [(loc, text) for loc, text in ticks if text and lo <= loc <= hi]
+    assert shown, (ticks, lo, hi)
+    for loc, text in shown:  # each label is its tick's value
+        assert float(text.replace("\u2212", "-")) == pytest.approx(loc, rel=0.02), (loc, text)
+
+
 def test_colour_scale_options_are_refused_with_their_names():
     with pytest.raises(OptionError, match="option scale"):
         colours.colour_scale([1.0, 2.0], scale="logarithmic")

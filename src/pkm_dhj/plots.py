@@ -171,6 +171,11 @@ def _finish(fig, axes, mesh, scale: ColourScale, ds, any_failed: bool, path):
     cbar = fig.colorbar(mesh, ax=list(axes), shrink=0.85)
     label = KAPPA_LABEL if ds.attrs.get("dimensionless", 1) else f"{KAPPA_LABEL} (J_pa in {ds.attrs.get('J_pa_units')})"
     cbar.set_label(label + (", log scale" if scale.log else ""))
+    if scale.log:  # plain tick labels (1, 10, 100): matplotlib's default ones are math text, shown here as written
+        from matplotlib.ticker import LogFormatter
+
+        cbar.ax.yaxis.set_major_formatter(LogFormatter())
+        cbar.ax.yaxis.set_minor_formatter(LogFormatter(labelOnlyBase=False))
     if any_failed:
         from matplotlib.lines import Line2D
 
