@@ -99,6 +99,10 @@ def test_errors_are_one_line_with_exit_code_2(capsys):
     assert "is a length" in capsys.readouterr().err
     assert main(["solve", RPS, "--actuators", "leg1_P=1deg", "leg2_P=0", "leg3_P=0"]) == 2
     assert "leg1_P" in capsys.readouterr().err
+    # a name that is no actuator, with a length: refused as no actuator (it was "is an angle")
+    assert main(["solve", RPS, "--actuators", "leg1_P=1mm", "leg2_P=0", "leg3_P=0", "leg4_P=1mm"]) == 2
+    err = capsys.readouterr().err
+    assert "leg4_P: not an actuator; the actuators are leg1_P leg2_P leg3_P" in err and "angle" not in err, err
     assert main(["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--p", "abc"]) == 2
     assert main(["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--p=-250mm"]) == 2
     assert "positive" in capsys.readouterr().err

@@ -17,10 +17,13 @@ if TYPE_CHECKING:
 
 
 def parse_values(mech: Mechanism, items) -> dict[str, float]:
-    """Actuator values, in m for prismatic and rad for revolute actuators."""
+    """Actuator values, in m for prismatic and rad for revolute actuators (a name that is no actuator is
+    refused as such, before its value's unit is read against a kind it does not have)."""
     kinds = dict(zip(mech.actuator_names, mech.actuator_kinds))
     out = {}
     for name, text in parse_assignments(items, "actuator value").items():
+        if name not in kinds:
+            raise CoordinateError(f"{name}: not an actuator; the actuators are {' '.join(mech.actuator_names)}")
         try:
             out[name] = parse_kind(text, "length" if kinds.get(name) == "prismatic" else "angle", name)
         except ValueError as exc:
