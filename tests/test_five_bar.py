@@ -216,3 +216,39 @@ def test_four_bar_inside_a_limb():
         kappa, angle = _geared_oracle(x, y)
         assert conf.dexterity().kappa == pytest.approx(kappa, rel=1e-9), (x, y)
         assert abs((conf.actuators["crank"] - angle + math.pi) % (2 * math.pi) - math.pi) < 1e-9
+
+
+def test_working_mode_is_the_elbows_side(five_bar):
+    """The working mode is read where the elbows bend: poses whose elbows are on the reference's sides are ok
+    however far the elbows turn (the platform limb's screws, read in platform axes, changed sign where elbow 1
+    had turned a right angle from the reference: (0.2, 0.46) and (0, 0.54) were refused as mode changes), and a
+    sweep's ok cells are all in the reference mode (elbows out: the classical oracle's joints and kappa; cells
+    reached with elbow 1 in were reported ok)."""
+    from pkm_dhj.errors import ModeChangeError
+    from pkm_dhj.workspace import sweep
+
+    for x, y in [(0.2, 0.40), (0.2, 0.455), (0.2, 0.46), (0.0, 0.54), (-0.2, 0.46)]:
+        kappa, angles = _oracle(x, y)
+        conf = pkm_dhj.solve_pose(five_bar, x=x, y=y)
+        assert conf.dexterity().kappa == pytest.approx(kappa, rel=1e-9), (x, y)
+    with pytest.raises(ModeChangeError):  # continuation from the reference ends with elbow 1 in
+        pkm_dhj.solve_pose(five_bar, x=-0.06, y=-0.04).dexterity()
+    ds = sweep(five_bar, ["x=-300mm:300mm:25", "y=-100mm:600mm:29"], progress=False)
+    status = ds["status"].values
+    ok = np.argwhere(status == 0)
+    assert len(ok) > 200 and (status == 7).any()  # (some cells change mode: mode-change is status 7)
+    names = list(ds["joint"].values)
+    actuated = [names.index("A1"), names.index("A2")]
+    A, _, _ = _reference()
+    checked = 0
+    for i, j in ok:
+        x, y = float(ds["x"].values[i]), float(ds["y"].values[j])
+        reach = [np.linalg.norm(np.array([x, y, 0.0]) - a) for a in A]
+        if not all(L2 - L1 + 1e-9 < d < L1 + L2 - 1e-9 for d in reach):
+            continue  # (a grid point on a fold or a stretch of a limb: singular, no elbow side)
+        checked += 1
+        kappa, angles = _oracle(x, y)
+        got = ds["joints"].values[i, j][actuated]
+        assert np.abs((got - angles + math.pi) % (2 * math.pi) - math.pi).max() < 1e-6, (x, y, got, angles)
+        assert float(ds["kappa"].values[i, j]) == pytest.approx(kappa, rel=1e-6), (x, y)
+    assert checked > 200

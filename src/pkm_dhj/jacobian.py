@@ -129,7 +129,7 @@ def limb_bases(mech: Mechanism, limb, fk: Placements, origin: np.ndarray, with_t
     Wc, Wa, conditioning = reciprocal_bases(W_closure, S_tree, limb.actuated, M)
     mode = None
     if limb.mode_basis is not None and S_tree.shape[-1]:
-        M_local = M if M is not None else limb_mode_matrix(None, S_tree, fk, mech)
+        M_local = M if M is not None else limb_mode_matrix(None, S_tree, fk, mech, limb.mode_rows)
         mode = np.sign(det(limb.mode_basis.T @ M_local)).astype(np.int8)
     Ta = Tc = None
     if with_twists:
@@ -139,40 +139,62 @@ def limb_bases(mech: Mechanism, limb, fk: Placements, origin: np.ndarray, with_t
     return LimbBases(limb.name, Ta, Wc, Tc, Wa, conditioning, mode)
 
 
-def limb_mode_matrix(W_closure: np.ndarray | None, S_tree: np.ndarray, fk: Placements, mech: Mechanism) -> np.ndarray:
+def limb_mode_matrix(
+    W_closure: np.ndarray | None,
+    S_tree: np.ndarray,
+    fk: Placements,
+    mech: Mechanism,
+    rows: tuple[int, ...] | None = None,
+) -> np.ndarray:
     """``M = W^T S`` (N, m, n_t): the limb's tree joint screws against its closure's constraint wrenches.
 
     The wrenches are along the closure frame's own axes, so M is in
-    limb-local coordinates; a limb without a closure (it carries the
-    platform) uses its screws in platform axes.  The limb's branches (an
-    elbow up or down, a knee in or out) are told apart by the sign of
-    ``det(B^T M)``, B a fixed basis of M's columns at the reference: it is
-    zero only where M loses rank, at a serial singularity of the limb.
+    limb-local coordinates.  A limb without a closure (it carries the
+    platform) uses the ``rows`` of its twists at O' that are the task
+    coordinates' rates (``Limb.mode_rows``: every task coordinate a position
+    of O', as many as the limb's joints), else its screws in platform axes.
+    The limb's branches (an elbow up or down, a knee in or out) are told apart
+    by the sign of ``det(B^T M)``, B a fixed basis of M's columns at the
+    reference.  For a square M that is zero only where M loses rank, at a
+    serial singularity of the limb; a tall M whose column space turns (a
+    platform limb's screws in platform axes turn with its joints) can also
+    meet B's complement away from one, which the task rows avoid: a five-bar's
+    working mode read on its platform limb's screws in platform axes changed
+    where its elbow turned a right angle from the reference.
     """
     if W_closure is not None:
         return np.swapaxes(W_closure, 1, 2) @ S_tree
+    if rows is not None:
+        return S_tree[:, list(rows), :]
     plat = mech.platform
     R, _ = plat.world(fk.R[:, plat.joint], fk.p[:, plat.joint])
     Rt = np.swapaxes(R, 1, 2)
     return np.concatenate([Rt @ S_tree[:, :3], Rt @ S_tree[:, 3:]], axis=1)
 
 
-def limb_mode_bases(mech: Mechanism, solved: SolveResult) -> list[np.ndarray | None]:
-    """Per limb, the basis B (m, n_t) of M's column space at a (reference) configuration; None for no joints."""
+def limb_mode_bases(mech: Mechanism, solved: SolveResult) -> list[tuple[np.ndarray | None, tuple[int, ...] | None]]:
+    """Per limb, the basis B (m, n_t) of M's column space at a (reference) configuration (None for no joints)
+    and the limb's ``mode_rows`` (where they apply and their M is regular there, see :func:`limb_mode_matrix`)."""
     origin = solved.state.p
-    out: list[np.ndarray | None] = []
+    out: list[tuple[np.ndarray | None, tuple[int, ...] | None]] = []
+    positions = ("x", "y", "z")
+    task_rows = tuple(positions.index(c) for c in mech.task) if all(c in positions for c in mech.task) else None
     for limb in mech.limbs:
         S_tree = tree_screws(mech, limb, solved.placements, origin)
         if not S_tree.shape[-1]:
-            out.append(None)
+            out.append((None, None))
             continue
         W = None
         if limb.closure is not None:
             R1, R2, p2 = _closure_frames(limb, solved.placements)
             W = limb.closure.wrenches(R1, R2, p2, origin)
-        M = limb_mode_matrix(W, S_tree, solved.placements, mech)[0]
+        rows = None
+        if W is None and task_rows is not None and len(task_rows) == S_tree.shape[-1]:
+            s = np.linalg.svd(S_tree[0][list(task_rows)], compute_uv=False)
+            rows = task_rows if s[-1] > LIMB_TOL * s[0] else None  # (regular at the reference only)
+        M = limb_mode_matrix(W, S_tree, solved.placements, mech, rows)[0]
         U, _, _ = np.linalg.svd(M, full_matrices=False)
-        out.append(U)
+        out.append((U, rows))
     return out
 
 

@@ -33,6 +33,10 @@ class Limb:
         mode_basis: (m, n_t) fixed basis, set by the loader at the reference
             configuration, on which the limb's working mode is read (see
             :func:`pkm_dhj.jacobian.limb_mode_matrix`); None until then.
+        mode_rows: for the limb that carries the platform, where every task
+            coordinate is a position of O' and the limb has as many joints: the
+            rows of its twists at O' that are the task coordinates' rates (its
+            working mode is read on that square Jacobian); None otherwise.
     """
 
     name: str
@@ -42,6 +46,7 @@ class Limb:
     actuated: int | None
     attachment: FrameRef | None
     mode_basis: np.ndarray | None = field(default=None, compare=False, repr=False)
+    mode_rows: tuple[int, ...] | None = field(default=None, compare=False, repr=False)
 
     @property
     def connectivity(self) -> int:

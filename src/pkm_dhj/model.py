@@ -350,7 +350,8 @@ class _Builder:
         if mech.topology == "limbs":  # the bases on which each limb's working mode is read
             at = structure.sample if structure.reference_singular else reference
             bases = limb_mode_bases(mech, at)
-            mech = replace(mech, limbs=[replace(limb, mode_basis=b) for limb, b in zip(mech.limbs, bases)])
+            limbs = [replace(limb, mode_basis=b, mode_rows=rows) for limb, (b, rows) in zip(mech.limbs, bases)]
+            mech = replace(mech, limbs=limbs)
         if mech.topology == "limbs" and structure.idle:
             # a limb whose joints have a motion of their own (an S-S leg's spin) has dependent screws
             spins = "; ".join(" ".join(joints) for joints in structure.idle_joints)

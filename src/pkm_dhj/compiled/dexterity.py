@@ -243,12 +243,13 @@ def limb_rows(lt, R, p, axis, R_p, origin, w) -> int:
     """
     f = lt.f
     l_ptr, l_joint, l_sign, l_kind = lt.l_ptr, lt.l_joint, lt.l_sign, lt.l_kind
-    l_closure, l_actuated, l_act_row, l_has_mode, l_mode_basis = (
+    l_closure, l_actuated, l_act_row, l_has_mode, l_mode_basis, l_mode_rows = (
         lt.l_closure,
         lt.l_actuated,
         lt.l_act_row,
         lt.l_has_mode,
         lt.l_mode_basis,
+        lt.l_mode_rows,
     )
     c_joint1, c_R1, c_p1, c_joint2, c_R2, c_p2 = lt.c_joint1, lt.c_R1, lt.c_p1, lt.c_joint2, lt.c_R2, lt.c_p2
     c_axis, c_axis2, c_u, c_v, w_ptr, w_dir, w_couple = (
@@ -311,8 +312,15 @@ def limb_rows(lt, R, p, axis, R_p, origin, w) -> int:
         row_c += n_c
         limb_sign[limb] = 0
         if l_has_mode[limb] and nt:
+            m_mode = m
             if c >= 0:
                 Ml = M
+            elif l_mode_rows[limb, 0] >= 0:  # the rows of the tree screws that are the task coordinates' rates
+                for b in range(nt):
+                    for a in range(nt):
+                        D[a, b] = S[l_mode_rows[limb, a], b]
+                Ml = D
+                m_mode = nt
             else:  # the tree screws in platform axes
                 frame_world(plat_joint, plat_R, plat_p, R, p, Rpl, ppl, Rpl, ppl)
                 for b in range(nt):
@@ -323,7 +331,7 @@ def limb_rows(lt, R, p, axis, R_p, origin, w) -> int:
             for a in range(nt):
                 for b in range(nt):
                     acc = 0.0
-                    for k in range(m):
+                    for k in range(m_mode):
                         acc += l_mode_basis[limb, k, a] * Ml[k, b]
                     Dw[a, b] = acc
             dt = det(Dw, nt, A, piv)

@@ -123,6 +123,7 @@ LimbTables = namedtuple(
         "l_act_row",
         "l_has_mode",
         "l_mode_basis",
+        "l_mode_rows",
         # closures: frames, axes and the wrench table (CSR)
         "c_joint1",
         "c_R1",
@@ -335,6 +336,7 @@ def limb_tables(mech: Mechanism, spec: DhjSpec) -> LimbTables:
     l_ptr, l_joint, l_sign, l_kind = [0], [], [], []
     l_closure, l_actuated, l_act_row, l_has_mode = [], [], [], []
     bases = np.zeros((max(len(mech.limbs), 1), 6, 6))
+    mode_rows = np.full((max(len(mech.limbs), 1), 6), -1)  # (Limb.mode_rows; -1: none)
     closures: list[Closure] = []
     n_rows = 0
     for k, limb in enumerate(mech.limbs):
@@ -361,6 +363,8 @@ def limb_tables(mech: Mechanism, spec: DhjSpec) -> LimbTables:
         if has_mode:
             assert limb.mode_basis is not None
             bases[k, : limb.mode_basis.shape[0], : limb.mode_basis.shape[1]] = limb.mode_basis
+            if limb.mode_rows is not None:
+                mode_rows[k, : len(limb.mode_rows)] = limb.mode_rows
     w_ptr, w_dir, w_couple = [0], [], []
     for c in closures:
         for kind, name, _ in CLOSURE_WRENCHES[c.type]:
@@ -387,6 +391,7 @@ def limb_tables(mech: Mechanism, spec: DhjSpec) -> LimbTables:
         l_act_row=_i(l_act_row),
         l_has_mode=np.array(l_has_mode, dtype=np.bool_),
         l_mode_basis=_f(bases),
+        l_mode_rows=np.ascontiguousarray(mode_rows, dtype=np.int64),
         c_joint1=_i([c.frame1.joint for c in closures]),
         c_R1=_f([c.frame1.R for c in closures]).reshape(-1, 3, 3),
         c_p1=_f([c.frame1.p for c in closures]).reshape(-1, 3),
