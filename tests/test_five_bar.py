@@ -252,3 +252,27 @@ def test_working_mode_is_the_elbows_side(five_bar):
         assert np.abs((got - angles + math.pi) % (2 * math.pi) - math.pi).max() < 1e-6, (x, y, got, angles)
         assert float(ds["kappa"].values[i, j]) == pytest.approx(kappa, rel=1e-6), (x, y)
     assert checked > 200
+
+
+@pytest.mark.parametrize("which", ["compiled", "numpy"])
+def test_a_folded_platform_limb_is_a_singular_limb(five_bar, which):
+    """Limb 1 carries the platform: folded (|P - A1| = l2 - l1) or stretched out (l1 + l2) it cannot move P
+    along every task coordinate, a serial singularity: ``singular-limb``, not a finite kappa (its joint screws,
+    two parallel axes, stay independent, so the screw rank test alone gave kappa 1e5-1e6 there)."""
+    from contextlib import nullcontext
+
+    from pkm_dhj import compiled
+    from pkm_dhj.errors import SingularityError
+
+    A, _, _ = _reference()
+    with compiled.disabled() if which == "numpy" else nullcontext():
+        for d, angle in [(L2 - L1, 90.0), (L2 - L1, 60.0), (L1 + L2, 70.0)]:
+            x, y = A[0][0] + d * math.cos(math.radians(angle)), d * math.sin(math.radians(angle))
+            conf = pkm_dhj.solve_pose(five_bar, x=x, y=y)
+            with pytest.raises(SingularityError, match="limb") as info:
+                conf.dexterity()
+            assert info.value.kind == "limb", (x, y)
+            near = d + (1e-3 if d < L1 else -1e-3)  # a millimetre inside the workspace: regular, the oracle's
+            x, y = A[0][0] + near * math.cos(math.radians(angle)), near * math.sin(math.radians(angle))
+            kappa, _ = _oracle(x, y)
+            assert pkm_dhj.solve_pose(five_bar, x=x, y=y).dexterity().kappa == pytest.approx(kappa, rel=1e-9)

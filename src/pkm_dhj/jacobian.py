@@ -131,6 +131,8 @@ def limb_bases(mech: Mechanism, limb, fk: Placements, origin: np.ndarray, with_t
     if limb.mode_basis is not None and S_tree.shape[-1]:
         M_local = M if M is not None else limb_mode_matrix(None, S_tree, fk, mech, limb.mode_rows)
         mode = np.sign(det(limb.mode_basis.T @ M_local)).astype(np.int8)
+        if limb.mode_rows is not None:  # stretched out or folded: O' not moved along every task coordinate
+            conditioning = np.minimum(conditioning, task_conditioning(M_local))
     Ta = Tc = None
     if with_twists:
         Ta = limb_screws(mech, limb, fk, origin)
@@ -172,6 +174,14 @@ def limb_mode_matrix(
     return np.concatenate([Rt @ S_tree[:, :3], Rt @ S_tree[:, 3:]], axis=1)
 
 
+def task_conditioning(M: np.ndarray) -> np.ndarray:
+    """Unit-free rank measure in [0, 1] of square matrices M (N, n, n): |det M| over the product of its column
+    norms (each column's unit drops out); 0 where a column is zero."""
+    norms = np.prod(np.linalg.norm(M, axis=1), axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(norms > 0.0, np.abs(det(M)) / np.where(norms > 0.0, norms, 1.0), 0.0)
+
+
 def limb_mode_bases(mech: Mechanism, solved: SolveResult) -> list[tuple[np.ndarray | None, tuple[int, ...] | None]]:
     """Per limb, the basis B (m, n_t) of M's column space at a (reference) configuration (None for no joints)
     and the limb's ``mode_rows`` (where they apply and their M is regular there, see :func:`limb_mode_matrix`)."""
@@ -190,8 +200,8 @@ def limb_mode_bases(mech: Mechanism, solved: SolveResult) -> list[tuple[np.ndarr
             W = limb.closure.wrenches(R1, R2, p2, origin)
         rows = None
         if W is None and task_rows is not None and len(task_rows) == S_tree.shape[-1]:
-            s = np.linalg.svd(S_tree[0][list(task_rows)], compute_uv=False)
-            rows = task_rows if s[-1] > LIMB_TOL * s[0] else None  # (regular at the reference only)
+            regular = task_conditioning(S_tree[:1][:, list(task_rows)])[0] > LIMB_TOL
+            rows = task_rows if regular else None  # (where that Jacobian is regular at the reference)
         M = limb_mode_matrix(W, S_tree, solved.placements, mech, rows)[0]
         U, _, _ = np.linalg.svd(M, full_matrices=False)
         out.append((U, rows))

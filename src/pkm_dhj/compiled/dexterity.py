@@ -336,6 +336,14 @@ def limb_rows(lt, R, p, axis, R_p, origin, w) -> int:
                     Dw[a, b] = acc
             dt = det(Dw, nt, A, piv)
             limb_sign[limb] = 1 if dt > 0.0 else (-1 if dt < 0.0 else 0)
+            if c < 0 and l_mode_rows[limb, 0] >= 0:  # (jacobian.task_conditioning: |det D| = |det B^T D|)
+                norms = 1.0
+                for b in range(nt):
+                    s2 = 0.0
+                    for a in range(nt):
+                        s2 += D[a, b] * D[a, b]
+                    norms *= math.sqrt(s2)
+                conditioning = min(conditioning, abs(dt) / norms if norms > 0.0 else 0.0)
         if conditioning < LIMB_TOL:
             return limb
     return -1
