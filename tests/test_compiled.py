@@ -166,6 +166,8 @@ def test_carried_prediction_errors_leave_a_sweep_unchanged(mechanisms, name, mon
     assert np.array_equal(carried["status"].values, plain["status"].values), name
     for variable in ("kappa", "singular_values", "joints", "pose"):
         _close(carried[variable].values, plain[variable].values, f"{name} {variable}")
+    if name in ("3rps", "stewart"):  # (the carried errors are used: other Newton paths, other last digits)
+        assert not np.array_equal(carried["joints"].values, plain["joints"].values, equal_nan=True), name
 
 
 def test_batch_sizes_leave_a_sweep_unchanged(mechanisms, monkeypatch):

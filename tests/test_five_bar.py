@@ -236,7 +236,9 @@ def test_working_mode_is_the_elbows_side(five_bar):
     ds = sweep(five_bar, ["x=-300mm:300mm:25", "y=-100mm:600mm:29"], progress=False)
     status = ds["status"].values
     ok = np.argwhere(status == 0)
-    assert len(ok) > 200 and (status == 7).any()  # (some cells change mode: mode-change is status 7)
+    from pkm_dhj.analysis import STATUS
+
+    assert len(ok) > 200 and (status == STATUS.index("mode-change")).any()  # (some cells change mode)
     names = list(ds["joint"].values)
     actuated = [names.index("A1"), names.index("A2")]
     A, _, _ = _reference()

@@ -145,7 +145,8 @@ def default_points(mech: Mechanism) -> tuple[float | None, tuple[float, ...], st
     if off.sum() == 3:
         beta = tuple(float(math.atan2(y, x)) for x, y in points[off, :2])
         return p, beta, "the angles of the three platform joint centres"
-    return p, DEFAULT_BETA, f"{paper} (the platform has {int(off.sum())} joint centres off O', not 3)"
+    k = int(off.sum())
+    return p, DEFAULT_BETA, f"{paper} (the platform has {k} joint centre{'' if k == 1 else 's'} off O', not 3)"
 
 
 def permitted_twists_at_reference(mech: Mechanism) -> np.ndarray:

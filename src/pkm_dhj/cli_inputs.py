@@ -25,7 +25,7 @@ def parse_values(mech: Mechanism, items) -> dict[str, float]:
         if name not in kinds:
             raise CoordinateError(f"{name}: not an actuator; the actuators are {' '.join(mech.actuator_names)}")
         try:
-            out[name] = parse_kind(text, "length" if kinds.get(name) == "prismatic" else "angle", name)
+            out[name] = parse_kind(text, "length" if kinds[name] == "prismatic" else "angle", name)
         except ValueError as exc:
             raise CoordinateError(str(exc)) from None
     return out

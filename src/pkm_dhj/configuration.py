@@ -17,7 +17,7 @@ from .analysis import STATUS, DhjSpec, evaluate, make_spec, reference_mode
 from .errors import CoordinateError, JointLimitError, ModeChangeError, SingularityError, UnreachablePoseError
 from .memo import per_object
 from .options import Derivation, Method, Mode
-from .solve import PoseState, SolveResult, system, task_array
+from .solve import POSE_EQUATION, PoseState, SolveResult, system, task_array
 from .units import coordinate_kind, reduce_angle, value_problem
 
 if TYPE_CHECKING:
@@ -217,8 +217,9 @@ def _raise_unreachable(
         )
     if not converged:
         closure, residual = str(result.worst[0]), float(result.residual[0])
+        where = "the platform's pose" if closure == POSE_EQUATION else f"closure '{closure}'"  # (not a closure)
         raise UnreachablePoseError(
-            f"{mech.name}: cannot reach {what} ({mech.source}): closure '{closure}' keeps a residual of {residual:.3g} "
+            f"{mech.name}: cannot reach {what} ({mech.source}): {where} keeps a residual of {residual:.3g} "
             f"(m or rad) after {result.iterations} iterations; the pose is outside the workspace or the "
             "starting configuration is too far from it",
             closure,

@@ -39,6 +39,7 @@ if TYPE_CHECKING:
 MAX_STEP_ANGLE = 0.3  # [rad] largest change of an angle per iteration
 MAX_STEP_LENGTH = 0.3  # [length_scale] largest change of a length per iteration
 MAX_CONTINUATION_STEPS = 200  # continuation steps at most (30 deg or 10 % of the model size each)
+POSE_EQUATION = "platform pose"  # the name of the equations that hold the platform at its target pose
 REFINE = 0.01  # Newton goes on below the accepted residual, while it halves it, down to this fraction of it
 
 
@@ -89,13 +90,13 @@ class PoseSystem:
         for c in mech.closures:
             self.equation_names += [c.name] * c.n_constraints
         if self.pose_equation:
-            self.equation_names += ["platform pose"] * 6
+            self.equation_names += [POSE_EQUATION] * 6
         self.n_equations = len(self.equation_names)
         self._pose_closure = None
         if self.pose_equation:
             target = FrameRef("target", -1, np.eye(3), np.zeros(3))
             self._pose_closure = Closure(
-                "platform pose", "fixed", target, mech.platform, np.array([0, 0, 1.0]), np.array([0, 0, 1.0]), np.eye(3)
+                POSE_EQUATION, "fixed", target, mech.platform, np.array([0, 0, 1.0]), np.array([0, 0, 1.0]), np.eye(3)
             )
         self.tol = 1e-12 * max(1.0, mech.length_scale)
         self.stall_tol = mech.stall_tolerance

@@ -66,7 +66,15 @@ def check_store_path(path: str | os.PathLike, inputs=()) -> Path:
 
 
 def fingerprint(study: Study, kind: str) -> dict[str, Any]:
-    """What identifies a study: a rerun with the same fingerprint resumes its store, another is refused."""
+    """What identifies a study: a rerun with the same fingerprint resumes its store, another is refused.
+
+    The batch size recorded is the one the tasks use (the path's default where none is given): batches set
+    where continuation restarts and which cells carry a neighbour's prediction error, so the cells' last
+    digits depend on it.
+    """
+    from . import compiled
+    from .workspace import batch_size
+
     return _json(
         {
             "kind": kind,
@@ -77,7 +85,7 @@ def fingerprint(study: Study, kind: str) -> dict[str, Any]:
             "options": {k: list(v) if isinstance(v, tuple) else v for k, v in study.spec_options.items()},
             "maps": study.maps,
             "block": list(study.block),
-            "chunk_size": study.chunk_size,
+            "chunk_size": batch_size(study.chunk_size, compiled.enabled()),
         }
     )
 

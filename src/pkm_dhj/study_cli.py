@@ -184,9 +184,9 @@ def _design(args, study: Study) -> int:
     if args.json:
         print(json.dumps(summary, indent=2))
         return 0
-    dims = " x ".join([p.name for p in study.params] + [a.name for a in study.axes])
+    dims = ", ".join([p.name for p in study.params] + [a.name for a in study.axes])  # (" x " reads as axis x)
     rows = [
-        ("wrote", f"{args.output} ({study.n_designs} designs x {study.poses} poses, dims {dims})"),
+        ("wrote", f"{args.output} ({study.n_designs} designs x {study.poses} poses, dims ({dims}))"),
         ("tasks", f"{count.computed} computed, {count.skipped} already done (of {count.tasks})"),
     ]
     if best is None:

@@ -867,8 +867,10 @@ def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s, s1,
             stall_tol, refine, max_iter, base, w, step, y,
         )  # fmt: skip
         if carrying:
-            # (a pose that goes on has made a Newton step: its error is already the prediction's to second order)
-            carried = (stop == 0 or ok) and prediction_error(t, theta[i], p_s[i], angles[i], predicted, error)
+            # (a pose that goes on has made a Newton step: its error is already the prediction's to second order;
+            # a converged one turned half a turn, a spurious solution, has no error to carry)
+            going = stop == 0 or (ok and not is_flipped(t, R_s[i], p_s[i], fkR[i], fkp[i], w))
+            carried = going and prediction_error(t, theta[i], p_s[i], angles[i], predicted, error)
         residual[i] = e
         worst[i] = at
         done[i] = ok
@@ -952,11 +954,9 @@ def first_steps(
     step, y,
 ) -> tuple[int, bool, float, int, float, int]:  # fmt: skip
     """Newton's first two iterations of one pose, which take no decision over the batch (no chord step can come
-    before the second): the residual at the start, a step with a new Jacobian, the residual after it; where
-    that residual is accepted already but above ``refine * tol`` and fell quadratically, the refining step is
-    a chord step (the step's factor again) and its check a third.
+    before the second): the residual at the start, a step with a new Jacobian, the residual after it.
 
-    Returns where the pose stopped (1, 2 or 3: that iteration's check; 0: it goes on, :func:`newton_rest`),
+    Returns where the pose stopped (1 or 2: that iteration's check; 0: it goes on, :func:`newton_rest`),
     whether it converged, its largest residual and the index of the worst equation, the residual before the
     step and the factor kind of the step.  ``r``, ``J``, ``A``, ``piv``, ``Ab``, ``pivb``: its
     residuals and factors (those of the step, reused by a chord step).
@@ -972,35 +972,19 @@ def first_steps(
         kind = BLOCK
     else:  # an exactly singular block: the whole system's step, as without blocks
         kind = factor(SQUARE if base == BLOCK else base, J, A, piv, t.p_ptr, t.p_cols, t.damping)
-    factored = (kind, J, A, piv, Ab, pivb)
-    state = (theta, R_s, p_s, angles)
-    fk = (fkR, fkp, fkax)
-    for check in (2, 3):
-        step_and_residuals(t, factored, r, state, fk, w, step, y)
-        e_prev = e
-        e, at = max_abs(r)
-        ok = converged(e, e_prev, True, tol, stall_tol, refine, max_iter <= check)
-        if ok or max_iter <= check:
-            finish(t, R_s, p_s, angles, fkR, fkp, w)
-            return check, ok, e, at, e_prev, kind
-        if not (e < max(tol, stall_tol) and e < 1e-3 * e_prev):  # (not refining: newton_rest goes on)
-            break
-    return 0, False, e, at, e_prev, kind
-
-
-@njit(**JIT)
-def step_and_residuals(t, factored, r, state, fk, w, step, y) -> None:
-    """One step of a pose from its residuals ``r`` and the factors ``factored`` (kind, J, A, piv, Ab, pivb),
-    then its residuals (and tree placements ``fk``) at the new pose."""
-    kind, J, A, piv, Ab, pivb = factored
-    theta, R_s, p_s, angles = state
-    fkR, fkp, fkax = fk
     if kind == BLOCK:
         block_step(t.b_ptr, t.b_rows, t.b_cols, Ab, pivb, r, t.clamp, step, y)
     else:
         newton_step(kind, J, A, piv, r, t.clamp, step, y)
     update(t, theta, R_s, p_s, angles, step, w)
     residuals(t, theta, R_s, p_s, fkR, fkp, fkax, r, w)
+    e_prev = e
+    e, at = max_abs(r)
+    ok = converged(e, e_prev, True, tol, stall_tol, refine, max_iter <= 2)
+    if ok or max_iter <= 2:
+        finish(t, R_s, p_s, angles, fkR, fkp, w)
+        return 2, ok, e, at, e_prev, kind
+    return 0, False, e, at, e_prev, kind
 
 
 @njit(**JIT)
