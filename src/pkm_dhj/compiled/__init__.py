@@ -248,6 +248,7 @@ def continue_from(
         cache["step tol"],
         float(sys.stall_tol),
         REFINE,
+        np.zeros(0, np.bool_),
         out,
     )
     _write_back(state, arrays)

@@ -43,7 +43,7 @@ ROT_NONE, ROT_FULL, ROT_AXIS, ROT_NORMAL = 0, 1, 2, 3
 # (NORMAL and MINNORM: Cholesky factors of the damped Gram matrix; the _LU kinds: its LU, where Cholesky failed)
 SQUARE, NORMAL, MINNORM, BLOCK, NORMAL_LU, MINNORM_LU = 0, 1, 2, 3, 4, 5
 # a sweep's pose starts from its prediction moved by its neighbour's prediction error where that error moves no
-# unknown by more than this many Newton step limits (:func:`warm_newton`)
+# unknown by more than this many Newton step limits (:func:`continuation`)
 CARRY_LIMIT = 0.5
 
 
@@ -782,29 +782,10 @@ def newton(t, state, tol, stall_tol, refine, max_iter, out) -> int:
     return newton_batch(byref(t), state, np.zeros(0, np.bool_), (tol, stall_tol, refine), max_iter, out)
 
 
-@njit(**KERNEL)
-def warm_newton(t, state, values, carry, tol, stall_tol, refine, out) -> int:
-    """Newton from a sweep's predictions (``workspace._Sweeper._solve``): each pose's targets set to
-    ``values`` (n, f), then :func:`newton`'s iterations (at most 40), where a pose that ``carry`` marks as the
-    next along a grid line after the previous one starts from its prediction moved by the previous pose's
-    prediction error (its unknowns after its first steps, converged or one Newton step on, less their
-    predicted values) where that error moves no unknown by more than :data:`CARRY_LIMIT` step limits.  A
-    prediction extrapolated along the sweep misses by nearly the same amount at neighbouring cells: on the
-    first slices after a sweep's start (constant and linear predictions), and on coarse grids, a Newton step
-    or two fewer.
-    """
-    tr = byref(t)
-    theta, R_s, p_s, angles = unowned(state)
-    values = unowned(values)
-    for i in range(theta.shape[0]):
-        set_targets(tr, values[i], theta[i], R_s[i], angles[i], p_s[i])
-    return newton_batch(tr, state, carry, (tol, stall_tol, refine), 40, out)
-
-
 @njit(**ALLOC)
 def newton_batch(t, state, carry, tols, max_iter, out) -> int:
     """:func:`newton` with its scratch arrays (the kernels' shared body); ``tols``: tol, stall_tol and refine;
-    ``carry``: see :func:`warm_newton` (empty: no pose moved)."""
+    ``carry``: see :func:`continuation` (empty: no pose moved)."""
     tol, stall_tol, refine = tols
     n = state[0].shape[0]
     base = base_kind(t)
@@ -828,7 +809,7 @@ NewtonScratch = namedtuple("NewtonScratch", "r J A piv Ab pivb kinds err prev ac
 def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s, s1, carry, shift) -> int:
     """The iterations of :func:`newton` over the batch (no allocation, no reference counting); ``s``: its
     :data:`NewtonScratch`, ``s1``: one pose's, ``base``: the factor kind of the system; ``carry`` (n,) or
-    empty: see :func:`warm_newton`; ``shift`` (2, n_unknowns): work space (a pose's predicted unknowns and
+    empty: see :func:`continuation`; ``shift`` (2, n_unknowns): work space (a pose's predicted unknowns and
     its prediction error).
 
     A pose's first steps work in ``s1`` (in cache); only a pose that goes on copies its residuals and factors
@@ -892,7 +873,7 @@ def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s, s1,
     return iterations
 
 
-@njit(**INLINE)
+@njit(**JIT)
 def read_unknowns(t, theta, p_state, angles, x) -> None:
     """The unknowns of one pose in Newton's columns (x, n_unknowns): its free joints, positions and angles
     (0 for the columns of a local rotation, which has no coordinates: a prediction error of none is carried)."""
@@ -1070,18 +1051,27 @@ def set_targets(t, values, theta, R_s, angles_s, p_s) -> None:
 
 
 @njit(**KERNEL)
-def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, refine, out) -> int:
+def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, refine, carry, out) -> int:
     """Solve by continuation from solved poses at targets ``start`` to ``start + delta`` (``continue_from``).
 
     ``steps`` equal steps; the intermediate ones to ``step_tol`` in at most 12
-    iterations, the last to ``tol`` in at most 40.  ``state`` and ``out`` as
-    :func:`newton`'s.  Returns the last solve's iterations.
+    iterations, the last to ``tol`` (and ``refine``, see :func:`converged`) in at most 40.  ``state`` and ``out``
+    as :func:`newton`'s.  Returns the last solve's iterations.
+
+    ``carry`` (n,) or empty: in the last solve, a pose it marks as the next along a grid line after the
+    previous one starts from its prediction moved by the previous pose's prediction error (its unknowns after
+    its first steps, converged or one Newton step on, less their predicted values) where that error moves no
+    unknown by more than :data:`CARRY_LIMIT` step limits: a sweep's batch (``workspace._Sweeper._solve``, one
+    step of length zero from its predictions).  A prediction extrapolated along the sweep misses by nearly the
+    same amount at neighbouring cells: on the first slices after a sweep's start (constant and linear
+    predictions), and on coarse grids, a Newton step or two fewer.
     """
     start, delta = unowned(start), unowned(delta)
     theta, R_s, p_s, angles = unowned(state)
     tr = byref(t)
     n, f = start.shape
     values = np.empty(f)
+    none = carry[:0]
     iterations = 0
     for k in range(1, steps + 1):
         fraction = k / steps
@@ -1090,7 +1080,6 @@ def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, refine
                 values[c] = start[i, c] + delta[i, c] * fraction
             set_targets(tr, values, theta[i], R_s[i], angles[i], p_s[i])
         final = k == steps
-        iterations = newton(
-            t, state, tol if final else step_tol, stall_tol, refine if final else 1.0, 40 if final else 12, out
-        )
+        tols = (tol, stall_tol, refine) if final else (step_tol, stall_tol, 1.0)
+        iterations = newton_batch(tr, state, carry if final else none, tols, 40 if final else 12, out)
     return iterations

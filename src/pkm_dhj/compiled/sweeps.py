@@ -54,9 +54,9 @@ class WarmBatches:
         stores the cells' results in the sweeper; returns the solved poses and which are valid starts.
 
         ``carry`` (n,): the cells that follow the previous one along a grid line (its prediction error is
-        carried over, :func:`pkm_dhj.compiled.pose.warm_newton`).
+        carried over, :func:`pkm_dhj.compiled.pose.continuation`).
         """
-        from .pose import warm_newton
+        from .pose import continuation
 
         sw = self.sweeper
         sys = sw.sys
@@ -70,7 +70,8 @@ class WarmBatches:
         tol = float(sw.tol)
         carried = carry & ~cold  # (neither the cell nor the one before it cold)
         carried[1:] &= ~cold[:-1]
-        warm_newton(self.cache["tables"], arrays, values, carried, tol, self.stall_tol, REFINE, out)
+        zero = np.zeros_like(values)  # (one continuation step of length zero: Newton from the predictions)
+        continuation(self.cache["tables"], arrays, values, zero, 1, tol, tol, self.stall_tol, REFINE, carried, out)
         fk, residual, done = out[:3], out[3], out[5]
         violation, redo, code = np.empty(n, np.intp), np.empty(n, np.bool_), np.empty(n, np.int8)
         low, high = sys.limit_bounds()

@@ -66,7 +66,6 @@ def kernels() -> list:
     return [
         pose.newton,
         pose.continuation,
-        pose.warm_newton,
         dexterity.evaluate_limbs,
         loops.evaluate_graph,
         sweeps.warm_checks,
