@@ -375,6 +375,29 @@ def test_a_sweep_file_that_crashes_or_hangs_the_netcdf_library_is_refused(good_s
     assert "did not end within 0.5 s" in results._read_in_a_child(good_sweep, timeout=0.5)
 
 
+@pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="the damaged-file guard needs os.fork")
+def test_only_the_child_reads_a_sweep_file(good_sweep, monkeypatch):
+    """The dataset comes from the forked child: the command never reads the file with the NetCDF library
+    (a check in a child followed by a read of its own crashed, now and then, on damaged files), and an error
+    raised by the child's read is the command's, naming the file."""
+    calls = []
+    real = xr.open_dataset
+
+    def counted(*args, **kwargs):
+        calls.append(args)  # (counted in this process only: the child's calls stay in the child)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(xr, "open_dataset", counted)
+    ds = open_sweep(good_sweep)
+    assert calls == [] and ds["kappa"].shape == (3, 2, 1)
+
+    def broken(*args, **kwargs):
+        raise OSError("NetCDF: HDF error")
+
+    monkeypatch.setattr(xr, "open_dataset", broken)
+    raises(SweepFileError, lambda: open_sweep(good_sweep), str(good_sweep), "HDF error")
+
+
 def test_viewer_port_already_taken(capsys):
     with socket.socket() as taken:
         taken.bind(("127.0.0.1", 0))

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import os
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -157,12 +157,18 @@ def open_sweep(path):
 
     if not os.path.exists(path):
         raise SweepFileError("no such sweep file", str(path))
-    crashed = _read_in_a_child(path)
-    if crashed is not None:
-        raise SweepFileError(f"cannot read it as a sweep: the file is damaged ({crashed})", str(path))
+    read = _read_in_a_child(path)
+    if isinstance(read, str):
+        raise SweepFileError(f"cannot read it as a sweep: the file is damaged ({read})", str(path))
     try:
-        with xr.open_dataset(path, engine="netcdf4") as ds:
-            ds = ds.load()
+        if read is not None:  # the child's dataset, or the error its read raised
+            loaded, error = read
+            if error is not None:
+                raise error
+            ds = loaded
+        else:
+            with xr.open_dataset(path, engine="netcdf4") as ds:
+                ds = ds.load()
     except FileNotFoundError:
         raise SweepFileError("no such sweep file", str(path)) from None
     except PkmError:
@@ -178,51 +184,85 @@ def open_sweep(path):
 READ_TIMEOUT = 120.0  # [s] a sweep file whose reading takes longer is taken for damaged
 
 
-def _read_in_a_child(path, timeout: float = READ_TIMEOUT) -> str | None:
-    """Read the file once in a forked child: None when that ends, else why not (a crash or a hang).
+def _read_in_a_child(path, timeout: float = READ_TIMEOUT):
+    """Read the file in a forked child, which hands the loaded dataset (or the error its read raised) back
+    through a pipe: ``(dataset, None)`` or ``(None, error)``; why it could not (a crash or a hang) as a string;
+    None without ``os.fork`` (the caller reads the file itself).
 
-    The HDF5 library under netCDF4 can crash or loop on a damaged file; the
-    child takes that risk instead of the command.  Python errors are left to
-    the caller's own read, which reports them.  Without ``os.fork`` nothing is checked.
+    The HDF5 library under netCDF4 can crash or loop on a damaged file, or be left in a state in which a
+    later read crashes: the child takes that risk instead of the command, which never reads the file with
+    it (a check in a child followed by a read of its own still crashed the parent now and then).
     """
     if not hasattr(os, "fork"):
         return None
+    import pickle
     import signal
     import time
 
     import xarray as xr
 
+    read_end, write_end = os.pipe()
     pid = os.fork()
-    if pid == 0:  # the child: read, and leave at once whatever happens
+    if pid == 0:  # the child: read, send, and leave at once whatever happens
         try:
+            os.close(read_end)
             import faulthandler
 
             faulthandler.disable()  # a crash of the child is the parent's to report
             quiet = os.open(os.devnull, os.O_WRONLY)
             os.dup2(quiet, 1)
             os.dup2(quiet, 2)
-            with xr.open_dataset(path, engine="netcdf4") as ds:
-                ds.load()
+            result: tuple[Any, Exception | None]
+            try:
+                with xr.open_dataset(path, engine="netcdf4") as ds:
+                    result = (ds.load(), None)
+            except Exception as exc:  # (reported by the parent, as its own read's would be)
+                result = (None, exc if _picklable(exc) else RuntimeError(str(exc)))
+            with os.fdopen(write_end, "wb") as out:
+                pickle.dump(result, out, protocol=pickle.HIGHEST_PROTOCOL)
         except BaseException:
             pass
         os._exit(0)
-    deadline, pause, done, status = time.monotonic() + timeout, 0.001, 0, 0
+    os.close(write_end)
+    chunks: list[bytes] = []
+    deadline, done, status = time.monotonic() + timeout, 0, 0
     try:
+        os.set_blocking(read_end, False)
         while True:
-            done, status = os.waitpid(pid, os.WNOHANG)
-            if done:
+            try:
+                chunk = os.read(read_end, 1 << 20)
+            except BlockingIOError:
+                chunk = None
+            if chunk:
+                chunks.append(chunk)
+                continue
+            if chunk == b"":  # the child closed its end: it is done sending
+                done, status = os.waitpid(pid, 0)
                 break
             if time.monotonic() > deadline:
                 return f"reading it did not end within {timeout:g} s"
-            time.sleep(pause)
-            pause = min(2 * pause, 0.05)
+            time.sleep(0.002)
     finally:
+        os.close(read_end)
         if not done:
             os.kill(pid, signal.SIGKILL)
             os.waitpid(pid, 0)
     if os.WIFSIGNALED(status):
         return f"the NetCDF library crashed reading it, signal {os.WTERMSIG(status)}"
-    return None
+    try:
+        return pickle.loads(b"".join(chunks))
+    except Exception:
+        return "its reader ended without a result"
+
+
+def _picklable(exc: BaseException) -> bool:
+    import pickle
+
+    try:
+        pickle.loads(pickle.dumps(exc))
+        return True
+    except Exception:
+        return False
 
 
 SWEEP_VARIABLES = ("kappa", "singular_values", "status", "residual", "joints", "pose")
