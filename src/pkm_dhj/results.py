@@ -196,6 +196,7 @@ def _read_in_a_child(path, timeout: float = READ_TIMEOUT):
     if not hasattr(os, "fork"):
         return None
     import pickle
+    import select
     import signal
     import time
 
@@ -227,21 +228,16 @@ def _read_in_a_child(path, timeout: float = READ_TIMEOUT):
     chunks: list[bytes] = []
     deadline, done, status = time.monotonic() + timeout, 0, 0
     try:
-        os.set_blocking(read_end, False)
         while True:
-            try:
-                chunk = os.read(read_end, 1 << 20)
-            except BlockingIOError:
-                chunk = None
-            if chunk:
-                chunks.append(chunk)
-                continue
-            if chunk == b"":  # the child closed its end: it is done sending
+            left = deadline - time.monotonic()
+            ready, _, _ = select.select([read_end], [], [], max(left, 0.0))
+            if not ready:
+                return f"reading it did not end within {timeout:g} s"
+            chunk = os.read(read_end, 1 << 20)
+            if not chunk:  # the child closed its end: it is done sending
                 done, status = os.waitpid(pid, 0)
                 break
-            if time.monotonic() > deadline:
-                return f"reading it did not end within {timeout:g} s"
-            time.sleep(0.002)
+            chunks.append(chunk)
     finally:
         os.close(read_end)
         if not done:
