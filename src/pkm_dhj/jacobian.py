@@ -186,9 +186,11 @@ def limb_mode_bases(mech: Mechanism, solved: SolveResult) -> list[tuple[np.ndarr
     """Per limb, the basis B (m, n_t) of M's column space at a (reference) configuration (None for no joints)
     and the limb's ``mode_rows`` (where they apply and their M is regular there, see :func:`limb_mode_matrix`)."""
     origin = solved.state.p
+    from .mechanism import POSITION_NAMES
+
     out: list[tuple[np.ndarray | None, tuple[int, ...] | None]] = []
-    positions = ("x", "y", "z")
-    task_rows = tuple(positions.index(c) for c in mech.task) if all(c in positions for c in mech.task) else None
+    positions_only = all(c in POSITION_NAMES for c in mech.task)
+    task_rows = tuple(POSITION_NAMES.index(c) for c in mech.task) if positions_only else None
     for limb in mech.limbs:
         S_tree = tree_screws(mech, limb, solved.placements, origin)
         if not S_tree.shape[-1]:

@@ -283,7 +283,7 @@ class PoseSystem:
         its largest residual is below ``refine * tol``, or below ``tol`` (or
         ``stall_tol``) once a step no longer halves it (:func:`converged`): a
         residual just under ``tol`` would leave kappa wrong in its eleventh digit,
-        and one step more (from there a chord step) takes it to rounding.
+        and one step more takes it to rounding.
 
         Args:
             state: starting poses; on return, the solved poses.

@@ -313,9 +313,10 @@ def limb_rows(lt, R, p, axis, R_p, origin, w) -> int:
         limb_sign[limb] = 0
         if l_has_mode[limb] and nt:
             m_mode = m
+            task_rows = c < 0 and l_mode_rows[limb, 0] >= 0  # (Limb.mode_rows)
             if c >= 0:
                 Ml = M
-            elif l_mode_rows[limb, 0] >= 0:  # the rows of the tree screws that are the task coordinates' rates
+            elif task_rows:  # the rows of the tree screws that are the task coordinates' rates
                 for b in range(nt):
                     for a in range(nt):
                         D[a, b] = S[l_mode_rows[limb, a], b]
@@ -336,7 +337,7 @@ def limb_rows(lt, R, p, axis, R_p, origin, w) -> int:
                     Dw[a, b] = acc
             dt = det(Dw, nt, A, piv)
             limb_sign[limb] = 1 if dt > 0.0 else (-1 if dt < 0.0 else 0)
-            if c < 0 and l_mode_rows[limb, 0] >= 0:  # (jacobian.task_conditioning: |det D| = |det B^T D|)
+            if task_rows:  # (jacobian.task_conditioning: |det D| = |det B^T D|)
                 norms = 1.0
                 for b in range(nt):
                     s2 = 0.0

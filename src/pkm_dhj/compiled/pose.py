@@ -876,20 +876,17 @@ def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s, s1,
 @njit(**JIT)
 def read_unknowns(t, theta, p_state, angles, x) -> None:
     """The unknowns of one pose in Newton's columns (x, n_unknowns): its free joints, positions and angles
-    (0 for the columns of a local rotation, which has no coordinates: a prediction error of none is carried)."""
-    free_dofs, pos_coord, pos_cols, rot_cols, free_angles = (
-        t.free_dofs,
-        t.pos_coord,
-        t.pos_cols,
-        t.rot_cols,
-        t.free_angles,
-    )
+    (0 for the columns of a local rotation, which has no coordinates: a prediction error of none is carried);
+    the columns are those :func:`update` steps."""
+    free_dofs = t.free_dofs
     for k in range(free_dofs.shape[0]):
         x[k] = theta[free_dofs[k]]
+    pos_coord, pos_cols = t.pos_coord, t.pos_cols
     for k in range(pos_cols.shape[0]):
         x[pos_cols[k]] = p_state[pos_coord[k]]
+    rot_cols, free_angles, local = t.rot_cols, t.free_angles, t.local_rotation
     for k in range(rot_cols.shape[0]):
-        x[rot_cols[k]] = 0.0 if t.local_rotation else angles[free_angles[k]]
+        x[rot_cols[k]] = 0.0 if local else angles[free_angles[k]]
 
 
 @njit(**JIT)
