@@ -42,7 +42,7 @@ def kernel():
 
     @njit
     def run(vt, lt, R, p, axis, R_s, p_s, angles):
-        owned_w = make_work(vt.n_unknowns)
+        owned_w = make_work(vt.n_unknowns, vt.parent.shape[0])
         owned_g = loops.make_graph_scratch(vt.n_equations, vt.n_unknowns, lt.f, lt.n_feasible, lt)
         g = byref(owned_g)
         loops.loop_equations(byref(vt), byref(lt), R, p, axis, R_s, p_s, angles, byref(owned_w), g)

@@ -176,6 +176,92 @@ def test_eigenvalues_of_special_matrices():
     assert np.isnan(eigenvalues(nan)).any()
 
 
+def test_three_by_three_eigenvalues_without_iterations():
+    """sym_eigvals3 (the isolated eigenvalue, its eigenvector, the 2 x 2 rest) against LAPACK to 16 eps ||A|| on
+    3 x 3 matrices with exact and near double and triple eigenvalues, rank one and two, and spreads of 1e-16 to
+    1: no case falls back to the QL iterations; a NaN entry does (False, nothing written)."""
+    from numba import njit
+
+    from pkm_dhj.compiled.linalg import sym_eigvals3
+
+    @njit(cache=False)
+    def direct(A, out):
+        return sym_eigvals3(A, out)
+
+    @njit(cache=False)
+    def closed(A):
+        out = np.full(3, 7.0)
+        ok = sym_eigvals3(A / np.abs(A).max(), out)
+        return ok, np.sort(out)[::-1] * np.abs(A).max()
+
+    rng = np.random.default_rng(33)
+    worst = 0.0
+    for k in range(6000):
+        kind = k % 6
+        if kind == 0:
+            lam = rng.uniform(-1, 1, 3)
+        elif kind == 1:  # an exact double
+            lam = np.array([1.0, 1.0, rng.uniform(-1, 1)]) * rng.choice([1.0, -1.0])
+        elif kind == 2:  # three within 1e-16 .. 1e-2 of one another
+            lam = 1.0 + rng.uniform(-1, 1, 3) * 10.0 ** rng.uniform(-16, -2)
+        elif kind == 3:  # a near double
+            lam = np.array([1.0, 1.0 + 10.0 ** rng.uniform(-16, -1), rng.uniform(0, 1)])
+        elif kind == 4:  # graded, as Gram matrices of kappa up to 1e8
+            lam = np.array([1.0, 10.0 ** rng.uniform(-16, 0), 10.0 ** rng.uniform(-16, 0)])
+        else:  # rank one
+            lam = np.array([1.0, 0.0, 0.0]) * rng.choice([1.0, -1.0])
+        A = _rotation(rng, 3) @ np.diag(lam * 10.0 ** rng.uniform(-100, 100)) @ _rotation(rng, 3).T
+        A = np.ascontiguousarray((A + A.T) / 2)
+        ok, got = closed(A)
+        expected = np.linalg.eigvalsh(A)[::-1]
+        assert ok, (kind, lam)
+        worst = max(worst, float(np.abs(got - expected).max() / np.abs(expected).max()))
+    assert worst <= 16 * np.finfo(float).eps, worst
+    nan = np.eye(3)
+    nan[1, 2] = nan[2, 1] = np.nan
+    out = np.full(3, 7.0)
+    assert not direct(nan, out) and (out == 7.0).all()
+
+
+def test_sines_and_cosines_by_angle_addition():
+    """pose.sin_cos: the same value again from the cache bit for bit; a step below TRIG_STEP by angle addition,
+    within 2 ulp of libm after TRIG_CHAIN additions in a row; a larger step, or one after the chain, from libm
+    exactly; a forgotten row (NaN) from libm."""
+    import math
+
+    from numba import njit
+
+    from pkm_dhj.compiled.pose import TRIG_CHAIN, TRIG_STEP, forget_trig, sin_cos
+
+    @njit(cache=False)
+    def walk(xs, forget_at):
+        trig = np.full((1, 4), np.nan)
+        out = np.empty((xs.shape[0], 3))
+        for k in range(xs.shape[0]):
+            if k == forget_at:
+                forget_trig(trig)
+            s, c = sin_cos(xs[k], 0, trig)
+            out[k, 0], out[k, 1], out[k, 2] = s, c, trig[0, 3]
+        return out
+
+    rng = np.random.default_rng(5)
+    eps = np.finfo(float).eps
+    for _ in range(2000):
+        x0 = rng.uniform(-10, 10)
+        steps = rng.uniform(0.1, 1, 8) * rng.choice([-1, 1], 8) * TRIG_STEP * rng.choice([1e-9, 1e-6, 1e-2, 0.999])
+        xs = x0 + np.concatenate([[0.0], np.cumsum(steps)])
+        xs = np.concatenate([xs[:3], xs[2:3], xs[3:]])  # (one value twice)
+        out = walk(xs, -1)
+        exact = np.array([[math.sin(x), math.cos(x)] for x in xs])
+        assert np.all(np.abs(out[:, :2] - exact) <= 2 * eps), np.abs(out[:, :2] - exact).max() / eps
+        assert out[3, 2] == out[2, 2] and np.array_equal(out[3, :2], out[2, :2])  # the same value: the same bits
+        libm = out[:, 2] == 0.0
+        assert libm[0] and libm[TRIG_CHAIN + 2] and out[:, 2].max() <= TRIG_CHAIN  # (counting the repeat)
+        assert np.array_equal(out[libm, :2], exact[libm])
+    far = walk(np.array([0.3, 0.3 + 1.01 * TRIG_STEP, 0.3 + 1.01 * TRIG_STEP + 1e-9]), 2)
+    assert (far[:, 2] == 0.0).all() and far[1, 0] == math.sin(0.3 + 1.01 * TRIG_STEP)
+
+
 def test_symmetric_eigenvalues_equal_lapack():
     """The tridiagonal QL eigenvalues equal LAPACK's (``np.linalg.eigvalsh``) to a few eps ||A||, on random,
     Gram, diagonal, repeated-eigenvalue, zero and badly scaled matrices of sizes 1 to 8."""

@@ -345,11 +345,85 @@ def sym_eigvals(A, n, out) -> None:
     for i in range(n):
         for j in range(n):
             A[i, j] *= inverse
-    tridiagonal(A, n, out)
-    tridiagonal_eigvals(A, n, out)
+    if not (n == 3 and sym_eigvals3(A, out)):
+        tridiagonal(A, n, out)
+        tridiagonal_eigvals(A, n, out)
     for i in range(n):
         out[i] *= scale
     sort_descending(out, n)
+
+
+ISOLATED_ROWS = 1e-3  # |m_i x m_j| / max |m_k|^2 of A - lambda I below this: rounding decides, QL instead
+
+
+@njit(**JIT)
+def sym_eigvals3(A, out) -> bool:
+    """Eigenvalues of a symmetric 3 x 3 ``A`` (largest entry one, not changed) into ``out``, unsorted, without
+    iterations; False (nothing written) where rounding would decide the deflation (:func:`sym_eigvals`'s QL
+    then).
+
+    The eigenvalue farthest from the other two first, by the trigonometric solution of the characteristic
+    cubic (its error is a few eps ||A|| there: the formula loses accuracy only for the two that come close
+    together), then its eigenvector v, the largest cross product of two rows of A - lambda I (rank two, its
+    other eigenvalues on one side of zero and within a factor of about two of each other, so that a cross
+    product of norm below :data:`ISOLATED_ROWS` times the largest squared row norm means rounding dominates);
+    the other two are those of the 2 x 2 block ``U^T A U`` on the plane normal to v, in closed form (v's error
+    couples them to v by a few eps ||A|| only), and lambda the Rayleigh quotient v^T A v.
+    """
+    a00, a11, a22, a01, a02, a12 = A[0, 0], A[1, 1], A[2, 2], A[0, 1], A[0, 2], A[1, 2]
+    q = (a00 + a11 + a22) / 3.0
+    b00, b11, b22 = a00 - q, a11 - q, a22 - q
+    p2 = (b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * (a01 * a01 + a02 * a02 + a12 * a12)) / 6.0
+    if p2 == 0.0:  # A = q I
+        out[0] = out[1] = out[2] = q
+        return True
+    p = math.sqrt(p2)
+    det_b = b00 * (b11 * b22 - a12 * a12) - a01 * (a01 * b22 - a12 * a02) + a02 * (a01 * a12 - b11 * a02)
+    r = min(1.0, max(-1.0, det_b / (2.0 * p2 * p)))
+    phi = math.acos(r) / 3.0
+    # r >= 0: the largest is the farthest from the others; r < 0: the smallest
+    lam = q + 2.0 * p * (math.cos(phi) if r >= 0.0 else math.cos(phi + 2.0943951023931957))
+    m00, m11, m22 = a00 - lam, a11 - lam, a22 - lam
+    # the rows' cross products (rows 0 x 1, 0 x 2, 1 x 2 of the symmetric A - lambda I)
+    c0 = (a01 * a12 - a02 * m11, a02 * a01 - m00 * a12, m00 * m11 - a01 * a01)
+    c1 = (a01 * m22 - a02 * a12, a02 * a02 - m00 * m22, m00 * a12 - a01 * a02)
+    c2 = (m11 * m22 - a12 * a12, a12 * a02 - a01 * m22, a01 * a12 - m11 * a02)
+    n0 = c0[0] * c0[0] + c0[1] * c0[1] + c0[2] * c0[2]
+    n1 = c1[0] * c1[0] + c1[1] * c1[1] + c1[2] * c1[2]
+    n2 = c2[0] * c2[0] + c2[1] * c2[1] + c2[2] * c2[2]
+    v, nv = c0, n0
+    if n1 > nv:
+        v, nv = c1, n1
+    if n2 > nv:
+        v, nv = c2, n2
+    rows = max(m00 * m00 + a01 * a01 + a02 * a02, a01 * a01 + m11 * m11 + a12 * a12, a02 * a02 + a12 * a12 + m22 * m22)
+    if not (nv > (ISOLATED_ROWS * rows) ** 2):  # (NaN too)
+        return False
+    inv = 1.0 / math.sqrt(nv)
+    v0, v1, v2 = v[0] * inv, v[1] * inv, v[2] * inv
+    # u = v x e_k (k: v's smallest entry), normalised; w = v x u
+    if abs(v0) <= abs(v1) and abs(v0) <= abs(v2):
+        u0, u1, u2 = 0.0, v2, -v1
+    elif abs(v1) <= abs(v2):
+        u0, u1, u2 = -v2, 0.0, v0
+    else:
+        u0, u1, u2 = v1, -v0, 0.0
+    inv = 1.0 / math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
+    u0, u1, u2 = u0 * inv, u1 * inv, u2 * inv
+    w0, w1, w2 = v1 * u2 - v2 * u1, v2 * u0 - v0 * u2, v0 * u1 - v1 * u0
+    # A u, A w, A v
+    au0, au1, au2 = a00 * u0 + a01 * u1 + a02 * u2, a01 * u0 + a11 * u1 + a12 * u2, a02 * u0 + a12 * u1 + a22 * u2
+    aw0, aw1, aw2 = a00 * w0 + a01 * w1 + a02 * w2, a01 * w0 + a11 * w1 + a12 * w2, a02 * w0 + a12 * w1 + a22 * w2
+    av0, av1, av2 = a00 * v0 + a01 * v1 + a02 * v2, a01 * v0 + a11 * v1 + a12 * v2, a02 * v0 + a12 * v1 + a22 * v2
+    buu = u0 * au0 + u1 * au1 + u2 * au2
+    bww = w0 * aw0 + w1 * aw1 + w2 * aw2
+    buw = 0.5 * ((u0 * aw0 + u1 * aw1 + u2 * aw2) + (w0 * au0 + w1 * au1 + w2 * au2))
+    half, mean = 0.5 * (buu - bww), 0.5 * (buu + bww)
+    root = math.sqrt(half * half + buw * buw)
+    out[0] = v0 * av0 + v1 * av1 + v2 * av2
+    out[1] = mean + root
+    out[2] = mean - root
+    return True
 
 
 @njit(**JIT)
@@ -417,6 +491,14 @@ def tridiagonal_eigvals(A, n, d) -> None:
                     break
                 m += 1
             if m == lo:
+                break
+            if m == lo + 1:  # an unreduced 2 x 2 block: its eigenvalues in closed form (each to eps ||A||)
+                half = 0.5 * (d[lo] - d[lo + 1])
+                mean = 0.5 * (d[lo] + d[lo + 1])
+                root = math.sqrt(half * half + e[lo] * e[lo])  # (A scaled to a largest entry of one)
+                d[lo] = mean + root
+                d[lo + 1] = mean - root
+                e[lo] = 0.0
                 break
             g = (d[lo + 1] - d[lo]) / (2.0 * e[lo])
             r = math.sqrt(g * g + 1.0)

@@ -53,7 +53,7 @@ from .dexterity import (
     store,
 )
 from .linalg import ALLOC, JIT, KERNEL, byref, singular_values, unowned
-from .pose import frame_twists, jacobian, make_work
+from .pose import forget_trig, frame_twists, jacobian, make_work
 from .svd import (
     dot_range,
     forward_substitution,
@@ -252,6 +252,7 @@ def loop_equations(vt, lt, R, p, axis, R_s, p_s, angles, w, g) -> None:
     f = lt.f
     col_scale, row_scale, twist_scale = lt.col_scale, lt.row_scale, lt.twist_scale
     act_cols, actuator_scale = lt.act_cols, lt.actuator_scale
+    forget_trig(w.trig)  # (another pose's)
     jacobian(vt, R_s, p_s, angles, R, p, axis, K, w)
     for i in range(m):
         ri = K[i]
@@ -490,7 +491,7 @@ def evaluate_graph(vt, lt, fk, state, code, out, want_J_pa, ref_mode) -> None:
     R_s, p_s, angles = unowned(state)
     code = unowned(code)
     out = unowned(out)
-    owned_w = make_work(vt.n_unknowns)
+    owned_w = make_work(vt.n_unknowns, vt.parent.shape[0])
     owned_g = make_graph_scratch(vt.n_equations, vt.n_unknowns, lt.f, lt.n_feasible, lt)
     owned_d = make_scratch(6, 0)
     w, g, d = byref(owned_w), byref(owned_g), byref(owned_d)

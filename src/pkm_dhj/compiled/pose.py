@@ -47,12 +47,69 @@ SQUARE, NORMAL, MINNORM, BLOCK, NORMAL_LU, MINNORM_LU = 0, 1, 2, 3, 4, 5
 CARRY_LIMIT = 0.5
 
 
+TRIG_STEP = 2.0**-5  # (rad) the series of sin_cos: truncated below 1e-21
+TRIG_CHAIN = 4
+
+
 @njit(**INLINE)
-def rotation(convention, a, out) -> None:
-    """R_world_platform from three angles (:func:`pkm_dhj.rotations.rotation`); convention 0 zxz, 1 rpy."""
-    ca, sa = math.cos(a[0]), math.sin(a[0])
-    cb, sb = math.cos(a[1]), math.sin(a[1])
-    cc, sc = math.cos(a[2]), math.sin(a[2])
+def sin_cos(x, slot, trig) -> tuple[float, float]:
+    """sin x and cos x, from the values last found in row ``slot`` of ``trig`` (x, sin, cos, additions) where
+    x is the same or within :data:`TRIG_STEP` of it, else from libm; the row then holds x.
+
+    Near the last value (a Newton step on, or nearly the same angle at a neighbouring pose) by angle addition
+    with the series of sin d and cos d - 1 (truncated below 1e-21), to about half an ulp per addition,
+    at most :data:`TRIG_CHAIN` additions in a row.  The sweeps' joints and angles change by such steps: a
+    third of the sines and cosines of a pose, which cost more than its 3 x 3 products.
+    """
+    last = trig[slot, 0]
+    if x == last:
+        return trig[slot, 1], trig[slot, 2]
+    d = x - last
+    if abs(d) < TRIG_STEP and trig[slot, 3] < TRIG_CHAIN:
+        d2 = d * d
+        sd = d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0 + d2 * (1.0 / 362880.0))))
+        cd = d2 * (-0.5 + d2 * (1.0 / 24.0 + d2 * (-1.0 / 720.0 + d2 * (1.0 / 40320.0))))
+        s0, c0 = trig[slot, 1], trig[slot, 2]
+        s = s0 + (c0 * sd + s0 * cd)
+        c = c0 + (c0 * cd - s0 * sd)
+        trig[slot, 3] += 1.0
+    else:
+        s, c = math.sin(x), math.cos(x)
+        trig[slot, 3] = 0.0
+    trig[slot, 0] = x
+    trig[slot, 1] = s
+    trig[slot, 2] = c
+    return s, c
+
+
+@njit(**INLINE)
+def forget_trig(trig) -> None:
+    """Forget the sines and cosines :func:`sin_cos` found (for another pose: a pose's values come from its own
+    computations only, whatever its batch)."""
+    for k in range(trig.shape[0]):
+        trig[k, 0] = np.nan
+
+
+@njit(**INLINE)
+def start_trig(trig, angle_trig, i) -> None:
+    """:func:`forget_trig`, then rows 0-2 (the angles') from ``angle_trig[i]`` where given (the sines and cosines
+    :func:`set_targets` found for pose i)."""
+    forget_trig(trig)
+    if angle_trig.shape[0]:
+        for k in range(3):
+            for c in range(4):
+                trig[k, c] = angle_trig[i, k, c]
+
+
+@njit(**INLINE)
+def rotation(convention, a, out, trig) -> None:
+    """R_world_platform from three angles (:func:`pkm_dhj.rotations.rotation`); convention 0 zxz, 1 rpy.
+
+    ``trig``: the sines and cosines last found (:func:`sin_cos`; rows 0-2 of ``trig`` for the angles).
+    """
+    sa, ca = sin_cos(a[0], 0, trig)
+    sb, cb = sin_cos(a[1], 1, trig)
+    sc, cc = sin_cos(a[2], 2, trig)
     if convention == 0:
         out[0, 0] = ca * cc - sa * cb * sc
         out[0, 1] = -ca * sc - sa * cb * cc
@@ -96,7 +153,7 @@ def angles_from_rotation(convention, R, out) -> None:
 
 
 @njit(**JIT)
-def angular_axes(convention, a, out) -> None:
+def angular_axes(convention, a, out, trig) -> None:
     """World angular velocity per unit rate of each angle, rows (:func:`pkm_dhj.rotations.angular_axes`).
 
     For ``R = R_1 R_2 R_3`` the rates give ``w = e_1 d1 + R_1 e_2 d2 + R_1 R_2 e_3 d3``, in closed form:
@@ -104,26 +161,29 @@ def angular_axes(convention, a, out) -> None:
     R_x(a0)): row 2 z, row 1 ``(-s2, c2, 0)``, row 0 ``(c2 c1, s2 c1, -s1)``.
     """
     if convention == 0:
-        c0, s0, c1, s1 = math.cos(a[0]), math.sin(a[0]), math.cos(a[1]), math.sin(a[1])
+        s0, c0 = sin_cos(a[0], 0, trig)
+        s1, c1 = sin_cos(a[1], 1, trig)
         out[0, 0], out[0, 1], out[0, 2] = 0.0, 0.0, 1.0
         out[1, 0], out[1, 1], out[1, 2] = c0, s0, 0.0
         out[2, 0], out[2, 1], out[2, 2] = s0 * s1, -c0 * s1, c1
     else:
-        c1, s1, c2, s2 = math.cos(a[1]), math.sin(a[1]), math.cos(a[2]), math.sin(a[2])
+        s1, c1 = sin_cos(a[1], 1, trig)
+        s2, c2 = sin_cos(a[2], 2, trig)
         out[2, 0], out[2, 1], out[2, 2] = 0.0, 0.0, 1.0
         out[1, 0], out[1, 1], out[1, 2] = -s2, c2, 0.0
         out[0, 0], out[0, 1], out[0, 2] = c2 * c1, s2 * c1, -s1
 
 
 @njit(**JIT)
-def forward(parent, kind, dof, place, theta, R_ff, p_ff, R, p, axis) -> None:
+def forward(parent, kind, dof, place, theta, R_ff, p_ff, R, p, axis, trig) -> None:
     """World placements R (J, 3, 3), p (J, 3) and joint axes (J, 3) of one pose (``TreeKinematics.forward``).
 
     ``place``: the joints' placement tables (R_place, p_place, R_cross, R_cross2, place_axis of
     :data:`~pkm_dhj.compiled.tables.SolverTables`); a revolute joint's frame is
     ``R_parent (R_place + sin(theta) R_place [u]x + (1 - cos(theta)) R_place [u]x^2)`` (Rodrigues'
     formula, its products with R_place taken once in the tables), composed with full 3 x 3 products,
-    whatever its orientation (a prismatic joint's: R_parent R_place).
+    whatever its orientation (a prismatic joint's: R_parent R_place).  ``trig``: the sines and cosines last
+    found (:func:`sin_cos`; row 3 + j for joint j).
     """
     R_place, p_place, R_cross, R_cross2, place_axis = place
     for i in range(3):
@@ -154,7 +214,8 @@ def forward(parent, kind, dof, place, theta, R_ff, p_ff, R, p, axis) -> None:
         axis[j, 0], axis[j, 1], axis[j, 2] = ax, ay, az
         value = theta[dof[j]]
         if kind[j] == REVOLUTE:
-            s, c = math.sin(value), 1.0 - math.cos(value)
+            s, c = sin_cos(value, 3 + j, trig)
+            c = 1.0 - c
         else:
             s, c = 0.0, 0.0
             px, py, pz = px + value * ax, py + value * ay, pz + value * az
@@ -220,7 +281,7 @@ def pose_forward(t, theta, R_state, p_state, R, p, axis, w) -> None:
         for a in range(3):
             p_ff[a] = p_state[a] - p_ff[a]
     place = (t.R_place, t.p_place, t.R_cross, t.R_cross2, t.place_axis)
-    forward(t.parent, t.kind, t.dof, place, theta, R_ff, p_ff, R, p, axis)
+    forward(t.parent, t.kind, t.dof, place, theta, R_ff, p_ff, R, p, axis, w.trig)
 
 
 @njit(**JIT)
@@ -359,7 +420,7 @@ def rotation_axes(t, angles, w) -> None:
                 waxes[k, a] = 1.0 if k == a else 0.0
     elif free_angles.shape[0]:
         all_axes = w.all_axes
-        angular_axes(t.convention, angles, all_axes)
+        angular_axes(t.convention, angles, all_axes, w.trig)
         for k in range(free_angles.shape[0]):
             for a in range(3):
                 waxes[k, a] = all_axes[free_angles[k], a]
@@ -626,7 +687,7 @@ def update(t, theta, R_state, p_state, angles, step, w) -> None:
     elif free_angles.shape[0]:
         for k in range(free_angles.shape[0]):
             angles[free_angles[k]] += step[rot_cols[k]]
-        rotation(t.convention, angles, R_state)
+        rotation(t.convention, angles, R_state, w.trig)
 
 
 @njit(**JIT)
@@ -696,13 +757,13 @@ def max_abs(r) -> tuple[float, int]:
 
 Work = namedtuple(
     "Work",
-    "R_ff p_ff A3 B3 C3 v3 d3 b3 bu bv dp wr R1 R2 p1 p2 waxes all_axes t1 t2",
+    "R_ff p_ff A3 B3 C3 v3 d3 b3 bu bv dp wr R1 R2 p1 p2 waxes all_axes t1 t2 trig",
 )
 
 
 @njit(**ALLOC)
-def make_work(n_unknowns) -> Work:
-    """Scratch arrays of one pose, allocated once per batch."""
+def make_work(n_unknowns, njoints) -> Work:
+    """Scratch arrays of one pose, allocated once per batch (``trig``: see :func:`sin_cos`, none found yet)."""
     return Work(
         np.eye(3),
         np.zeros(3),
@@ -724,6 +785,7 @@ def make_work(n_unknowns) -> Work:
         np.zeros((3, 3)),
         np.zeros((6, n_unknowns)),
         np.zeros((6, n_unknowns)),
+        np.full((3 + njoints, 4), np.nan),
     )
 
 
@@ -779,24 +841,26 @@ def newton(t, state, tol, stall_tol, refine, max_iter, out) -> int:
     solver.  ``out``: the placements at the solved poses (R, p, axes), the residual and the
     index of the worst equation, converged (``done``) and ``flipped`` flags.
     """
-    return newton_batch(byref(t), state, np.zeros(0, np.bool_), (tol, stall_tol, refine), max_iter, out)
+    none = np.zeros((0, 3, 4))
+    return newton_batch(byref(t), state, np.zeros(0, np.bool_), none, (tol, stall_tol, refine), max_iter, out)
 
 
 @njit(**ALLOC)
-def newton_batch(t, state, carry, tols, max_iter, out) -> int:
+def newton_batch(t, state, carry, angle_trig, tols, max_iter, out) -> int:
     """:func:`newton` with its scratch arrays (the kernels' shared body); ``tols``: tol, stall_tol and refine;
-    ``carry``: see :func:`continuation` (empty: no pose moved)."""
+    ``carry``: see :func:`continuation` (empty: no pose moved); ``angle_trig`` (n, 3, 4) or empty: each pose's
+    sines and cosines of its angles (:func:`start_trig`)."""
     tol, stall_tol, refine = tols
     n = state[0].shape[0]
     base = base_kind(t)
-    work = make_work(t.n_unknowns)
+    work = make_work(t.n_unknowns, t.parent.shape[0])
     scratch = make_newton_scratch(n, t, base)
     one = make_newton_scratch(1, t, base)
     shift = np.empty((2, t.n_unknowns))
     w, s, s1 = byref(work), byref(scratch), byref(one)
     loop_state, loop_out = unowned(state), unowned(out)
     iterations = newton_loop(
-        t, loop_state, loop_out, tol, stall_tol, refine, max_iter, base, w, s, s1, carry, shift
+        t, loop_state, loop_out, tol, stall_tol, refine, max_iter, base, w, s, s1, carry, angle_trig, shift
     )  # fmt: skip
     # the arrays behind the unowned aliases stay alive up to here
     return iterations + 0 * (work.t1.size + scratch.J.size + one.J.size + shift.size)
@@ -806,7 +870,7 @@ NewtonScratch = namedtuple("NewtonScratch", "r J A piv Ab pivb kinds err prev ac
 
 
 @njit(**JIT)
-def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s, s1, carry, shift) -> int:
+def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s, s1, carry, angle_trig, shift) -> int:
     """The iterations of :func:`newton` over the batch (no allocation, no reference counting); ``s``: its
     :data:`NewtonScratch`, ``s1``: one pose's, ``base``: the factor kind of the system; ``carry`` (n,) or
     empty: see :func:`continuation`; ``shift`` (2, n_unknowns): work space (a pose's predicted unknowns and
@@ -839,6 +903,7 @@ def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s, s1,
     for i in range(n):
         flipped[i] = False
         b = i if base == BLOCK else 0
+        start_trig(w.trig, angle_trig, i)
         if carrying:
             read_unknowns(t, theta[i], p_s[i], angles[i], predicted)
             if carried and carry[i]:
@@ -992,6 +1057,7 @@ def newton_rest(t, state, out, tol, stall_tol, refine, max_iter, base, w, s) -> 
             if not active[i]:
                 continue
             b = i if base == BLOCK else 0
+            forget_trig(w.trig)
             if not quadratic:
                 jacobian(t, R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], Jst[i], w)
                 if base == BLOCK and block_factor(b_ptr, b_rows, b_cols, Jst[i], Ab[b], pivb[b]):
@@ -1030,8 +1096,9 @@ def newton_rest(t, state, out, tol, stall_tol, refine, max_iter, base, w, s) -> 
 
 
 @njit(**JIT)
-def set_targets(t, values, theta, R_s, angles_s, p_s) -> None:
-    """Task coordinates (inverse mode) or actuator values (forward mode) of one pose (``set_targets``)."""
+def set_targets(t, values, theta, R_s, angles_s, p_s, trig) -> None:
+    """Task coordinates (inverse mode) or actuator values (forward mode) of one pose (``set_targets``);
+    ``trig``: see :func:`rotation`."""
     targets = t.targets
     if t.forward_mode:
         for c in range(values.shape[0]):
@@ -1044,7 +1111,7 @@ def set_targets(t, values, theta, R_s, angles_s, p_s) -> None:
         else:
             angles_s[k - 3] = values[c]
     if not t.local_rotation:
-        rotation(t.convention, angles_s, R_s)
+        rotation(t.convention, angles_s, R_s, trig)
 
 
 @njit(**KERNEL)
@@ -1068,6 +1135,7 @@ def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, refine
     tr = byref(t)
     n, f = start.shape
     values = np.empty(f)
+    trig = np.full((n, 3, 4), np.nan)  # (set_targets' sines and cosines of each pose's angles)
     none = carry[:0]
     iterations = 0
     for k in range(1, steps + 1):
@@ -1075,8 +1143,8 @@ def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, refine
         for i in range(n):
             for c in range(f):
                 values[c] = start[i, c] + delta[i, c] * fraction
-            set_targets(tr, values, theta[i], R_s[i], angles[i], p_s[i])
+            set_targets(tr, values, theta[i], R_s[i], angles[i], p_s[i], trig[i])
         final = k == steps
         tols = (tol, stall_tol, refine) if final else (step_tol, stall_tol, 1.0)
-        iterations = newton_batch(tr, state, carry if final else none, tols, 40 if final else 12, out)
+        iterations = newton_batch(tr, state, carry if final else none, trig, tols, 40 if final else 12, out)
     return iterations
