@@ -170,6 +170,38 @@ def test_carried_prediction_errors_leave_a_sweep_unchanged(mechanisms, name, mon
         assert not np.array_equal(carried["joints"].values, plain["joints"].values, equal_nan=True), name
 
 
+@pytest.mark.parametrize("name", ["3rps", "delta"])
+def test_the_compiled_extrapolation_is_numpys(mechanisms, name):
+    """``WarmBatches.extrapolate`` (one kernel call) == ``workspace._extrapolate`` on random histories of one to
+    four slices with failed cells: the same cold cells, joints, positions and angles to the bit (the same
+    operations in the same order), the orientation of a local rotation (the Delta's) to rounding."""
+    from pkm_dhj.grid import parse_axis
+    from pkm_dhj.poses import PoseState
+    from pkm_dhj.rotations import rodrigues
+    from pkm_dhj.workspace import _extrapolate, _Sweeper
+
+    mech = mechanisms[name]
+    sweeper = _Sweeper(mech, make_spec(mech), [parse_axis(a) for a in GRIDS[name]], None, None)
+    assert sweeper.warm is not None
+    rng = np.random.default_rng(12)
+    n, ndof = 300, mech.kinematics.ndof
+    for trial in range(40):
+        history = []
+        for _ in range(1 + trial % 4):
+            state = PoseState(
+                rng.normal(size=(n, ndof)), rodrigues(rng.normal(size=(n, 3))), rng.normal(size=(n, 3)),
+                rng.normal(size=(n, 3)),
+            )  # fmt: skip
+            history.append((state, rng.random(n) < 0.8))
+        expected, expected_cold = _extrapolate(history, sweeper.sys)
+        guess, cold = sweeper.warm.extrapolate(history)
+        assert np.array_equal(cold, expected_cold) and cold.any() and not cold.all()
+        for field in ("theta", "p", "angles"):
+            assert np.array_equal(getattr(guess, field), getattr(expected, field)), (trial, field)
+        np.testing.assert_allclose(guess.R, expected.R, rtol=0, atol=4e-15)
+    assert sweeper.sys.local_rotation == (name == "delta")
+
+
 def test_batch_sizes_leave_a_sweep_unchanged(mechanisms, monkeypatch):
     """Batches that do not divide the slices (the solve kernel's outputs reused as leading slices of the
     largest batch's) give the default batches' sweep; the default batch size is the path's."""

@@ -180,7 +180,7 @@ class _Sweeper:
         kept = [first] if collect else []
         history = [first]  # the last four solved slices with their validity, oldest first
         for k in range(1, cells.shape[0]):
-            guess, cold_k = _extrapolate(history, self.sys)
+            guess, cold_k = _extrapolate(history, self.sys) if self.warm is None else self.warm.extrapolate(history)
             line = cells.shape[-1]  # (the lines of a slice run along its last axis)
             history = history[-3:] + [self.solve_cells(cells[k].ravel(), guess, cold_k, line)]
             if collect:

@@ -322,17 +322,20 @@ def evaluate_arrays(
     want_J_pa: bool,
     derivation: str | None = None,
     reference_mode: int | None = None,
+    outputs: tuple[np.ndarray, ...] | None = None,
 ) -> tuple[np.ndarray, ...] | None:
     """The evaluation kernel of solved poses given as arrays; None where it does not apply (as :func:`evaluate`).
 
     ``fk``: the joint placements (R, p, axis), ``state``: the platform poses (R, p, angles), all
     C-contiguous float64; ``code`` (n,) int8: the statuses so far (0: to evaluate), updated in place.
     Returns J_pa, the singular values, kappa, the mode code and ``which`` (what a flag refers to: a limb,
-    a reason index), without naming the reasons.
+    a reason index), without naming the reasons: ``outputs`` where given (as :func:`evaluation_outputs` makes
+    them), else new arrays.
     """
     if not enabled() or not mech.loaded:
         return None
-    outputs = evaluation_outputs(len(code), mech.f)
+    if outputs is None:
+        outputs = evaluation_outputs(len(code), mech.f)
     ref = -1 if reference_mode is None else int(reference_mode)
     if (derivation or mech.topology) == "graph":  # J from the loop equations: every mechanism
         _ensure_compiled()

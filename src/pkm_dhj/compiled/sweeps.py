@@ -21,14 +21,16 @@ import numpy as np
 from numba import njit
 
 from ..solve import REFINE
-from . import _arrays, _float64, _outputs, _system_cache, _write_back, evaluate_arrays
-from .linalg import KERNEL, unowned
+from . import _arrays, _float64, _outputs, _system_cache, _write_back, evaluate_arrays, evaluation_outputs
+from .linalg import KERNEL, rodrigues, unowned
 
 if TYPE_CHECKING:
     from ..poses import PoseState, SolveResult
     from ..workspace import _Sweeper
 
 OK, UNREACHABLE, JOINT_LIMIT = 0, 1, 6  # status codes (analysis.STATUS)
+# the extrapolation rounds as ``workspace._extrapolate``'s numpy operations do: no fused multiply-adds
+ROUNDED_AS_NUMPY = {**KERNEL, "fastmath": False}
 
 
 class WarmBatches:
@@ -45,6 +47,7 @@ class WarmBatches:
         self.clamp = np.ascontiguousarray(sys.clamp[: len(self.free)], float)
         self.stall_tol = float(sys.stall_tol)
         self._last: tuple | None = None
+        self._last_evaluation: tuple | None = None
         assert STATUS[UNREACHABLE] == "unreachable" and STATUS[JOINT_LIMIT] == "joint-limit"
 
     def solve(
@@ -86,7 +89,7 @@ class WarmBatches:
             code[idx[(violation[idx] >= 0) & done[idx]]] = JOINT_LIMIT
         mech, spec = sw.mech, sw.spec
         theta, R, p, angles = arrays
-        outputs = evaluate_arrays(mech, spec, fk, (R, p, angles), code, False)
+        outputs = evaluate_arrays(mech, spec, fk, (R, p, angles), code, False, outputs=self._evaluation_outputs(n))
         assert outputs is not None  # (checked when the batches were set up)
         _, sv, kappa, mode, _ = outputs
         if sw.mode >= 0:  # cells found in another working mode: redone from the reference; still other: mode-change
@@ -109,6 +112,43 @@ class WarmBatches:
         if self._last is None or len(self._last[3]) < n:
             self._last = _outputs(self.cache, n)
         return tuple(a[:n] for a in self._last)
+
+    def extrapolate(self, history: list[tuple[PoseState, np.ndarray]]) -> tuple[PoseState, np.ndarray]:
+        """``workspace._extrapolate`` in one kernel call (:func:`extrapolate_slices`): the prediction of the next
+        slice from the last (up to four) solved ones, oldest first, and the cells to solve from q = 0."""
+        from ..poses import PoseState
+
+        states = [st for st, _ in history]
+        h = len(states)
+        last = states[-1]
+        padded = [states[0]] * (4 - h) + states  # (the kernel reads the last h only)
+        valid = np.zeros((4, len(last.theta)), np.bool_)
+        valid[4 - h :] = [v for _, v in history]
+        guess = PoseState(*(np.empty_like(a) for a in (last.theta, last.R, last.p, last.angles)))
+        cold = np.empty(len(last.theta), np.bool_)
+        extrapolate_slices(
+            h,
+            valid,
+            tuple(_float64(st.theta) for st in padded),
+            tuple(_float64(st.p) for st in padded),
+            tuple(_float64(st.angles) for st in padded),
+            (_float64(states[-2].R) if h >= 2 else _float64(last.R), _float64(last.R)),
+            bool(self.sweeper.sys.local_rotation),
+            (guess.theta, guess.R, guess.p, guess.angles, cold),
+        )
+        return guess, cold
+
+    def _evaluation_outputs(self, n: int) -> tuple:
+        """The evaluation kernel's outputs for n poses, as :func:`~pkm_dhj.compiled.evaluation_outputs` makes them:
+        leading slices of arrays kept for the largest batch, filled again (J_pa, not wanted, is left as it is)."""
+        if self._last_evaluation is None or len(self._last_evaluation[2]) < n:
+            self._last_evaluation = evaluation_outputs(n, self.sweeper.mech.f)
+        J_pa, sv, kappa, mode, which = (a[:n] for a in self._last_evaluation)
+        sv.fill(np.nan)
+        kappa.fill(np.nan)
+        mode.fill(-1)
+        which.fill(0)
+        return J_pa, sv, kappa, mode, which
 
     @staticmethod
     def _put(idx, arrays, fk, residual, done, violation, solved: SolveResult) -> None:
@@ -192,3 +232,77 @@ def warm_checks(theta, predicted, free, clamp, bounds, cold, done, checks) -> No
                 jump = x
         redo[i] = cold[i] or not done[i] or (finite and jump > jump_limit)
         code[i] = (JOINT_LIMIT if first >= 0 else OK) if done[i] else UNREACHABLE
+
+
+@njit(**ROUNDED_AS_NUMPY)
+def extrapolate_slices(h, valid, thetas, ps, angles, Rs, local, out) -> None:
+    """``workspace._extrapolate``: each cell of the next slice predicted from the last h (1 to 4) solved slices.
+
+    ``valid`` (4, n): which cells of the slices (the last h rows; oldest first) were solved; ``thetas``, ``ps``,
+    ``angles``: four slices' joints, positions and angles (the last h used); ``Rs``: the orientations of the
+    last two (the last twice where h = 1); ``local``: the orientation is a local rotation (predicted by repeating
+    the last relative rotation).  ``out``: the predicted theta, R, p, angles and ``cold`` (no valid last
+    solution: to be solved from q = 0).  A cell's polynomial (constant, linear, quadratic, cubic) is the highest
+    its trailing valid solutions allow, as numpy's, with the same operations in the same order.
+    """
+    out_theta, out_R, out_p, out_angles, cold = out
+    R_prev, R_last = Rs
+    n = out_theta.shape[0]
+    E = np.empty((3, 3))
+    w = np.empty(3)
+    step = np.empty((3, 3))
+    for i in range(n):
+        run = 0
+        for k in range(3, 3 - h, -1):
+            if not valid[k, i]:
+                break
+            run += 1
+        cold[i] = run == 0
+        order = min(run, 4)
+        for a in range(3):
+            for b in range(3):
+                out_R[i, a, b] = R_last[i, a, b]
+        extrapolate_rows(order, thetas, i, out_theta)
+        extrapolate_rows(order, ps, i, out_p)
+        extrapolate_rows(order, angles, i, out_angles)
+        if local and run >= 2:  # R_last (R_last R_prev^T), the step as a rotation vector: vee of its skew part
+            for a in range(3):
+                for b in range(3):
+                    E[a, b] = (
+                        R_last[i, a, 0] * R_prev[i, b, 0]
+                        + R_last[i, a, 1] * R_prev[i, b, 1]
+                        + (R_last[i, a, 2] * R_prev[i, b, 2])
+                    )
+            w[0] = 0.5 * (E[2, 1] - E[1, 2])
+            w[1] = 0.5 * (E[0, 2] - E[2, 0])
+            w[2] = 0.5 * (E[1, 0] - E[0, 1])
+            rodrigues(w, step)
+            for a in range(3):
+                for b in range(3):
+                    out_R[i, a, b] = (
+                        step[a, 0] * R_last[i, 0, b] + step[a, 1] * R_last[i, 1, b] + (step[a, 2] * R_last[i, 2, b])
+                    )
+
+
+@njit(**ROUNDED_AS_NUMPY)
+def extrapolate_rows(order, slices, i, out) -> None:
+    """Row i of the next slice from the last ``order`` of four (``workspace._linear``, ``_quadratic``,
+    ``_cubic``; order 0 or 1: the last)."""
+    s0, s1, s2, s3 = slices
+    for k in range(out.shape[1]):
+        d = s3[i, k]
+        if order == 2:
+            v = d * 2.0
+            v -= s2[i, k]
+        elif order == 3:
+            v = d - s2[i, k]
+            v *= 3.0
+            v += s1[i, k]
+        elif order == 4:
+            v = s1[i, k] + d
+            v *= 4.0
+            v -= 6.0 * s2[i, k]
+            v -= s0[i, k]
+        else:
+            v = d
+        out[i, k] = v

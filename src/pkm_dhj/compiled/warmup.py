@@ -68,6 +68,7 @@ def kernels() -> list:
         pose.continuation,
         dexterity.evaluate_limbs,
         loops.evaluate_graph,
+        sweeps.extrapolate_slices,
         sweeps.warm_checks,
         sweeps.store_cells,
     ]
