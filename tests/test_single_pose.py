@@ -102,6 +102,38 @@ def test_a_cold_single_pose_is_the_batched_pose(mechanisms, name, which):
 
 @pytest.mark.parametrize("which", PATHS)
 @pytest.mark.parametrize("name", ("3rps", "delta"))
+def test_cold_poses_of_a_batch_take_their_own_steps(mechanisms, name, which):
+    """``solve_from_reference`` of poses at different distances from q = 0: each in the continuation steps its
+    own target change needs (``continuation_step_counts``), so each is the pose solved alone, in the batch's
+    order, whatever the other poses of the batch: to the bit on the compiled path of the 3-RPS (the Delta's
+    minimum-norm iterations past the second share the batch's chord decisions: to 1e-12 there)."""
+    from pkm_dhj.solve import continuation_step_counts
+
+    mech = mechanisms[name]
+    sys_ = mech.system("inverse")
+    coordinate, offsets = {"3rps": ("psi", [0.05, 0.6, 1.2, 2.5, -0.7]), "delta": ("x", [0.01, 0.06, -0.08])}[name]
+    tasks = _poses(mech, len(offsets), seed=3, spread=0.01)
+    for task, offset in zip(tasks, offsets):
+        task[coordinate] += offset
+    values = np.array([[task[c] for c in mech.task] for task in tasks])
+    counts = continuation_step_counts(values - sys_.reference_values(), sys_.continuation_scale)
+    assert len(set(counts.tolist())) >= 2, counts  # (the test needs poses of different step counts)
+    with _path(which):
+        batched = sys_.solve_from_reference(values)
+        assert batched.converged.all()
+        for k in range(len(tasks)):
+            alone = sys_.solve_from_reference(values[k : k + 1])
+            alone.iterations = batched.iterations  # (the batch's count: its largest)
+            one = batched.take(slice(k, k + 1))
+            if name == "3rps":
+                _same(one, alone, f"{name} pose {k}", which == "compiled")
+            else:  # (the residuals at rounding: which closure holds the largest is arbitrary)
+                _same(one.state, alone.state, f"{name} pose {k}", False)
+                assert one.converged[0] and alone.converged[0]
+
+
+@pytest.mark.parametrize("which", PATHS)
+@pytest.mark.parametrize("name", ("3rps", "delta"))
 def test_a_warm_start_is_newton_from_the_given_configuration(mechanisms, name, which):
     """``solve_pose(start=conf)`` == ``PoseSystem.solve`` from conf's pose with the new targets, in a batch of two."""
     mech = mechanisms[name]

@@ -108,6 +108,7 @@ class PoseSystem:
         self._limits: tuple[np.ndarray, np.ndarray] | None = None
         self._limit_bounds: tuple | None = None  # (limits, lower - margin, upper + margin, the same as lists)
         self._reference_values: np.ndarray | None = None
+        self._continuation_scale: np.ndarray | None = None
         self._task_slots: list[tuple[int, int]] | None = None  # (task column, pose coordinate) pairs
 
     # ----- frames ------------------------------------------------------------
@@ -507,14 +508,32 @@ class PoseSystem:
     def _continue(
         self, state: PoseState, start: np.ndarray, values: np.ndarray, tol: float | None, copy: bool
     ) -> SolveResult:
-        """:meth:`continue_from`; with ``copy=False`` ``state`` (the caller's own new arrays) is solved in place."""
+        """:meth:`continue_from`; with ``copy=False`` ``state`` (the caller's own new arrays) is solved in place.
+
+        Each pose in the number of steps its own target change needs (:func:`continuation_step_counts`): poses
+        of one count together, so that a pose's path, and its solution, do not depend on the others of its
+        batch (a sweep's first line from q = 0: a cell near the reference in one step, one half a turn away
+        in six).
+        """
+        delta = values - start
+        groups = step_groups(continuation_step_counts(delta, self.continuation_scale))
+        if len(groups) == 1:
+            return self._continue_in_steps(state, start, delta, groups[0][0], tol, copy)
+        results = [
+            self._continue_in_steps(state.take(idx), start[idx], delta[idx], steps, tol, False) for steps, idx in groups
+        ]
+        order = np.concatenate([idx for _, idx in groups])
+        return SolveResult.concatenate(results).take(np.argsort(order))
+
+    def _continue_in_steps(
+        self, state: PoseState, start: np.ndarray, delta: np.ndarray, steps: int, tol: float | None, copy: bool
+    ) -> SolveResult:
+        """Continuation of every pose from targets ``start`` by ``delta`` in ``steps`` equal steps."""
         from . import compiled
 
-        fast = compiled.continue_from(self, state, start, values, tol, copy)
+        fast = compiled.continue_from(self, state, start, delta, steps, tol, copy)
         if fast is not None:
             return fast
-        delta = values - start
-        steps = continuation_steps(delta, self.continuation_scale)
         if copy:
             state = state.take(slice(None))
         result: SolveResult | None = None
@@ -533,7 +552,12 @@ class PoseSystem:
 
     @property
     def continuation_scale(self) -> np.ndarray:
-        """Largest change of each target value per continuation step."""
+        """Largest change of each target value per continuation step (computed once)."""
+        if self._continuation_scale is None:
+            self._continuation_scale = self._scale()
+        return self._continuation_scale
+
+    def _scale(self) -> np.ndarray:
         mech = self.mech
         if self.mode == "inverse":
             kinds = ["length" if c in ("x", "y", "z") else "angle" for c in mech.task]
@@ -613,12 +637,32 @@ def converged(
 
 
 def continuation_steps(delta: np.ndarray, scale: np.ndarray) -> int:
-    """Number of continuation steps for target changes ``delta`` (N, f), at most ``scale`` (f,) per step.
+    """Number of continuation steps for target changes ``delta`` (N, f), at most ``scale`` (f,) per step: the
+    largest of :func:`continuation_step_counts` (1 for no pose)."""
+    return int(continuation_step_counts(delta, scale).max(initial=1))
 
-    Bounded: targets far outside the model's scale are not walked to (they end unconverged, quickly).
+
+def continuation_step_counts(delta: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """Continuation steps of each pose (N,) for its target changes ``delta`` (N, f), at most ``scale`` (f,) per step.
+
+    Bounded: targets far outside the model's scale are not walked to (they end unconverged, quickly); a
+    change that is not finite gets one step.
     """
-    ratio = float((np.abs(delta) / scale).max(initial=0.0))
-    return max(1, min(MAX_CONTINUATION_STEPS, math.ceil(ratio) if math.isfinite(ratio) else 1))
+    if delta.shape[0] == 1:  # (one pose: without the array calls)
+        ratio = max((abs(float(d)) / float(s) for d, s in zip(delta[0], scale)), default=0.0)
+        count = max(1, min(MAX_CONTINUATION_STEPS, math.ceil(ratio) if math.isfinite(ratio) else 1))
+        return np.array([count])
+    ratios = (np.abs(delta) / scale).max(axis=1, initial=0.0)
+    ratios = np.where(np.isfinite(ratios), np.ceil(np.minimum(ratios, MAX_CONTINUATION_STEPS)), 1.0)
+    return np.clip(ratios, 1, MAX_CONTINUATION_STEPS).astype(int)
+
+
+def step_groups(counts: np.ndarray) -> list[tuple[int, np.ndarray | slice]]:
+    """The poses of each step count, ascending: ``(count, indices)``; one group of every pose (``slice(None)``)
+    where they all have the same count."""
+    if counts.size == 0 or (counts == counts[0]).all():
+        return [(int(counts[0]) if counts.size else 1, slice(None))]
+    return [(int(c), np.flatnonzero(counts == c)) for c in np.unique(counts)]
 
 
 def system(mech: Mechanism, mode: Mode) -> PoseSystem:

@@ -144,7 +144,6 @@ def _system_cache(sys: PoseSystem) -> dict[str, Any] | None:
 
         cache["tables"] = solver_tables(sys)
         cache["names"] = np.array(sys.equation_names + ["-"], dtype=object)
-        cache["scale"] = sys.continuation_scale
         # constants of every call: the placements' shape, the tolerance of the intermediate continuation steps
         cache["njoints"] = sys.kin.njoints
         cache["step tol"] = 1e-6 * max(1.0, sys.mech.length_scale)
@@ -220,20 +219,25 @@ def solve(
 
 
 def continue_from(
-    sys: PoseSystem, state: PoseState, start: np.ndarray, values: np.ndarray, tol: float | None, copy: bool = True
+    sys: PoseSystem,
+    state: PoseState,
+    start: np.ndarray,
+    delta: np.ndarray,
+    steps: int,
+    tol: float | None,
+    copy: bool = True,
 ) -> SolveResult | None:
-    """``PoseSystem.continue_from`` on the compiled path (the same steps); None where it does not apply.
+    """``PoseSystem._continue_in_steps`` on the compiled path: continuation from targets ``start`` by ``delta``
+    in ``steps`` equal steps; None where it does not apply.
 
     ``copy=False``: ``state`` is the caller's own fresh copy, solved in place (no second copy).
     """
     cache = _system_cache(sys)
     if cache is None:
         return None
-    from ..solve import REFINE, continuation_steps
+    from ..solve import REFINE
     from .pose import continuation
 
-    delta = values - start
-    steps = continuation_steps(delta, cache["scale"])
     if copy:
         state = state.take(slice(None))
     arrays = _arrays(state)
