@@ -445,6 +445,34 @@ def eq12_factored(J_pa0, f, m_J, R_p, want_J_pa, factored, w) -> tuple[bool, int
 
 
 @njit(**JIT)
+def eq12_square(lt, R_p, w) -> tuple[bool, int]:
+    """Eq. 12 of a 6-DOF mechanism (J = J_a square, w.A and w.piv its LU from :func:`classify`): J_pa itself
+    (w.Mm) and its singular values (w.s_ok); returns whether J_pa is regular and the sign of det(M).
+
+    With J square, M = J_pa0 Ad^T J^-1, so J_pa = M^-1 = J Ad^-T J_pa0^-1, Ad^-T = diag(R, R) (R: the
+    platform's orientation) and J_pa0^-1 computed once (``tables._square_rows``): one 6 x 6 product where
+    :func:`eq12_factored` solves six systems, and det(M) = det(J_pa0) / det(J) (the sign of det J from its LU).
+    """
+    J, D, Mm, Gram, work, s_ok = w.J, w.D, w.Mm, w.Gram, w.work, w.s_ok
+    inverse = lt.J_pa0_inverse
+    f = lt.f  # 6, as a variable (see classify)
+    for i in range(6):  # J diag(R, R)
+        for a in range(3):
+            D[i, a] = J[i, 0] * R_p[0, a] + J[i, 1] * R_p[1, a] + J[i, 2] * R_p[2, a]
+            D[i, 3 + a] = J[i, 3] * R_p[0, a] + J[i, 4] * R_p[1, a] + J[i, 5] * R_p[2, a]
+    for i in range(6):
+        for c in range(6):
+            acc = 0.0
+            for k in range(6):
+                acc += D[i, k] * inverse[k, c]
+            Mm[i, c] = acc
+    gram_singular_values(Mm, f, Gram, work, s_ok)
+    good = s_ok[f - 1] > s_ok[0] / KAPPA_MAX
+    dt = lu_det(w.A, f, w.piv) * lt.J_pa0_sign
+    return good, 1 if dt > 0.0 else (-1 if dt < 0.0 else 0)
+
+
+@njit(**JIT)
 def eq14(f, independent, w) -> tuple[bool, int]:
     """Eq. 14 at a pose: J_pa = J_vv - J_vw J_ww^-1 J_wv (w.Mm) and its singular values (w.s_ok); returns
     whether J_pa is regular and the sign of its determinant (0 where J_ww is singular)."""
@@ -536,7 +564,9 @@ def evaluate_limb_pose(lt, w, R, p, axis, R_p, p_p, i, code, out, want_J_pa, ref
         code[i] = kind
         which[i] = 0
         return
-    if method == 0:
+    if method == 0 and factored and lt.J_pa0_sign != 0:
+        good, sign = eq12_square(lt, R_p, w)
+    elif method == 0:
         good, sign = eq12_factored(lt.J_pa0, f, m_J, R_p, want_J_pa, factored, w)
     else:
         good, sign = eq14(f, lt.independent, w)

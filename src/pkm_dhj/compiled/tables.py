@@ -110,6 +110,10 @@ LimbTables = namedtuple(
         "method",
         "independent",
         "J_pa0",
+        # f = 6 without constraint rows: J_pa0^-1 and the sign of det J_pa0 (0: eq. 12 through M, J_pa0 singular
+        # or f < 6; dexterity.eq12_square)
+        "J_pa0_inverse",
+        "J_pa0_sign",
         "plat_joint",
         "plat_R",
         "plat_p",
@@ -325,6 +329,20 @@ def _blocks(e_cols: list[list[int]], rows: list[int], counts: list[int], n_unkno
     return blocks
 
 
+SQUARE_ROWS_COND = 1e8  # J_pa0's condition number up to which eq12_square inverts it once
+
+
+def _square_rows(spec: DhjSpec, f: int, n_constraint_rows: int) -> tuple[np.ndarray, int]:
+    """J_pa0^-1 and the sign of det J_pa0 for ``dexterity.eq12_square`` (a 6-DOF mechanism, eq. 12, J_pa0 well
+    conditioned), else zeros and 0."""
+    if spec.method != "eq12" or f != 6 or n_constraint_rows:
+        return np.zeros((6, 6)), 0
+    J_pa0 = np.asarray(spec.J_pa0, float)
+    if not np.linalg.cond(J_pa0) < SQUARE_ROWS_COND:
+        return np.zeros((6, 6)), 0
+    return np.linalg.inv(J_pa0), int(np.sign(np.linalg.det(J_pa0)))
+
+
 def _normal_reference(c: Closure) -> float:
     """The reference angle cosine held by a universal closure (``Closure.residual_and_jacobian``)."""
     return float(c.axis @ (c.R12_ref @ c.axis2)) if c.rotation_kind == "normal" else 0.0
@@ -372,6 +390,7 @@ def limb_tables(mech: Mechanism, spec: DhjSpec) -> LimbTables:
             w_couple.append(kind == "couple")
         w_ptr.append(len(w_dir))
     plat = mech.platform
+    inverse, sign = _square_rows(spec, int(mech.f), n_rows)
     return LimbTables(
         f=int(mech.f),
         n_constraint_rows=int(n_rows),
@@ -379,6 +398,8 @@ def limb_tables(mech: Mechanism, spec: DhjSpec) -> LimbTables:
         method=0 if spec.method == "eq12" else 1,
         independent=0 if spec.independent == "translation" else 1,
         J_pa0=_f(spec.J_pa0) if spec.method == "eq12" else np.zeros((mech.f, 6)),
+        J_pa0_inverse=_f(inverse),
+        J_pa0_sign=sign,
         plat_joint=int(plat.joint),
         plat_R=_f(plat.R),
         plat_p=_f(plat.p),
