@@ -200,6 +200,9 @@ def test_the_compiled_extrapolation_is_numpys(mechanisms, name):
             assert np.array_equal(getattr(guess, field), getattr(expected, field)), (trial, field)
         np.testing.assert_allclose(guess.R, expected.R, rtol=0, atol=4e-15)
     assert sweeper.sys.local_rotation == (name == "delta")
+    empty = [(state.take(slice(0, 0)), valid[:0]) for state, valid in history]
+    guess, cold = sweeper.warm.extrapolate(empty)
+    assert guess.theta.shape == (0, ndof) and cold.shape == (0,)
 
 
 def test_batch_sizes_leave_a_sweep_unchanged(mechanisms, monkeypatch):

@@ -173,7 +173,10 @@ def test_eigenvalues_of_special_matrices():
         assert np.all(np.abs(got - expected) <= 1e-14 * max(np.abs(expected).max(), 1e-300)), (A, got, expected)
     nan = np.eye(3)
     nan[0, 1] = nan[1, 0] = np.nan
-    assert np.isnan(eigenvalues(nan)).any()
+    assert np.isnan(eigenvalues(nan)).all()
+    infinite = np.eye(4)
+    infinite[2, 3] = infinite[3, 2] = np.inf
+    assert np.isnan(eigenvalues(infinite)).all()
 
 
 def test_three_by_three_eigenvalues_without_iterations():
@@ -217,6 +220,12 @@ def test_three_by_three_eigenvalues_without_iterations():
         assert ok, (kind, lam)
         worst = max(worst, float(np.abs(got - expected).max() / np.abs(expected).max()))
     assert worst <= 16 * np.finfo(float).eps, worst
+    for k in range(17, 301, 7):  # eigenvalues within 1e-17 .. 1e-300 of one another, exactly (no rotation)
+        E = rng.normal(size=(3, 3))
+        A = np.ascontiguousarray(np.eye(3) + 10.0**-k * (E + E.T))
+        ok, got = closed(A)
+        expected = np.linalg.eigvalsh(A)[::-1]
+        assert np.abs(got - expected).max() <= 16 * np.finfo(float).eps, (k, got, expected)
     nan = np.eye(3)
     nan[1, 2] = nan[2, 1] = np.nan
     out = np.full(3, 7.0)
@@ -225,8 +234,8 @@ def test_three_by_three_eigenvalues_without_iterations():
 
 def test_sines_and_cosines_by_angle_addition():
     """pose.sin_cos: the same value again from the cache bit for bit; a step below TRIG_STEP by angle addition,
-    within 2 ulp of libm after TRIG_CHAIN additions in a row; a larger step, or one after the chain, from libm
-    exactly; a forgotten row (NaN) from libm."""
+    within 2 eps (absolute) of libm after TRIG_CHAIN additions in a row; a larger step, or one after the chain,
+    from libm exactly; a forgotten row (NaN) from libm."""
     import math
 
     from numba import njit

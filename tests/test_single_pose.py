@@ -105,8 +105,9 @@ def test_a_cold_single_pose_is_the_batched_pose(mechanisms, name, which):
 def test_cold_poses_of_a_batch_take_their_own_steps(mechanisms, name, which):
     """``solve_from_reference`` of poses at different distances from q = 0: each in the continuation steps its
     own target change needs (``continuation_step_counts``), so each is the pose solved alone, in the batch's
-    order, whatever the other poses of the batch: to the bit on the compiled path of the 3-RPS (the Delta's
-    minimum-norm iterations past the second share the batch's chord decisions: to 1e-12 there)."""
+    order, whatever the other poses of the batch: to the bit on the compiled path of the 3-RPS at these poses
+    (each converged within its first two iterations; later ones share the batch's chord decisions, and round
+    apart: the Delta's, to 1e-12)."""
     from pkm_dhj.solve import continuation_step_counts
 
     mech = mechanisms[name]

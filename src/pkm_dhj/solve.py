@@ -511,9 +511,10 @@ class PoseSystem:
         """:meth:`continue_from`; with ``copy=False`` ``state`` (the caller's own new arrays) is solved in place.
 
         Each pose in the number of steps its own target change needs (:func:`continuation_step_counts`): poses
-        of one count together, so that a pose's path, and its solution, do not depend on the others of its
-        batch (a sweep's first line from q = 0: a cell near the reference in one step, one half a turn away
-        in six).
+        of one count together, so that a pose's continuation path does not depend on the others of its batch
+        (a sweep's first line from q = 0: a cell near the reference in one step, one half a turn away in six;
+        Newton iterations past a pose's second still share the batch's chord-step decisions, which round
+        apart by some 1e-15).
         """
         delta = values - start
         groups = step_groups(continuation_step_counts(delta, self.continuation_scale))

@@ -27,6 +27,7 @@ from .linalg import (
     lu_det,
     lu_factor,
     lu_solve,
+    product,
     singular_values,
     sym_eigvals,
     unowned,
@@ -418,12 +419,7 @@ def eq12_factored(J_pa0, f, m_J, R_p, want_J_pa, factored, w) -> tuple[bool, int
         for a in range(3):  # the point row in R' axes: [R e; R (p x e)]
             D[q, a] = R_p[a, 0] * J_pa0[q, 0] + R_p[a, 1] * J_pa0[q, 1] + R_p[a, 2] * J_pa0[q, 2]
             D[q, 3 + a] = R_p[a, 0] * J_pa0[q, 3] + R_p[a, 1] * J_pa0[q, 4] + R_p[a, 2] * J_pa0[q, 5]
-    for q in range(f):
-        for col in range(f):
-            acc = 0.0
-            for k in range(6):
-                acc += D[q, k] * G[k, col]
-            Mm[q, col] = acc
+    product(D, G, f, six, f, Mm)
     gram_singular_values(Mm, f, Gram, work, s)
     good = s[f - 1] > s[0] / KAPPA_MAX
     for k in range(f):
@@ -460,12 +456,7 @@ def eq12_square(lt, R_p, w) -> tuple[bool, int]:
         for a in range(3):
             D[i, a] = J[i, 0] * R_p[0, a] + J[i, 1] * R_p[1, a] + J[i, 2] * R_p[2, a]
             D[i, 3 + a] = J[i, 3] * R_p[0, a] + J[i, 4] * R_p[1, a] + J[i, 5] * R_p[2, a]
-    for i in range(6):
-        for c in range(6):
-            acc = 0.0
-            for k in range(6):
-                acc += D[i, k] * inverse[k, c]
-            Mm[i, c] = acc
+    product(D, inverse, f, f, f, Mm)
     gram_singular_values(Mm, f, Gram, work, s_ok)
     good = s_ok[f - 1] > s_ok[0] / KAPPA_MAX
     dt = lu_det(w.A, f, w.piv) * lt.J_pa0_sign

@@ -324,6 +324,17 @@ def gram(M, m, n, out) -> None:
 
 
 @njit(**JIT)
+def product(A, B, m, k, n, out) -> None:
+    """``out[:m, :n] = A[:m, :k] B[:k, :n]``."""
+    for i in range(m):
+        for j in range(n):
+            acc = 0.0
+            for q in range(k):
+                acc += A[i, q] * B[q, j]
+            out[i, j] = acc
+
+
+@njit(**JIT)
 def sym_eigvals(A, n, out) -> None:
     """Eigenvalues of the symmetric ``A[:n, :n]`` (destroyed), descending.
 
@@ -334,12 +345,17 @@ def sym_eigvals(A, n, out) -> None:
     nor underflow.
     """
     scale = 0.0
+    finite = True
     for i in range(n):
         for j in range(n):
-            scale = max(scale, abs(A[i, j]))
-    if scale == 0.0 or scale != scale:
+            x = abs(A[i, j])
+            if x > scale:
+                scale = x
+            elif x != x:
+                finite = False
+    if scale == 0.0 or not finite or scale == np.inf:  # (zero: its diagonal; a NaN or infinite entry: NaN)
         for i in range(n):
-            out[i] = A[i, i]
+            out[i] = A[i, i] if scale == 0.0 and finite else np.nan
         return
     inverse = 1.0 / scale
     for i in range(n):
@@ -366,9 +382,11 @@ def sym_eigvals3(A, out) -> bool:
     cubic (its error is a few eps ||A|| there: the formula loses accuracy only for the two that come close
     together), then its eigenvector v, the largest cross product of two rows of A - lambda I (rank two, its
     other eigenvalues on one side of zero and within a factor of about two of each other, so that a cross
-    product of norm below :data:`ISOLATED_ROWS` times the largest squared row norm means rounding dominates);
-    the other two are those of the 2 x 2 block ``U^T A U`` on the plane normal to v, in closed form (v's error
-    couples them to v by a few eps ||A|| only), and lambda the Rayleigh quotient v^T A v.
+    product of norm below :data:`ISOLATED_ROWS` times the largest squared row norm means rounding dominates;
+    the rows are those of (A - lambda I) / p, p the eigenvalues' spread, so that their products neither
+    underflow nor lose their normalisation however close the eigenvalues); the other two are those of the
+    2 x 2 block ``U^T A U`` on the plane normal to v, in closed form (v's error couples them to v by a few
+    eps ||A|| only), and lambda the Rayleigh quotient v^T A v.
     """
     a00, a11, a22, a01, a02, a12 = A[0, 0], A[1, 1], A[2, 2], A[0, 1], A[0, 2], A[1, 2]
     q = (a00 + a11 + a22) / 3.0
@@ -383,11 +401,13 @@ def sym_eigvals3(A, out) -> bool:
     phi = math.acos(r) / 3.0
     # r >= 0: the largest is the farthest from the others; r < 0: the smallest
     lam = q + 2.0 * p * (math.cos(phi) if r >= 0.0 else math.cos(phi + 2.0943951023931957))
-    m00, m11, m22 = a00 - lam, a11 - lam, a22 - lam
-    # the rows' cross products (rows 0 x 1, 0 x 2, 1 x 2 of the symmetric A - lambda I)
-    c0 = (a01 * a12 - a02 * m11, a02 * a01 - m00 * a12, m00 * m11 - a01 * a01)
-    c1 = (a01 * m22 - a02 * a12, a02 * a02 - m00 * m22, m00 * a12 - a01 * a02)
-    c2 = (m11 * m22 - a12 * a12, a12 * a02 - a01 * m22, a01 * a12 - m11 * a02)
+    inv_p = 1.0 / p
+    m00, m11, m22 = (a00 - lam) * inv_p, (a11 - lam) * inv_p, (a22 - lam) * inv_p
+    m01, m02, m12 = a01 * inv_p, a02 * inv_p, a12 * inv_p
+    # the rows' cross products (rows 0 x 1, 0 x 2, 1 x 2 of the symmetric (A - lambda I) / p)
+    c0 = (m01 * m12 - m02 * m11, m02 * m01 - m00 * m12, m00 * m11 - m01 * m01)
+    c1 = (m01 * m22 - m02 * m12, m02 * m02 - m00 * m22, m00 * m12 - m01 * m02)
+    c2 = (m11 * m22 - m12 * m12, m12 * m02 - m01 * m22, m01 * m12 - m11 * m02)
     n0 = c0[0] * c0[0] + c0[1] * c0[1] + c0[2] * c0[2]
     n1 = c1[0] * c1[0] + c1[1] * c1[1] + c1[2] * c1[2]
     n2 = c2[0] * c2[0] + c2[1] * c2[1] + c2[2] * c2[2]
@@ -396,7 +416,7 @@ def sym_eigvals3(A, out) -> bool:
         v, nv = c1, n1
     if n2 > nv:
         v, nv = c2, n2
-    rows = max(m00 * m00 + a01 * a01 + a02 * a02, a01 * a01 + m11 * m11 + a12 * a12, a02 * a02 + a12 * a12 + m22 * m22)
+    rows = max(m00 * m00 + m01 * m01 + m02 * m02, m01 * m01 + m11 * m11 + m12 * m12, m02 * m02 + m12 * m12 + m22 * m22)
     if not (nv > (ISOLATED_ROWS * rows) ** 2):  # (NaN too)
         return False
     inv = 1.0 / math.sqrt(nv)

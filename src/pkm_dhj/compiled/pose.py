@@ -57,8 +57,9 @@ def sin_cos(x, slot, trig) -> tuple[float, float]:
     x is the same or within :data:`TRIG_STEP` of it, else from libm; the row then holds x.
 
     Near the last value (a Newton step on, or nearly the same angle at a neighbouring pose) by angle addition
-    with the series of sin d and cos d - 1 (truncated below 1e-21), to about half an ulp per addition,
-    at most :data:`TRIG_CHAIN` additions in a row.  The sweeps' joints and angles change by such steps: a
+    with the series of sin d and cos d - 1 (truncated below 1e-21), each addition within about eps of libm's
+    value (an absolute error: what the rotation formulas need; near a zero of sin or cos that is many ulps of
+    the value), at most :data:`TRIG_CHAIN` additions in a row.  The sweeps' joints and angles change by such steps: a
     third of the sines and cosines of a pose, which cost more than its 3 x 3 products.
     """
     last = trig[slot, 0]

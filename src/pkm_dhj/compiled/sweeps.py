@@ -29,7 +29,8 @@ if TYPE_CHECKING:
     from ..workspace import _Sweeper
 
 OK, UNREACHABLE, JOINT_LIMIT = 0, 1, 6  # status codes (analysis.STATUS)
-# the extrapolation rounds as ``workspace._extrapolate``'s numpy operations do: no fused multiply-adds
+# the extrapolation's polynomials round as ``workspace._extrapolate``'s numpy operations do: no fused multiply-adds
+# (a local rotation's predicted R agrees with numpy's, through BLAS and SciPy, to rounding only)
 ROUNDED_AS_NUMPY = {**KERNEL, "fastmath": False}
 
 
