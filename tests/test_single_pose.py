@@ -24,7 +24,7 @@ from pkm_dhj.analysis import evaluate, make_spec, reference_mode
 from pkm_dhj.batch import Batch, field_names
 from pkm_dhj.configuration import Configuration
 from pkm_dhj.poses import PoseState, SolveResult
-from pkm_dhj.solve import MAX_CONTINUATION_STEPS, continuation_steps
+from pkm_dhj.solve import MAX_CONTINUATION_STEPS, continuation_step_counts, continuation_steps
 
 PATHS = ["compiled", "numpy"]
 NAMES = ("3rps", "tricept", "3rrr", "delta", "spm")  # eq. 12 and eq. 14, limbs and graph, floating and tree
@@ -108,8 +108,6 @@ def test_cold_poses_of_a_batch_take_their_own_steps(mechanisms, name, which):
     order, whatever the other poses of the batch: to the bit on the compiled path of the 3-RPS at these poses
     (each converged within its first two iterations; later ones share the batch's chord decisions, and round
     apart: the Delta's, to 1e-12)."""
-    from pkm_dhj.solve import continuation_step_counts
-
     mech = mechanisms[name]
     sys_ = mech.system("inverse")
     coordinate, offsets = {"3rps": ("psi", [0.05, 0.6, 1.2, 2.5, -0.7]), "delta": ("x", [0.01, 0.06, -0.08])}[name]
@@ -225,11 +223,15 @@ def test_continuation_steps():
         (np.array([[0.0, -np.radians(95.0), 0.0], [0.05, 0.0, 0.0]]), 4),
         (np.array([[1e9, 0.0, 0.0]]), MAX_CONTINUATION_STEPS),
         (np.array([[np.nan, 0.0, 0.0]]), 1),
+        (np.array([[0.5, np.nan, 0.0]]), 1),
         (np.array([[np.inf, 0.0, 0.0]]), 1),
         (np.zeros((0, 3)), 1),
     ):
         steps = continuation_steps(delta, scale)
         assert type(steps) is int and steps == expected, (delta, steps)
+        if len(delta) == 1:  # the one-pose shortcut == the rows of a batch
+            both = continuation_step_counts(np.concatenate([delta, np.zeros((1, 3))]), scale)
+            assert both.tolist() == [expected, 1], (delta, both)
 
 
 @pytest.mark.parametrize("which", PATHS)

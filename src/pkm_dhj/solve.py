@@ -650,7 +650,8 @@ def continuation_step_counts(delta: np.ndarray, scale: np.ndarray) -> np.ndarray
     change that is not finite gets one step.
     """
     if delta.shape[0] == 1:  # (one pose: without the array calls)
-        ratio = max((abs(float(d)) / float(s) for d, s in zip(delta[0], scale)), default=0.0)
+        parts = [abs(float(d)) / float(s) for d, s in zip(delta[0], scale)]
+        ratio = max(parts, default=0.0) if all(map(math.isfinite, parts)) else math.inf
         count = max(1, min(MAX_CONTINUATION_STEPS, math.ceil(ratio) if math.isfinite(ratio) else 1))
         return np.array([count])
     ratios = (np.abs(delta) / scale).max(axis=1, initial=0.0)
