@@ -28,7 +28,7 @@ if TYPE_CHECKING:
     from ..poses import PoseState, SolveResult
     from ..workspace import _Sweeper
 
-OK, UNREACHABLE, JOINT_LIMIT = 0, 1, 6  # status codes (analysis.STATUS)
+OK, UNREACHABLE, JOINT_LIMIT, MODE_CHANGE = 0, 1, 6, 7  # status codes (analysis.STATUS)
 # the extrapolation's polynomials round as ``workspace._extrapolate``'s numpy operations do: no fused multiply-adds
 # (a local rotation's predicted R agrees with numpy's, through BLAS and SciPy, to rounding only)
 ROUNDED_AS_NUMPY = {**KERNEL, "fastmath": False}
@@ -50,6 +50,7 @@ class WarmBatches:
         self._last: tuple | None = None
         self._last_evaluation: tuple | None = None
         assert STATUS[UNREACHABLE] == "unreachable" and STATUS[JOINT_LIMIT] == "joint-limit"
+        assert STATUS[MODE_CHANGE] == "mode-change"
 
     def solve(
         self, cells: np.ndarray, guess: PoseState, cold: np.ndarray, carry: np.ndarray
@@ -90,11 +91,14 @@ class WarmBatches:
             code[idx[(violation[idx] >= 0) & done[idx]]] = JOINT_LIMIT
         mech, spec = sw.mech, sw.spec
         theta, R, p, angles = arrays
-        outputs = evaluate_arrays(mech, spec, fk, (R, p, angles), code, False, outputs=self._evaluation_outputs(n))
+        # cells found in another working mode (flagged mode-change by the kernel): redone from the reference;
+        # still other: mode-change
+        ref = sw.mode if sw.mode >= 0 else None
+        outputs = evaluate_arrays(mech, spec, fk, (R, p, angles), code, False, None, ref, self._evaluation_outputs(n))
         assert outputs is not None  # (checked when the batches were set up)
-        _, sv, kappa, mode, _ = outputs
-        if sw.mode >= 0:  # cells found in another working mode: redone from the reference; still other: mode-change
-            other = np.flatnonzero((code == 0) & (mode >= 0) & (mode != sw.mode))
+        _, sv, kappa, _, _ = outputs
+        if ref is not None:
+            other = np.flatnonzero(code == MODE_CHANGE)
             if other.size:
                 from ..analysis import evaluate
 
