@@ -205,6 +205,60 @@ def test_the_compiled_extrapolation_is_numpys(mechanisms, name):
     assert guess.theta.shape == (0, ndof) and cold.shape == (0,)
 
 
+@pytest.mark.parametrize("name", ["3rps", "delta", "stewart"])
+def test_mode_change_redoes_agree(mechanisms, name, monkeypatch):
+    """With a reference mode no cell has, every good cell goes through the mode-change redo (from q = 0, then
+    mode-change): the compiled batches (the evaluation kernel flags them, limbs and graph paths) and the numpy
+    sweeper give the same statuses and NaNs; without a reference mode (-1) both keep the plain sweep's."""
+    from pkm_dhj import workspace
+
+    mech = mechanisms[name]
+    plain = sweep(mech, GRIDS[name], progress=False)
+    ok = plain["status"].values == 0
+    assert ok.any()
+    for wrong in (10_000, -1):
+        monkeypatch.setattr(workspace, "reference_mode", lambda mech, spec, wrong=wrong: wrong)
+        fast = sweep(mech, GRIDS[name], progress=False)
+        with compiled.disabled():
+            slow = sweep(mech, GRIDS[name], progress=False)
+        assert np.array_equal(fast["status"].values, slow["status"].values), (name, wrong)
+        assert np.array_equal(np.isnan(fast["kappa"].values), np.isnan(slow["kappa"].values)), (name, wrong)
+        if wrong > 0:
+            assert (fast["status"].values[ok] == STATUS.index("mode-change")).all(), name
+        else:
+            _close(fast["kappa"].values[ok], plain["kappa"].values[ok], f"{name} kappa without a reference mode")
+
+
+def test_six_dof_rows_of_either_sign_and_the_fallback(mechanisms):
+    """eq12_square (J_pa = J diag(R, R) J_pa0^-1) at poses with a turned platform: the numpy path's J_pa, kappa,
+    statuses and modes, with the model's rows, with two rows swapped (det J_pa0 < 0: the mode's sign from it)
+    and with rows that cannot make J_pa0 regular (eq. 12 through M, every pose singular-points)."""
+    from pkm_dhj.compiled.tables import _square_rows
+
+    mech = mechanisms["stewart"]
+    base = make_spec(mech)
+    swapped = make_spec(mech, rows=(base.rows[1], base.rows[0]) + tuple(base.rows[2:]))
+    repeated = make_spec(mech, rows=(base.rows[0],) * 2 + tuple(base.rows[2:]))
+    assert _square_rows(base, 6, 0)[1] == 1 and _square_rows(swapped, 6, 0)[1] == -1
+    assert _square_rows(repeated, 6, 0)[1] == 0
+    values = _random_poses(mech, "stewart", 40)
+    sys_ = mech.system("inverse")
+    for spec in (base, swapped, repeated):
+        fast_solved = sys_.solve_from_reference(values)
+        fast = evaluate(mech, spec, fast_solved, check_limits=False)
+        with compiled.disabled():
+            slow = evaluate(mech, spec, sys_.solve_from_reference(values), check_limits=False)
+        assert np.array_equal(fast.code, slow.code) and np.array_equal(fast.mode, slow.mode), spec.rows
+        _close(fast.kappa, slow.kappa, f"kappa {spec.rows}")
+        _close(fast.J_pa.reshape(len(values), -1), slow.J_pa.reshape(len(values), -1), f"J_pa {spec.rows}")
+        if spec is repeated:
+            assert (fast.code == STATUS.index("singular-points")).all()
+        else:
+            assert (fast.code == 0).sum() >= 30
+            turned = np.degrees(np.arccos(np.clip((np.trace(fast_solved.state.R, axis1=1, axis2=2) - 1) / 2, -1, 1)))
+            assert turned.max() > 5.0  # (the platform turned: diag(R, R) matters)
+
+
 def test_batch_sizes_leave_a_sweep_unchanged(mechanisms, monkeypatch):
     """Batches that do not divide the slices (the solve kernel's outputs reused as leading slices of the
     largest batch's) give the default batches' sweep; the default batch size is the path's."""

@@ -251,6 +251,24 @@ def test_continuation_leaves_the_given_state(mechanisms, which):
         assert one.theta is not mech.reference.state.theta
 
 
+@pytest.mark.parametrize("which", PATHS)
+def test_continuation_from_one_start_row_and_of_no_pose(mechanisms, which):
+    """``continue_from`` with one start row for every pose == the row repeated (each pose moved to its own
+    target, in its own step count); ``solve_from_reference`` of no pose is an empty result."""
+    mech = mechanisms["3rps"]
+    sys_ = mech.system("inverse")
+    targets = np.array([[0.6, 0.1, 0.3], [0.62, 0.2, 2.5], [0.65, 0.05, 1.2]])  # (different step counts)
+    with _path(which):
+        state = sys_.reference_state(3)
+        one_row = sys_.continue_from(state, sys_.reference_values(), targets)
+        repeated = sys_.continue_from(state, np.repeat(sys_.reference_values(), 3, 0), targets)
+        assert one_row.converged.all()
+        _same(one_row, repeated, "one start row", True)
+        np.testing.assert_allclose(one_row.state.p[:, 2], targets[:, 0], atol=1e-12)
+        empty = sys_.solve_from_reference(targets[:0])
+        assert len(empty) == 0 and empty.state.theta.shape == (0, mech.kinematics.ndof)
+
+
 def test_batch_take_put_concatenate(mechanisms):
     """Batches are taken, put and concatenated field by field (nested batches, None and counts carried)."""
     ref = mechanisms["3rps"].reference

@@ -516,6 +516,8 @@ class PoseSystem:
         Newton iterations past a pose's second still share the batch's chord-step decisions, which round
         apart by some 1e-15).
         """
+        if start.shape != values.shape:  # (one start row for every pose)
+            start = np.ascontiguousarray(np.broadcast_to(start, values.shape))
         delta = values - start
         groups = step_groups(continuation_step_counts(delta, self.continuation_scale))
         if len(groups) == 1:
@@ -595,7 +597,7 @@ class PoseSystem:
         ref = mech.reference.state if mech.loaded else reference_pose(mech)
         if n == 1:  # a copy of the one pose, as ref.take(slice(None)) makes it
             return PoseState(ref.theta.copy(), ref.R.copy(), ref.p.copy(), ref.angles.copy())
-        return PoseState.concatenate([ref] * n) if n > 1 else ref.take(slice(None))
+        return PoseState.concatenate([ref] * n) if n > 1 else ref.take(slice(0, n))
 
     def set_task(self, state: PoseState, task_values: np.ndarray) -> None:
         """Write task coordinates (N, f) [SI] into a state."""
