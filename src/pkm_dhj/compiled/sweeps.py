@@ -20,12 +20,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
+from ..poses import PoseState
 from ..solve import REFINE
 from . import _arrays, _float64, _outputs, _system_cache, _write_back, evaluate_arrays, evaluation_outputs
 from .linalg import KERNEL, rodrigues, unowned
+from .pose import continuation
 
 if TYPE_CHECKING:
-    from ..poses import PoseState, SolveResult
+    from ..poses import SolveResult
     from ..workspace import _Sweeper
 
 OK, UNREACHABLE, JOINT_LIMIT, MODE_CHANGE = 0, 1, 6, 7  # status codes (analysis.STATUS)
@@ -47,8 +49,11 @@ class WarmBatches:
         self.free = np.ascontiguousarray(sys.free_dofs, np.intp)
         self.clamp = np.ascontiguousarray(sys.clamp[: len(self.free)], float)
         self.stall_tol = float(sys.stall_tol)
+        low, high = sys.limit_bounds()  # (the sweep's limits: fixed while it runs)
+        self.bounds = (_float64(low), _float64(high), self.jump_limit)
         self._last: tuple | None = None
         self._last_evaluation: tuple | None = None
+        self._zeros = np.zeros((0, sweeper.mech.f))
         assert STATUS[UNREACHABLE] == "unreachable" and STATUS[JOINT_LIMIT] == "joint-limit"
         assert STATUS[MODE_CHANGE] == "mode-change"
 
@@ -61,8 +66,6 @@ class WarmBatches:
         ``carry`` (n,): the cells that follow the previous one along a grid line (its prediction error is
         carried over, :func:`pkm_dhj.compiled.pose.continuation`).
         """
-        from .pose import continuation
-
         sw = self.sweeper
         sys = sw.sys
         values = _float64(sw.task_values(cells))
@@ -75,13 +78,13 @@ class WarmBatches:
         tol = float(sw.tol)
         carried = carry & ~cold  # (neither the cell nor the one before it cold)
         carried[1:] &= ~cold[:-1]
-        zero = np.zeros_like(values)  # (one continuation step of length zero: Newton from the predictions)
+        if len(self._zeros) < n:  # (one continuation step of length zero: Newton from the predictions)
+            self._zeros = np.zeros((n, values.shape[1]))
+        zero = self._zeros[:n]
         continuation(self.cache["tables"], arrays, values, zero, 1, tol, tol, self.stall_tol, REFINE, carried, out)
         fk, residual, done = out[:3], out[3], out[5]
         violation, redo, code = np.empty(n, np.intp), np.empty(n, np.bool_), np.empty(n, np.int8)
-        low, high = sys.limit_bounds()
-        bounds = (_float64(low), _float64(high), self.jump_limit)
-        warm_checks(arrays[0], predicted, self.free, self.clamp, bounds, cold, done, (violation, redo, code))
+        warm_checks(arrays[0], predicted, self.free, self.clamp, self.bounds, cold, done, (violation, redo, code))
         # continuation from q = 0 where there was no neighbour to start from, where Newton failed, or where it
         # jumped far from the prediction (it may have left the working mode)
         if redo.any():
@@ -121,8 +124,6 @@ class WarmBatches:
     def extrapolate(self, history: list[tuple[PoseState, np.ndarray]]) -> tuple[PoseState, np.ndarray]:
         """``workspace._extrapolate`` in one kernel call (:func:`extrapolate_slices`): the prediction of the next
         slice from the last (up to four) solved ones, oldest first, and the cells to solve from q = 0."""
-        from ..poses import PoseState
-
         states = [st for st, _ in history]
         h = len(states)
         last = states[-1]
