@@ -51,9 +51,7 @@ class WarmBatches:
         self.stall_tol = float(sys.stall_tol)
         low, high = sys.limit_bounds()  # (the sweep's limits: fixed while it runs)
         self.bounds = (_float64(low), _float64(high), self.jump_limit)
-        self._last: tuple | None = None
-        self._last_evaluation: tuple | None = None
-        self._zeros = np.zeros((0, sweeper.mech.f))
+        self._kept: dict[str, tuple] = {}  # (_leading)
         assert STATUS[UNREACHABLE] == "unreachable" and STATUS[JOINT_LIMIT] == "joint-limit"
         assert STATUS[MODE_CHANGE] == "mode-change"
 
@@ -78,9 +76,8 @@ class WarmBatches:
         tol = float(sw.tol)
         carried = carry & ~cold  # (neither the cell nor the one before it cold)
         carried[1:] &= ~cold[:-1]
-        if len(self._zeros) < n:  # (one continuation step of length zero: Newton from the predictions)
-            self._zeros = np.zeros((n, values.shape[1]))
-        zero = self._zeros[:n]
+        # (one continuation step of length zero: Newton from the predictions)
+        (zero,) = self._leading("zero step", n, lambda m: (np.zeros((m, values.shape[1])),))
         continuation(self.cache["tables"], arrays, values, zero, 1, tol, tol, self.stall_tol, REFINE, carried, out)
         fk, residual, done = out[:3], out[3], out[5]
         violation, redo, code = np.empty(n, np.intp), np.empty(n, np.bool_), np.empty(n, np.int8)
@@ -114,12 +111,17 @@ class WarmBatches:
         store_cells(cells, batch_values, (sw.kappa, sw.sv, sw.status, sw.residual, sw.joints, sw.pose))
         return guess, done.copy()
 
-    def _outputs(self, n: int) -> tuple:
-        """The solve kernel's outputs for a batch of n poses: leading slices of arrays kept for the largest batch
+    def _leading(self, key: str, n: int, make) -> tuple:
+        """Leading slices (n poses) of the arrays ``make(size)`` returns, kept under ``key`` for the largest batch
         so far (fresh arrays of several megabytes per batch cost a page fault per page written)."""
-        if self._last is None or len(self._last[3]) < n:
-            self._last = _outputs(self.cache, n)
-        return tuple(a[:n] for a in self._last)
+        kept = self._kept.get(key)
+        if kept is None or len(kept[0]) < n:
+            kept = self._kept[key] = make(n)
+        return tuple(a[:n] for a in kept)
+
+    def _outputs(self, n: int) -> tuple:
+        """The solve kernel's outputs for a batch of n poses (:func:`_leading`)."""
+        return self._leading("solve", n, lambda m: _outputs(self.cache, m))
 
     def extrapolate(self, history: list[tuple[PoseState, np.ndarray]]) -> tuple[PoseState, np.ndarray]:
         """``workspace._extrapolate`` in one kernel call (:func:`extrapolate_slices`): the prediction of the next
@@ -146,10 +148,9 @@ class WarmBatches:
 
     def _evaluation_outputs(self, n: int) -> tuple:
         """The evaluation kernel's outputs for n poses, as :func:`~pkm_dhj.compiled.evaluation_outputs` makes them:
-        leading slices of arrays kept for the largest batch, filled again (J_pa, not wanted, is left as it is)."""
-        if self._last_evaluation is None or len(self._last_evaluation[2]) < n:
-            self._last_evaluation = evaluation_outputs(n, self.sweeper.mech.f)
-        J_pa, sv, kappa, mode, which = (a[:n] for a in self._last_evaluation)
+        :func:`_leading`, filled again (J_pa, not wanted, is left as it is)."""
+        f = self.sweeper.mech.f
+        J_pa, sv, kappa, mode, which = self._leading("evaluation", n, lambda m: evaluation_outputs(m, f))
         sv.fill(np.nan)
         kappa.fill(np.nan)
         mode.fill(-1)
