@@ -387,7 +387,8 @@ def test_damped_gram_steps_by_cholesky_and_its_lu_fallback():
             G = J @ J.T
             if np.isfinite(y).all():
                 assert np.linalg.norm(G @ y - r) <= 1e-12 * np.linalg.norm(G) * np.linalg.norm(y) + 1e-12
-            np.testing.assert_allclose(step, -J.T @ y, rtol=1e-12, atol=1e-300)
+            bound = np.abs(J.T) @ np.abs(y)  # a dot product rounds relative to its terms, not to its sum
+            np.testing.assert_allclose(step, -J.T @ y, rtol=0, atol=1e-14 * bound.max() + 1e-300)
     assert fallbacks > 0, "no damped Gram matrix rounded to an indefinite one: the LU fallback went untested"
 
 
