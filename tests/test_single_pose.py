@@ -24,7 +24,7 @@ from pkm_dhj.analysis import evaluate, make_spec, reference_mode
 from pkm_dhj.batch import Batch, field_names
 from pkm_dhj.configuration import Configuration
 from pkm_dhj.poses import PoseState, SolveResult
-from pkm_dhj.solve import MAX_CONTINUATION_STEPS, continuation_step_counts, continuation_steps
+from pkm_dhj.solve import MAX_CONTINUATION_STEPS, chord_steps, continuation_step_counts, continuation_steps
 
 PATHS = ["compiled", "numpy"]
 NAMES = ("3rps", "tricept", "3rrr", "delta", "spm")  # eq. 12 and eq. 14, limbs and graph, floating and tree
@@ -105,9 +105,8 @@ def test_a_cold_single_pose_is_the_batched_pose(mechanisms, name, which):
 def test_cold_poses_of_a_batch_take_their_own_steps(mechanisms, name, which):
     """``solve_from_reference`` of poses at different distances from q = 0: each in the continuation steps its
     own target change needs (``continuation_step_counts``), so each is the pose solved alone, in the batch's
-    order, whatever the other poses of the batch: to the bit on the compiled path of the 3-RPS at these poses
-    (each converged within its first two iterations; later ones share the batch's chord decisions, and round
-    apart: the Delta's, to 1e-12)."""
+    order, whatever the other poses of the batch: to the bit on the compiled path (every Newton decision is a
+    pose's own), to rounding on numpy's batched algebra."""
     mech = mechanisms[name]
     sys_ = mech.system("inverse")
     coordinate, offsets = {"3rps": ("psi", [0.05, 0.6, 1.2, 2.5, -0.7]), "delta": ("x", [0.01, 0.06, -0.08])}[name]
@@ -124,11 +123,51 @@ def test_cold_poses_of_a_batch_take_their_own_steps(mechanisms, name, which):
             alone = sys_.solve_from_reference(values[k : k + 1])
             alone.iterations = batched.iterations  # (the batch's count: its largest)
             one = batched.take(slice(k, k + 1))
-            if name == "3rps":
+            if name == "3rps" or which == "compiled":
                 _same(one, alone, f"{name} pose {k}", which == "compiled")
             else:  # (the residuals at rounding: which closure holds the largest is arbitrary)
                 _same(one.state, alone.state, f"{name} pose {k}", False)
                 assert one.converged[0] and alone.converged[0]
+
+
+@pytest.mark.parametrize("which", PATHS)
+@pytest.mark.parametrize("name", ("3rps", "delta", "tricept"))
+def test_newton_decides_pose_by_pose(mechanisms, name, which):
+    """``PoseSystem.solve`` of poses started at different distances from their solutions (a few iterations to
+    many, chord steps after a quadratic fall at some, new Jacobians at others): each is the pose solved alone,
+    to the bit on the compiled path, to rounding on numpy's, with the same convergence and iteration count
+    (the batch's count is its largest)."""
+    mech = mechanisms[name]
+    sys_ = mech.system("inverse")
+    tasks = _poses(mech, 4, seed=11, spread=0.02)
+    values = np.array([[task[c] for c in mech.task] for task in tasks])
+    with _path(which):
+        solved = sys_.solve_from_reference(values)
+        assert solved.converged.all()
+        start = solved.state.take(slice(None))
+        rng = np.random.default_rng(5)
+        scales = np.array([1e-7, 1e-4, 3e-3, 3e-2])[:, None] * sys_.clamp[None, : len(sys_.free_dofs)]
+        start.theta[:, sys_.free_dofs] += scales * rng.normal(size=scales.shape)
+        batched = sys_.solve(start.take(slice(None)))
+        assert batched.converged.all()
+        counts = []
+        for k in range(len(tasks)):
+            alone = sys_.solve(start.take(slice(k, k + 1)))
+            counts.append(alone.iterations)
+            alone.iterations = batched.iterations
+            _same(batched.take(slice(k, k + 1)).state, alone.state, f"{name} pose {k}", which == "compiled")
+            assert alone.converged[0]
+        assert batched.iterations == max(counts) and len(set(counts)) >= 2, counts
+
+
+def test_the_chord_step_rule():
+    """A chord step where a pose's residual fell below 1e-3 of the last and is below the bound; none before a
+    first step."""
+    err = np.array([1e-9, 1e-9, 1e-5, np.nan, 2e-7])
+    previous = np.array([1e-5, 1e-7, 1e-1, 1.0, 1e-3])
+    np.testing.assert_array_equal(chord_steps(err, previous, 1e-6), [True, False, False, False, True])
+    np.testing.assert_array_equal(chord_steps(err, previous, 1e-7), [True, False, False, False, False])
+    assert not chord_steps(err, None, 1e-6).any()
 
 
 @pytest.mark.parametrize("which", PATHS)

@@ -279,8 +279,9 @@ class PoseSystem:
     ) -> SolveResult:
         """Drive the residuals of ``state`` (modified in place) to zero.
 
-        Damped Gauss-Newton; once the residual falls quadratically the last
-        Jacobian is reused for the final (chord) steps.  A pose is solved when
+        Damped Gauss-Newton; once a pose's residual falls quadratically its last
+        Jacobian is reused for the final (chord) steps (:func:`chord_steps`), each
+        pose deciding on its own residuals, whatever its batch.  A pose is solved when
         its largest residual is below ``refine * tol``, or below ``tol`` (or
         ``stall_tol``) once a step no longer halves it (:func:`converged`): a
         residual just under ``tol`` would leave kappa wrong in its eleventh digit,
@@ -342,13 +343,15 @@ class PoseSystem:
                 state.put(active, sub)
                 out.put(active, fk)
                 break
-            quadratic = (
-                previous is not None
-                and bool(np.all(err < 1e-3 * previous))
-                and err.max() < 1e-6 * max(1.0, self.mech.length_scale)
-            )
-            if factor is None or not quadratic:
+            # a chord step (a pose's last Jacobian again) where the pose's own residual falls quadratically and
+            # is small; a new Jacobian elsewhere
+            renew = ~chord_steps(err, previous, 1e-6 * max(1.0, self.mech.length_scale))
+            if factor is None:
                 factor = self._factor(self.jacobian(sub, fk))
+            elif renew.any():
+                fresh = self._factor(self.jacobian(sub.take(renew), fk.take(renew)))
+                for mine, new in zip(factor[1:], fresh[1:]):
+                    mine[renew] = new
             previous = err
             self.update(sub, self._step(r, factor))
             r, fk = self.residuals(sub)
@@ -512,9 +515,7 @@ class PoseSystem:
 
         Each pose in the number of steps its own target change needs (:func:`continuation_step_counts`): poses
         of one count together, so that a pose's continuation path does not depend on the others of its batch
-        (a sweep's first line from q = 0: a cell near the reference in one step, one half a turn away in six;
-        Newton iterations past a pose's second still share the batch's chord-step decisions, which round
-        apart by some 1e-15).
+        (a sweep's first line from q = 0: a cell near the reference in one step, one half a turn away in six).
         """
         if start.shape != values.shape:  # (one start row for every pose)
             start = np.ascontiguousarray(np.broadcast_to(start, values.shape))
@@ -637,6 +638,16 @@ def converged(
     if last:
         ok |= err < tol
     return ok
+
+
+def chord_steps(err: np.ndarray, previous: np.ndarray | None, small: float) -> np.ndarray:
+    """Which poses take a chord step (their last Jacobian again, :meth:`PoseSystem.solve`; the rule of
+    ``compiled.pose.further_steps`` for one pose): those whose largest residual ``err`` fell quadratically in
+    the last step (below 1e-3 of ``previous``, the residuals before it; None before the first step: none)
+    and is below ``small``."""
+    if previous is None:
+        return np.zeros(err.shape, bool)
+    return (err < 1e-3 * previous) & (err < small)
 
 
 def continuation_steps(delta: np.ndarray, scale: np.ndarray) -> int:

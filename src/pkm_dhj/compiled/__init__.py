@@ -18,9 +18,9 @@ What is compiled, one pose at a time in a loop over the batch:
   same statuses and modes (:mod:`~pkm_dhj.compiled.loops`).
 
 Decoupled pose systems (the inverse mode of a 6-UPS: one small block of
-equations and joints per limb) are solved block by block.  A pose's first two
-Newton iterations run on it alone, the iterations after them in lock step over
-the poses still unsolved.  A sweep's warm-started batches run on arrays from
+equations and joints per limb) are solved block by block.  Newton runs pose by
+pose, in one pose's scratch, every decision (convergence, chord steps) the
+pose's own.  A sweep's warm-started batches run on arrays from
 kernel to kernel, without the result objects of the numpy path
 (:mod:`pkm_dhj.compiled.sweeps`).
 

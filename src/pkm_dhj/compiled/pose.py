@@ -3,9 +3,9 @@
 One pose at a time inside a loop over the batch; the arithmetic is that of
 :mod:`pkm_dhj.kinematics`, :mod:`pkm_dhj.closure` and :mod:`pkm_dhj.solve`
 (see there for the equations and units), driven by the flat tables of
-:mod:`pkm_dhj.compiled.tables`.  The Newton iterations run in lock step over
-the batch so that the batch-wide decisions of the numpy solver (when a
-Jacobian is reused for chord steps) are the same.
+:mod:`pkm_dhj.compiled.tables`.  Newton takes the numpy solver's decisions
+(convergence, chord steps), each pose on its own residuals: a pose's iterations
+do not depend on the others of its batch.
 """
 
 from __future__ import annotations
@@ -791,27 +791,22 @@ def make_work(n_unknowns, njoints) -> Work:
 
 
 @njit(**ALLOC)
-def make_newton_scratch(n, t, base) -> NewtonScratch:
-    """The residuals, factors and state of the Newton iterations of a batch of n poses (:func:`first_steps`
-    writes a pose's residuals and factors, :func:`newton_rest` reads them for the poses it goes on with)."""
+def make_newton_scratch(t, base) -> NewtonScratch:
+    """The residuals, factors and steps of one pose's Newton iterations (:func:`first_steps`,
+    :func:`further_steps`)."""
     m, nu = t.n_equations, t.n_unknowns
     size = max(m, nu)
     b_ptr = t.b_ptr
     b_size = 0
     for b in range(b_ptr.shape[0] - 1):
         b_size = max(b_size, b_ptr[b + 1] - b_ptr[b])
-    blocks = n if base == BLOCK else 1  # (one unused block scratch otherwise, so that Ab[0] exists)
     return NewtonScratch(
-        np.empty((n, m)),
-        np.empty((n, m, nu)),
-        np.empty((n, size, size)),
-        np.zeros((n, size), np.int64),
-        np.empty((blocks, max(t.n_blocks, 1), b_size, b_size)),
-        np.zeros((blocks, max(t.n_blocks, 1), b_size), np.int64),
-        np.zeros(n, np.int64),
-        np.empty(n),
-        np.empty(n),
-        np.zeros(n, np.bool_),
+        np.empty((1, m)),
+        np.empty((1, m, nu)),
+        np.empty((1, size, size)),
+        np.zeros((1, size), np.int64),
+        np.empty((1, max(t.n_blocks, 1), b_size, b_size)),
+        np.zeros((1, max(t.n_blocks, 1), b_size), np.int64),
         np.empty(nu),
         np.empty(max(m, 1)),
     )
@@ -834,11 +829,9 @@ def newton(t, state, tol, stall_tol, refine, max_iter, out) -> int:
     ``state``: the poses (theta, R, p, angles), solved in place.  A pose leaves when its
     largest residual is below ``refine * tol``, or below ``tol`` (``stall_tol``, for
     models that close only to a CAD tolerance, where larger) once a step no longer
-    halves it (:func:`converged`).  The first two
-    iterations of a pose decide nothing over the batch and run pose by pose
-    (:func:`first_steps`); the poses left then iterate in lock step
-    (:func:`newton_rest`), where the last Jacobians are reused (chord steps)
-    while every remaining pose converges quadratically, as in the numpy
+    halves it (:func:`converged`).  Pose by pose: the first two iterations
+    (:func:`first_steps`), then those of a pose that goes on (:func:`further_steps`), which reuse its
+    last Jacobian (chord steps) while its residual falls quadratically, as in the numpy
     solver.  ``out``: the placements at the solved poses (R, p, axes), the residual and the
     index of the worst equation, converged (``done``) and ``flipped`` flags.
     """
@@ -855,36 +848,32 @@ def newton_batch(t, state, carry, angle_trig, tols, max_iter, out) -> int:
     n = state[0].shape[0]
     base = base_kind(t)
     work = make_work(t.n_unknowns, t.parent.shape[0])
-    scratch = make_newton_scratch(n, t, base)
-    one = make_newton_scratch(1, t, base)
+    one = make_newton_scratch(t, base)
     shift = np.empty((2, t.n_unknowns))
-    w, s, s1 = byref(work), byref(scratch), byref(one)
+    w, s1 = byref(work), byref(one)
     loop_state, loop_out = unowned(state), unowned(out)
     iterations = newton_loop(
-        t, loop_state, loop_out, tol, stall_tol, refine, max_iter, base, w, s, s1, carry, angle_trig, shift
+        t, loop_state, loop_out, tol, stall_tol, refine, max_iter, base, w, s1, carry, angle_trig, shift
     )  # fmt: skip
     # the arrays behind the unowned aliases stay alive up to here
-    return iterations + 0 * (work.t1.size + scratch.J.size + one.J.size + shift.size)
+    return iterations + 0 * (work.t1.size + one.J.size + shift.size + n)
 
 
-NewtonScratch = namedtuple("NewtonScratch", "r J A piv Ab pivb kinds err prev active step y")
+NewtonScratch = namedtuple("NewtonScratch", "r J A piv Ab pivb step y")
 
 
 @njit(**JIT)
-def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s, s1, carry, angle_trig, shift) -> int:
-    """The iterations of :func:`newton` over the batch (no allocation, no reference counting); ``s``: its
-    :data:`NewtonScratch`, ``s1``: one pose's, ``base``: the factor kind of the system; ``carry`` (n,) or
-    empty: see :func:`continuation`; ``shift`` (2, n_unknowns): work space (a pose's predicted unknowns and
-    its prediction error).
+def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s1, carry, angle_trig, shift) -> int:
+    """The iterations of :func:`newton` over the batch, pose by pose (no allocation, no reference counting);
+    ``s1``: one pose's :data:`NewtonScratch`, ``base``: the factor kind of the system; ``carry`` (n,) or empty:
+    see :func:`continuation`; ``shift`` (2, n_unknowns): work space (a pose's predicted unknowns and its
+    prediction error).  Returns the most iterations a pose made.
 
-    A pose's first steps work in ``s1`` (in cache); only a pose that goes on copies its residuals and factors
-    into ``s`` (so the batch's factor arrays are not written, nor their pages touched, where every pose
-    converges in its first steps)."""
+    Every decision is the pose's own (its convergence, its chord steps), so that a pose's iterations do not
+    depend on the others of its batch; a pose's residuals and factors stay in ``s1`` (in cache)."""
     theta, R_s, p_s, angles = state
     fkR, fkp, fkax, residual, worst, done, flipped = out
-    r, Jst, Ast, piv, Ab, pivb = s.r, s.J, s.A, s.piv, s.Ab, s.pivb
-    kinds, err, prev, active, step, y = s.kinds, s.err, s.prev, s.active, s.step, s.y
-    r1, J1, A1, piv1, Ab1, pivb1 = s1.r[0], s1.J[0], s1.A[0], s1.piv[0], s1.Ab[0], s1.pivb[0]
+    r1, J1, A1, piv1, Ab1, pivb1, step, y = s1.r[0], s1.J[0], s1.A[0], s1.piv[0], s1.Ab[0], s1.pivb[0], s1.step, s1.y
     n = theta.shape[0]
     if max_iter < 1:  # no iteration: nothing checked, nothing converged, no placements (as the numpy solver)
         for i in range(n):
@@ -897,13 +886,10 @@ def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s, s1,
             flipped[i] = False
         return 0
     iterations = 1
-    left = 0
     carrying = carry.shape[0] > 0
     predicted, error = shift[0], shift[1]
     carried = False  # whether ``error`` holds the previous pose's prediction error, small enough to carry
     for i in range(n):
-        flipped[i] = False
-        b = i if base == BLOCK else 0
         start_trig(w.trig, angle_trig, i)
         if carrying:
             read_unknowns(t, theta[i], p_s[i], angles[i], predicted)
@@ -913,29 +899,20 @@ def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s, s1,
             t, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], r1, J1, A1, piv1, Ab1, pivb1, tol,
             stall_tol, refine, max_iter, base, w, step, y,
         )  # fmt: skip
-        if carrying:
-            # (a pose that goes on has made a Newton step: its error is already the prediction's to second order;
-            # a converged one turned half a turn, a spurious solution, has no error to carry)
-            going = stop == 0 or (ok and not is_flipped(t, R_s[i], p_s[i], fkR[i], fkp[i], w))
-            carried = going and prediction_error(t, theta[i], p_s[i], angles[i], predicted, error)
+        if stop == 0:
+            stop, ok, e, at = further_steps(
+                t, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], r1, J1, A1, piv1, Ab1, pivb1, e,
+                e_prev, kind, tol, stall_tol, refine, max_iter, base, w, step, y,
+            )  # fmt: skip
+        turned = ok and is_flipped(t, R_s[i], p_s[i], fkR[i], fkp[i], w)
+        if carrying:  # (a pose turned half a turn, a spurious solution, or not solved, has no error to carry)
+            carried = ok and not turned and prediction_error(t, theta[i], p_s[i], angles[i], predicted, error)
         residual[i] = e
         worst[i] = at
-        done[i] = ok
-        active[i] = stop == 0
-        if stop == 0:
-            copy_factors(r1, J1, A1, piv1, r[i], Jst[i], Ast[i], piv[i])
-            if base == BLOCK:
-                copy_blocks(Ab1, pivb1, Ab[b], pivb[b])
-            err[i], prev[i], kinds[i] = e, e_prev, kind
-            left += 1
-        elif stop > iterations:
+        done[i] = ok and not turned
+        flipped[i] = turned
+        if stop > iterations:
             iterations = stop
-    if left:
-        iterations = newton_rest(t, state, out, tol, stall_tol, refine, max_iter, base, w, s)
-    for i in range(n):
-        if done[i] and is_flipped(t, R_s[i], p_s[i], fkR[i], fkp[i], w):
-            done[i] = False
-            flipped[i] = True
     return iterations
 
 
@@ -970,37 +947,14 @@ def prediction_error(t, theta, p_state, angles, predicted, error) -> bool:
 
 
 @njit(**JIT)
-def copy_factors(r1, J1, A1, piv1, r, J, A, piv) -> None:
-    """One pose's residuals r, Jacobian J and factors A, piv from :func:`first_steps` into the batch's rows."""
-    for a in range(J1.shape[0]):
-        r[a] = r1[a]
-        for b in range(J1.shape[1]):
-            J[a, b] = J1[a, b]
-    for a in range(A1.shape[0]):
-        piv[a] = piv1[a]
-        for b in range(A1.shape[1]):
-            A[a, b] = A1[a, b]
-
-
-@njit(**JIT)
-def copy_blocks(Ab1, pivb1, Ab, pivb) -> None:
-    """One pose's block factors into the batch's."""
-    for k in range(Ab1.shape[0]):
-        for a in range(Ab1.shape[1]):
-            pivb[k, a] = pivb1[k, a]
-            for b in range(Ab1.shape[2]):
-                Ab[k, a, b] = Ab1[k, a, b]
-
-
-@njit(**JIT)
 def first_steps(
     t, theta, R_s, p_s, angles, fkR, fkp, fkax, r, J, A, piv, Ab, pivb, tol, stall_tol, refine, max_iter, base, w,
     step, y,
 ) -> tuple[int, bool, float, int, float, int]:  # fmt: skip
-    """Newton's first two iterations of one pose, which take no decision over the batch (no chord step can come
-    before the second): the residual at the start, a step with a new Jacobian, the residual after it.
+    """Newton's first two iterations of one pose (no chord step can come before the second): the residual at
+    the start, a step with a new Jacobian, the residual after it.
 
-    Returns where the pose stopped (1 or 2: that iteration's check; 0: it goes on, :func:`newton_rest`),
+    Returns where the pose stopped (1 or 2: that iteration's check; 0: it goes on, :func:`further_steps`),
     whether it converged, its largest residual and the index of the worst equation, the residual before the
     step and the factor kind of the step.  ``r``, ``J``, ``A``, ``piv``, ``Ab``, ``pivb``: its
     residuals and factors (those of the step, reused by a chord step).
@@ -1032,68 +986,39 @@ def first_steps(
 
 
 @njit(**JIT)
-def newton_rest(t, state, out, tol, stall_tol, refine, max_iter, base, w, s) -> int:
-    """The iterations after the second of the poses still ``active`` (their residuals, factors, ``err`` and
-    ``prev`` as :func:`first_steps` left them), in lock step; returns the last iteration."""
-    theta, R_s, p_s, angles = state
-    fkR, fkp, fkax, residual, worst, done, flipped = out
-    r, Jst, Ast, piv, Ab, pivb = s.r, s.J, s.A, s.piv, s.Ab, s.pivb
-    kinds, err, prev, active, step, y = s.kinds, s.err, s.prev, s.active, s.step, s.y
-    n = theta.shape[0]
-    clamp = t.clamp
+def further_steps(
+    t, theta, R_s, p_s, angles, fkR, fkp, fkax, r, J, A, piv, Ab, pivb, e, e_prev, kind, tol, stall_tol, refine,
+    max_iter, base, w, step, y,
+) -> tuple[int, bool, float, int]:  # fmt: skip
+    """The iterations of one pose after its second (its residuals ``r``, largest ``e`` (``e_prev`` before), the
+    factors and factor ``kind`` of its last step as :func:`first_steps` left them): a chord step (the last
+    factors again) while its residual falls quadratically and is small, else a step with a new Jacobian, as in
+    the numpy solver.  Returns the last iteration, whether the pose converged, its largest residual and the
+    index of the worst equation."""
     quadratic_below = 1e-6 * max(1.0, t.length_scale)
-    b_ptr, b_rows, b_cols, p_ptr, p_cols, damping = t.b_ptr, t.b_rows, t.b_cols, t.p_ptr, t.p_cols, t.damping
+    b_ptr, b_rows, b_cols, clamp = t.b_ptr, t.b_rows, t.b_cols, t.clamp
     it = 2
     while True:
-        quadratic = True  # (a factor exists: every active pose has made a step)
-        top = 0.0
-        for i in range(n):
-            if active[i]:
-                if not (err[i] < 1e-3 * prev[i]):
-                    quadratic = False
-                if err[i] > top or err[i] != err[i]:
-                    top = err[i]
-        quadratic = quadratic and top < quadratic_below
-        for i in range(n):
-            if not active[i]:
-                continue
-            b = i if base == BLOCK else 0
-            forget_trig(w.trig)
-            if not quadratic:
-                jacobian(t, R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], Jst[i], w)
-                if base == BLOCK and block_factor(b_ptr, b_rows, b_cols, Jst[i], Ab[b], pivb[b]):
-                    kinds[i] = BLOCK
-                else:  # an exactly singular block: the whole system's step, as without blocks
-                    kinds[i] = factor(SQUARE if base == BLOCK else base, Jst[i], Ast[i], piv[i], p_ptr, p_cols, damping)
-            prev[i] = err[i]
-            if kinds[i] == BLOCK:
-                block_step(b_ptr, b_rows, b_cols, Ab[b], pivb[b], r[i], clamp, step, y)
-            else:
-                newton_step(kinds[i], Jst[i], Ast[i], piv[i], r[i], clamp, step, y)
-            update(t, theta[i], R_s[i], p_s[i], angles[i], step, w)
-            residuals(t, theta[i], R_s[i], p_s[i], fkR[i], fkp[i], fkax[i], r[i], w)
+        if not (e < 1e-3 * e_prev and e < quadratic_below):
+            jacobian(t, R_s, p_s, angles, fkR, fkp, fkax, J, w)
+            if base == BLOCK and block_factor(b_ptr, b_rows, b_cols, J, Ab, pivb):
+                kind = BLOCK
+            else:  # an exactly singular block: the whole system's step, as without blocks
+                kind = factor(SQUARE if base == BLOCK else base, J, A, piv, t.p_ptr, t.p_cols, t.damping)
+        if kind == BLOCK:
+            block_step(b_ptr, b_rows, b_cols, Ab, pivb, r, clamp, step, y)
+        else:
+            newton_step(kind, J, A, piv, r, clamp, step, y)
+        update(t, theta, R_s, p_s, angles, step, w)
+        residuals(t, theta, R_s, p_s, fkR, fkp, fkax, r, w)
         it += 1
-        left = 0
-        for i in range(n):
-            if not active[i]:
-                continue
-            e, at = max_abs(r[i])
-            residual[i] = e
-            worst[i] = at
-            err[i] = e
-            if converged(e, prev[i], True, tol, stall_tol, refine, it >= max_iter):
-                finish(t, R_s[i], p_s[i], angles[i], fkR[i], fkp[i], w)
-                done[i] = True
-                active[i] = False
-            else:
-                left += 1
-        if left == 0:
-            return it
-        if it >= max_iter:
-            for i in range(n):
-                if active[i]:
-                    finish(t, R_s[i], p_s[i], angles[i], fkR[i], fkp[i], w)
-            return it
+        e_prev = e
+        e, at = max_abs(r)
+        last = it >= max_iter
+        ok = converged(e, e_prev, True, tol, stall_tol, refine, last)
+        if ok or last:
+            finish(t, R_s, p_s, angles, fkR, fkp, w)
+            return it, ok, e, at
 
 
 @njit(**JIT)
@@ -1124,9 +1049,9 @@ def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, refine
     as :func:`newton`'s.  Returns the last solve's iterations.
 
     ``carry`` (n,) or empty: in the last solve, a pose it marks as the next along a grid line after the
-    previous one starts from its prediction moved by the previous pose's prediction error (its unknowns after
-    its first steps, converged or one Newton step on, less their predicted values) where that error moves no
-    unknown by more than :data:`CARRY_LIMIT` step limits: a sweep's batch (``workspace._Sweeper._solve``, one
+    previous one starts from its prediction moved by the previous pose's prediction error (its solved unknowns
+    less their predicted values) where that error moves no unknown by more than :data:`CARRY_LIMIT` step
+    limits: a sweep's batch (``workspace._Sweeper._solve``, one
     step of length zero from its predictions).  A prediction extrapolated along the sweep misses by nearly the
     same amount at neighbouring cells: on the first slices after a sweep's start (constant and linear
     predictions), and on coarse grids, a Newton step or two fewer.
