@@ -259,6 +259,47 @@ def test_six_dof_rows_of_either_sign_and_the_fallback(mechanisms):
             assert turned.max() > 5.0  # (the platform turned: diag(R, R) matters)
 
 
+@pytest.mark.parametrize(
+    "name, line",
+    [("3rps", ["z=0.6", "theta=35deg", "psi=0:360deg:37"]), ("delta", ["x=-0.8:0.8:33", "y=0.05", "z=-0.5"])],
+)
+def test_first_lines_are_walked(mechanisms, name, line, monkeypatch):
+    """A sweep's first line on the compiled path: its first cell from q = 0, the others each from the one before
+    it (``WarmBatches.walk``), a cell the walk stops at (past the workspace) from q = 0 and the walk on after
+    it; the numpy path's cells each from q = 0 (statuses, kappa, joints).  With a jump limit that stops the
+    walk at every cell, every cell from q = 0: the same sweep."""
+    import pkm_dhj.workspace as workspace
+    from pkm_dhj.compiled import sweeps
+
+    mech = mechanisms[name]
+    walked = []
+    walk = sweeps.walk
+
+    def counted(t, arrays, values, first, tols, jump_limit, out):
+        stop = walk(t, arrays, values, first, tols, jump_limit, out)
+        walked.append(stop - first)  # (poses first .. stop - 1 walked)
+        return stop
+
+    monkeypatch.setattr(sweeps, "walk", counted)
+    fast = sweep(mech, line, progress=False)
+    n = fast["status"].size
+    with compiled.disabled():
+        slow = sweep(mech, line, progress=False)
+    status = fast["status"].values.ravel()
+    if name == "3rps":  # a full turn of psi inside the workspace: walked all along
+        assert sum(walked) == n - 1 and (status == 0).all(), walked
+    else:  # past the reach at both ends: walked in between, the unreachable cells from q = 0
+        assert 0 < sum(walked) < n - 1 and (status == 0).any() and (status != 0).any(), (walked, status)
+    monkeypatch.setattr(workspace, "JUMP_LIMIT", 0.0)  # (any move is a jump: the walk stops at every cell)
+    walked.clear()
+    stopped = sweep(mech, line, progress=False)
+    assert sum(walked) == 0 and len(walked) > 0, walked
+    for other in (slow, stopped):
+        assert np.array_equal(status, other["status"].values.ravel())
+        for variable in ("kappa", "singular_values", "joints", "pose"):
+            _close(fast[variable].values, other[variable].values, f"{name} {variable}")
+
+
 def test_batch_sizes_leave_a_sweep_unchanged(mechanisms, monkeypatch):
     """Batches that do not divide the slices (the solve kernel's outputs reused as leading slices of the
     largest batch's) give the default batches' sweep; the default batch size is the path's."""

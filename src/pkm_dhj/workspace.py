@@ -93,6 +93,10 @@ class _Sweeper:
     def solve_cells(self, cells: np.ndarray, start: PoseState | None, cold: np.ndarray | None = None, line: int = 1):
         """Solve the given flat cells from ``start``; ``cold`` cells (or all, without start) from q = 0.
 
+        Without ``start``, on a grid, the cells are a line (a sweep's first): on the compiled path its first
+        cell from q = 0, the others each from the one before it (``compiled.sweeps.WarmBatches.walk``); the
+        poses of a list (``sweep_poses``) need not be neighbours, each from q = 0.
+
         ``start``: the caller's own poses (solved in place where one batch takes them all); ``line``: the
         cells run along grid lines of this many cells (consecutive cells of a line are neighbours: the
         compiled path carries a prediction's error over to the next cell of its line).
@@ -103,12 +107,15 @@ class _Sweeper:
         for lo in range(0, len(cells), self.chunk_size):
             part = slice(lo, lo + self.chunk_size)
             n = len(cells[part])
-            if start is None:
-                guess, cold_part = self.sys.reference_state(n), np.ones(n, bool)
+            if start is None and self.warm is not None and self.poses is None:  # a grid's first line: walked
+                st, ok = self.warm.walk(cells[part])
             else:
-                guess = start if n == len(cells) else start.take(part)
-                cold_part = np.zeros(n, bool) if cold is None else cold[part]
-            st, ok = self._solve(cells[part], guess, cold_part, carry[part])
+                if start is None:
+                    guess, cold_part = self.sys.reference_state(n), np.ones(n, bool)
+                else:
+                    guess = start if n == len(cells) else start.take(part)
+                    cold_part = np.zeros(n, bool) if cold is None else cold[part]
+                st, ok = self._solve(cells[part], guess, cold_part, carry[part])
             states.append(st)
             valid.append(ok)
             if self.progress is not None:

@@ -1074,3 +1074,79 @@ def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, refine
         tols = (tol, stall_tol, refine) if final else (step_tol, stall_tol, 1.0)
         iterations = newton_batch(tr, state, carry if final else none, trig, tols, 40 if final else 12, out)
     return iterations
+
+
+@njit(**KERNEL)
+def walk(t, state, values, first, tols, jump_limit, out) -> int:
+    """Solve poses ``first``.. of a grid line, each from the pose before it on the line (solved), where a
+    sweep's line has no earlier slice to be predicted from (its first line).
+
+    A pose starts from the one before it, moved by that pose's own move from the one before it where both
+    converged (a linear prediction, within :data:`CARRY_LIMIT` step limits per unknown), and goes to ``tols``
+    (tol, stall_tol, refine) in at most 40 iterations, as :func:`newton`'s poses.  The walk stops at the first
+    pose that did not converge, turned half a turn, or moved a free joint by more than ``jump_limit`` times its
+    Newton step limit from its start (it may have left the working mode): returns its index (the caller solves
+    it from q = 0 and walks on after it), or n where every pose is walked.  ``state``, ``values`` (n, f) and
+    ``out`` as :func:`continuation`'s; rows before ``first`` are read, not written.
+    """
+    theta, R_s, p_s, angles = unowned(state)
+    values = unowned(values)
+    fkR, fkp, fkax, residual, worst, done, flipped = unowned(out)
+    tr = byref(t)
+    tol, stall_tol, refine = tols
+    n = theta.shape[0]
+    base = base_kind(tr)
+    work = make_work(tr.n_unknowns, tr.parent.shape[0])
+    one = make_newton_scratch(tr, base)
+    shift = np.empty((4, tr.n_unknowns))  # the two poses before, the start and the move carried
+    trig = np.full((1, 3, 4), np.nan)
+    w, s1 = byref(work), byref(one)
+    r1, J1, A1, piv1, Ab1, pivb1, step, y = s1.r[0], s1.J[0], s1.A[0], s1.piv[0], s1.Ab[0], s1.pivb[0], s1.step, s1.y
+    older, last, start, move = shift[0], shift[1], shift[2], shift[3]
+    free, clamp = tr.free_dofs, tr.clamp
+    stop = n
+    for i in range(max(first, 1), n):
+        for d in range(theta.shape[1]):
+            theta[i, d] = theta[i - 1, d]
+        for a in range(3):
+            p_s[i, a] = p_s[i - 1, a]
+            angles[i, a] = angles[i - 1, a]
+            for b in range(3):
+                R_s[i, a, b] = R_s[i - 1, a, b]
+        set_targets(tr, values[i], theta[i], R_s[i], angles[i], p_s[i], trig[0])
+        start_trig(w.trig, trig, 0)
+        if i >= 2 and done[i - 1] and done[i - 2]:
+            read_unknowns(tr, theta[i - 2], p_s[i - 2], angles[i - 2], older)
+            read_unknowns(tr, theta[i - 1], p_s[i - 1], angles[i - 1], last)
+            small = True
+            for k in range(move.shape[0]):
+                move[k] = last[k] - older[k]
+                if not abs(move[k]) <= CARRY_LIMIT * clamp[k]:
+                    small = False
+            if small:
+                update(tr, theta[i], R_s[i], p_s[i], angles[i], move, w)
+        read_unknowns(tr, theta[i], p_s[i], angles[i], start)
+        it, ok, e, at, e_prev, kind = first_steps(
+            tr, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], r1, J1, A1, piv1, Ab1, pivb1, tol,
+            stall_tol, refine, 40, base, w, step, y,
+        )  # fmt: skip
+        if it == 0:
+            it, ok, e, at = further_steps(
+                tr, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], r1, J1, A1, piv1, Ab1, pivb1, e,
+                e_prev, kind, tol, stall_tol, refine, 40, base, w, step, y,
+            )  # fmt: skip
+        turned = ok and is_flipped(tr, R_s[i], p_s[i], fkR[i], fkp[i], w)
+        jumped = False
+        for k in range(free.shape[0]):
+            if not abs(theta[i, free[k]] - start[k]) <= jump_limit * clamp[k]:
+                jumped = True
+        residual[i] = e
+        worst[i] = at
+        done[i] = ok and not turned
+        flipped[i] = turned
+        if not done[i] or jumped:
+            done[i] = False
+            stop = i
+            break
+    # the arrays behind the unowned aliases stay alive up to here
+    return stop + 0 * (work.t1.size + one.J.size + shift.size + trig.size)

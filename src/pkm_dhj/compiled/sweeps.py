@@ -10,7 +10,9 @@ task coordinates and the solve are one kernel call, the evaluation another
 (:func:`store_cells`), with the tests between them on the arrays.  The
 decisions are the sweeper's, in the same order: the same poses are redone, in
 the same way, and the values are the numpy path's to rounding
-(``tests/test_compiled.py``).
+(``tests/test_compiled.py``).  A grid's first line, which the numpy path solves
+from q = 0 cell by cell, is walked along (:meth:`WarmBatches.walk`): the same
+poses, each from its neighbour.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from ..poses import PoseState
 from ..solve import REFINE
 from . import _arrays, _float64, _outputs, _system_cache, _write_back, evaluate_arrays, evaluation_outputs
 from .linalg import KERNEL, rodrigues, unowned
-from .pose import continuation
+from .pose import continuation, walk
 
 if TYPE_CHECKING:
     from ..poses import SolveResult
@@ -69,7 +71,7 @@ class WarmBatches:
         values = _float64(sw.task_values(cells))
         n = len(cells)
         arrays = _arrays(guess)
-        predicted = arrays[0][:, self.free]
+        predicted = np.ascontiguousarray(arrays[0][:, self.free])  # (see walk)
         out = self._outputs(n)
         # the targets set, then Newton to the sweep's tolerance (``PoseSystem.set_task`` and ``PoseSystem.solve``
         # in one kernel call), each pose's prediction moved by its line neighbour's prediction error
@@ -89,6 +91,54 @@ class WarmBatches:
             self._put(idx, arrays, fk, residual, done, violation, sys.solve_from_reference(values[idx], tol))
             code[idx] = np.where(done[idx], np.int8(OK), np.int8(UNREACHABLE))
             code[idx[(violation[idx] >= 0) & done[idx]]] = JOINT_LIMIT
+        return self._finish(cells, values, guess, arrays, out, violation, code)
+
+    def walk(self, cells: np.ndarray) -> tuple[PoseState, np.ndarray]:
+        """``_Sweeper._solve`` of a sweep's first line (no earlier slice to predict it from): its first pose
+        from q = 0, the others each from the one before it (:func:`pkm_dhj.compiled.pose.walk`), a pose the
+        walk stops at (not converged, or jumped) from q = 0, the walk going on after it.  Stores the cells'
+        results in the sweeper; returns the solved poses and which are valid starts.
+
+        Continuation from q = 0 walks each pose from the reference, in steps of up to 30 deg: tens of Newton
+        solves where a step from the neighbour along the line takes one.  Working modes are checked as for
+        predicted poses (:meth:`_finish`).
+        """
+        sw = self.sweeper
+        sys = sw.sys
+        cells = np.ascontiguousarray(cells)  # (a line of a transposed grid is a strided view)
+        values = _float64(sw.task_values(cells))
+        n = len(cells)
+        tol = float(sw.tol)
+        state = sys.reference_state(n)
+        arrays = _arrays(state)
+        out = self._outputs(n)
+        fk, residual, done = out[:3], out[3], out[5]
+        violation, redo, code = np.empty(n, np.intp), np.empty(n, np.bool_), np.empty(n, np.int8)
+        at = 0
+        while at < n:
+            one = np.array([at])
+            self._put(one, arrays, fk, residual, done, violation, sys.solve_from_reference(values[one], tol))
+            if at + 1 == n or not done[at]:  # (no walk from a pose not solved: the next from q = 0 too)
+                at += 1
+                continue
+            at = walk(self.cache["tables"], arrays, values, at + 1, (tol, self.stall_tol, REFINE), self.jump_limit, out)
+        # (every pose is solved: the checks' joint limits and statuses only, no pose redone)
+        theta = arrays[0]
+        predicted = np.ascontiguousarray(theta[:, self.free])  # (numpy may lay out a column selection in F order)
+        warm_checks(
+            theta, predicted, self.free, self.clamp, self.bounds, np.zeros(n, np.bool_), done, (violation, redo, code)
+        )
+        return self._finish(cells, values, state, arrays, out, violation, code)
+
+    def _finish(self, cells, values, guess, arrays, out, violation, code) -> tuple[PoseState, np.ndarray]:
+        """Evaluate a solved batch (``arrays``, ``out``: the solve kernel's), redo by continuation from q = 0 the
+        poses found in another working mode, store the cells' results; returns the poses (``guess``, written
+        back) and which are valid starts."""
+        sw = self.sweeper
+        sys = sw.sys
+        tol = float(sw.tol)
+        fk, residual, done = out[:3], out[3], out[5]
+        n = len(cells)
         mech, spec = sw.mech, sw.spec
         theta, R, p, angles = arrays
         # cells found in another working mode (flagged mode-change by the kernel): redone from the reference;

@@ -66,6 +66,7 @@ def kernels() -> list:
     return [
         pose.newton,
         pose.continuation,
+        pose.walk,
         dexterity.evaluate_limbs,
         loops.evaluate_graph,
         sweeps.extrapolate_slices,
