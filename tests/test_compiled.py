@@ -261,13 +261,20 @@ def test_six_dof_rows_of_either_sign_and_the_fallback(mechanisms):
 
 @pytest.mark.parametrize(
     "name, line",
-    [("3rps", ["z=0.6", "theta=35deg", "psi=0:360deg:37"]), ("delta", ["x=-0.8:0.8:33", "y=0.05", "z=-0.5"])],
+    [
+        ("3rps", ["z=0.6", "theta=35deg", "psi=0:360deg:37"]),
+        ("delta", ["x=-0.8:0.8:33", "y=0.05", "z=-0.5"]),
+        # the first cell from q = 0 past a joint limit, in another mode: the cells after it from q = 0 too
+        ("3rps", ["z=0.15:0.37:12", "theta=-113deg", "psi=-352deg"]),
+        ("spm", ["roll=-70deg", "pitch=-30deg:60deg:31", "yaw=-50deg"]),
+    ],
 )
 def test_first_lines_are_walked(mechanisms, name, line, monkeypatch):
     """A sweep's first line on the compiled path: its first cell from q = 0, the others each from the one before
-    it (``WarmBatches.walk``), a cell the walk stops at (past the workspace) from q = 0 and the walk on after
-    it; the numpy path's cells each from q = 0 (statuses, kappa, joints).  With a jump limit that stops the
-    walk at every cell, every cell from q = 0: the same sweep."""
+    it (``WarmBatches.walk``), a cell the walk stops at (past the workspace, past a joint limit) from q = 0 and
+    the walk on after it from a cell within the limits; the numpy path's cells each from q = 0 (statuses,
+    kappa, joints), whatever the batch size.  With a jump limit that stops the walk at every cell, every cell
+    from q = 0: the same sweep."""
     import pkm_dhj.workspace as workspace
     from pkm_dhj.compiled import sweeps
 
@@ -275,8 +282,8 @@ def test_first_lines_are_walked(mechanisms, name, line, monkeypatch):
     walked = []
     walk = sweeps.walk
 
-    def counted(t, arrays, values, first, tols, jump_limit, out):
-        stop = walk(t, arrays, values, first, tols, jump_limit, out)
+    def counted(t, arrays, values, first, tols, jump_limit, bounds, out):
+        stop = walk(t, arrays, values, first, tols, jump_limit, bounds, out)
         walked.append(stop - first)  # (poses first .. stop - 1 walked)
         return stop
 
@@ -286,16 +293,17 @@ def test_first_lines_are_walked(mechanisms, name, line, monkeypatch):
     with compiled.disabled():
         slow = sweep(mech, line, progress=False)
     status = fast["status"].values.ravel()
-    if name == "3rps":  # a full turn of psi inside the workspace: walked all along
-        assert sum(walked) == n - 1 and (status == 0).all(), walked
-    else:  # past the reach at both ends: walked in between, the unreachable cells from q = 0
-        assert 0 < sum(walked) < n - 1 and (status == 0).any() and (status != 0).any(), (walked, status)
+    if (status == 0).all():  # a full turn of psi inside the workspace: walked all along
+        assert sum(walked) == n - 1, walked
+    else:  # past the reach or the limits: walked where it can, the other cells from q = 0
+        assert 0 < sum(walked) < n - 1 and (status == 0).any(), (walked, status)
+    small = sweep(mech, line, chunk_size=5, progress=False)
     monkeypatch.setattr(workspace, "JUMP_LIMIT", 0.0)  # (any move is a jump: the walk stops at every cell)
     walked.clear()
     stopped = sweep(mech, line, progress=False)
     assert sum(walked) == 0 and len(walked) > 0, walked
-    for other in (slow, stopped):
-        assert np.array_equal(status, other["status"].values.ravel())
+    for other in (slow, stopped, small):
+        assert np.array_equal(status, other["status"].values.ravel()), (status, other["status"].values.ravel())
         for variable in ("kappa", "singular_values", "joints", "pose"):
             _close(fast[variable].values, other[variable].values, f"{name} {variable}")
 

@@ -12,7 +12,9 @@ from the solutions of the previous slices, extrapolated cell by cell (constant,
 linear, quadratic or cubic, as far as the previous solutions are valid: on a
 grid of 20 steps a cubic prediction is close enough for one Newton step).  The first
 slice is swept the same way along its own shortest axis, down to a line of
-poses solved by continuation from the reference configuration.  A cell whose
+poses solved by continuation from the reference configuration (on the compiled
+path: its first pose, the others walked along the line from it, see
+``_Sweeper.solve_cells``).  A cell whose
 Newton solve fails, or moves a joint by more than one step limit from its
 prediction, is redone by continuation from q = 0.  Poses are solved and
 evaluated in batches of ``chunk_size`` (by default 1024 on the numpy path, 4096

@@ -1077,17 +1077,19 @@ def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, refine
 
 
 @njit(**KERNEL)
-def walk(t, state, values, first, tols, jump_limit, out) -> int:
+def walk(t, state, values, first, tols, jump_limit, bounds, out) -> int:
     """Solve poses ``first``.. of a grid line, each from the pose before it on the line (solved), where a
     sweep's line has no earlier slice to be predicted from (its first line).
 
     A pose starts from the one before it, moved by that pose's own move from the one before it where both
     converged (a linear prediction, within :data:`CARRY_LIMIT` step limits per unknown), and goes to ``tols``
     (tol, stall_tol, refine) in at most 40 iterations, as :func:`newton`'s poses.  The walk stops at the first
-    pose that did not converge, turned half a turn, or moved a free joint by more than ``jump_limit`` times its
-    Newton step limit from its start (it may have left the working mode): returns its index (the caller solves
-    it from q = 0 and walks on after it), or n where every pose is walked.  ``state``, ``values`` (n, f) and
-    ``out`` as :func:`continuation`'s; rows before ``first`` are read, not written.
+    pose that did not converge, turned half a turn, moved a free joint by more than ``jump_limit`` times its
+    Newton step limit from its start (it may have left the working mode), or put a joint outside ``bounds``
+    (low, high: ``PoseSystem.limit_bounds``; such a pose has no mode code, so a branch walked past the limits
+    would go unchecked): returns its index (the caller solves it from q = 0 and walks on after it, from a
+    pose within the limits only), or n where every pose is walked.  ``state``, ``values`` (n, f) and ``out``
+    as :func:`continuation`'s; rows before ``first`` are read, not written.
     """
     theta, R_s, p_s, angles = unowned(state)
     values = unowned(values)
@@ -1104,6 +1106,7 @@ def walk(t, state, values, first, tols, jump_limit, out) -> int:
     r1, J1, A1, piv1, Ab1, pivb1, step, y = s1.r[0], s1.J[0], s1.A[0], s1.piv[0], s1.Ab[0], s1.pivb[0], s1.step, s1.y
     older, last, start, move = shift[0], shift[1], shift[2], shift[3]
     free, clamp = tr.free_dofs, tr.clamp
+    low, high = bounds
     stop = n
     for i in range(max(first, 1), n):
         for d in range(theta.shape[1]):
@@ -1139,6 +1142,9 @@ def walk(t, state, values, first, tols, jump_limit, out) -> int:
         jumped = False
         for k in range(free.shape[0]):
             if not abs(theta[i, free[k]] - start[k]) <= jump_limit * clamp[k]:
+                jumped = True
+        for d in range(theta.shape[1]):
+            if theta[i, d] < low[d] or theta[i, d] > high[d]:
                 jumped = True
         residual[i] = e
         worst[i] = at

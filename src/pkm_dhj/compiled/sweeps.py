@@ -11,8 +11,10 @@ task coordinates and the solve are one kernel call, the evaluation another
 decisions are the sweeper's, in the same order: the same poses are redone, in
 the same way, and the values are the numpy path's to rounding
 (``tests/test_compiled.py``).  A grid's first line, which the numpy path solves
-from q = 0 cell by cell, is walked along (:meth:`WarmBatches.walk`): the same
-poses, each from its neighbour.
+from q = 0 cell by cell, is walked along (:meth:`WarmBatches.walk`): each cell
+from its neighbour, from q = 0 where the walk cannot vouch for its branch (a
+cell that failed, jumped, or ended past a joint limit, which has no mode code),
+and the mode of every walked cell checked as a predicted cell's.
 """
 
 from __future__ import annotations
@@ -96,8 +98,9 @@ class WarmBatches:
     def walk(self, cells: np.ndarray) -> tuple[PoseState, np.ndarray]:
         """``_Sweeper._solve`` of a sweep's first line (no earlier slice to predict it from): its first pose
         from q = 0, the others each from the one before it (:func:`pkm_dhj.compiled.pose.walk`), a pose the
-        walk stops at (not converged, or jumped) from q = 0, the walk going on after it.  Stores the cells'
-        results in the sweeper; returns the solved poses and which are valid starts.
+        walk stops at (not converged, jumped, or outside the joint limits) from q = 0, the walk going on after
+        it from a pose within the limits.  Stores the cells' results in the sweeper; returns the solved poses
+        and which are valid starts.
 
         Continuation from q = 0 walks each pose from the reference, in steps of up to 30 deg: tens of Newton
         solves where a step from the neighbour along the line takes one.  Working modes are checked as for
@@ -118,10 +121,13 @@ class WarmBatches:
         while at < n:
             one = np.array([at])
             self._put(one, arrays, fk, residual, done, violation, sys.solve_from_reference(values[one], tol))
-            if at + 1 == n or not done[at]:  # (no walk from a pose not solved: the next from q = 0 too)
+            # no walk from a pose not solved, or outside the joint limits (no mode code to check the branch
+            # by): the next from q = 0 too
+            if at + 1 == n or not done[at] or violation[at] >= 0:
                 at += 1
                 continue
-            at = walk(self.cache["tables"], arrays, values, at + 1, (tol, self.stall_tol, REFINE), self.jump_limit, out)
+            tols = (tol, self.stall_tol, REFINE)
+            at = walk(self.cache["tables"], arrays, values, at + 1, tols, self.jump_limit, self.bounds[:2], out)
         # (every pose is solved: the checks' joint limits and statuses only, no pose redone)
         theta = arrays[0]
         predicted = np.ascontiguousarray(theta[:, self.free])  # (numpy may lay out a column selection in F order)
