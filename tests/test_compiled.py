@@ -263,7 +263,7 @@ def test_six_dof_rows_of_either_sign_and_the_fallback(mechanisms):
     "name, line",
     [
         ("3rps", ["z=0.6", "theta=35deg", "psi=0:360deg:37"]),
-        ("delta", ["x=-0.8:0.8:33", "y=0.05", "z=-0.5"]),
+        ("tricept", ["x=-0.9:0.9:33", "y=0.05", "z=1.1"]),
         # the first cell from q = 0 past a joint limit, in another mode: the cells after it from q = 0 too
         ("3rps", ["z=0.15:0.37:12", "theta=-113deg", "psi=-352deg"]),
         ("spm", ["roll=-70deg", "pitch=-30deg:60deg:31", "yaw=-50deg"]),
@@ -306,6 +306,31 @@ def test_first_lines_are_walked(mechanisms, name, line, monkeypatch):
         assert np.array_equal(status, other["status"].values.ravel()), (status, other["status"].values.ravel())
         for variable in ("kappa", "singular_values", "joints", "pose"):
             _close(fast[variable].values, other[variable].values, f"{name} {variable}")
+
+
+def test_lines_of_joints_that_turn_further_are_not_walked(mechanisms):
+    """A first line is walked only where every free joint has finite limits, a revolute one less than a turn
+    apart (``compiled.sweeps.walkable``): a ball joint written as three continuous joints (the MJCF 3-RPS) has
+    another triple of angles for each rotation, which a walk follows where a solve from q = 0 takes the other
+    (a limb branch sign apart: ok against mode-change); its lines are solved from q = 0, as on numpy."""
+    from pkm_dhj.compiled import sweeps
+    from pkm_dhj.mjcf import to_urdf
+
+    root = Path(__file__).resolve().parent.parent / "models"
+    ball = pkm_dhj.loads(
+        to_urdf(root / "3rps_mjcf.xml"), source="3rps_mjcf.xml", platform="platform", task="z theta psi"
+    )
+    for mech, expected in ((ball, False), (mechanisms["3rrr"], False), (mechanisms["3rps"], True)):
+        sys_ = mech.system("inverse")
+        assert sweeps.walkable(sys_, *sys_.limit_bounds()) is expected, mech.name
+    line = ["z=0.5850", "theta=-105.6036deg", "psi=-150.6243deg:-7.7364deg:45"]
+    fast = sweep(ball, line, progress=False)
+    with compiled.disabled():
+        slow = sweep(ball, line, progress=False)
+    assert np.array_equal(fast["status"].values, slow["status"].values)
+    assert (fast["status"].values == STATUS.index("mode-change")).any()  # (the cold solves' other triples)
+    for variable in ("kappa", "joints"):
+        _close(fast[variable].values, slow[variable].values, f"ball {variable}")
 
 
 def test_batch_sizes_leave_a_sweep_unchanged(mechanisms, monkeypatch):

@@ -96,8 +96,9 @@ class _Sweeper:
         """Solve the given flat cells from ``start``; ``cold`` cells (or all, without start) from q = 0.
 
         Without ``start``, on a grid, the cells are a line (a sweep's first): on the compiled path its first
-        cell from q = 0, the others each from the one before it (``compiled.sweeps.WarmBatches.walk``); the
-        poses of a list (``sweep_poses``) need not be neighbours, each from q = 0.
+        cell from q = 0, the others each from the one before it (``compiled.sweeps.WarmBatches.walk``, where
+        the joints' limits allow, ``compiled.sweeps.walkable``); the poses of a list (``sweep_poses``) need not
+        be neighbours, each from q = 0.
 
         ``start``: the caller's own poses (solved in place where one batch takes them all); ``line``: the
         cells run along grid lines of this many cells (consecutive cells of a line are neighbours: the
@@ -109,7 +110,7 @@ class _Sweeper:
         for lo in range(0, len(cells), self.chunk_size):
             part = slice(lo, lo + self.chunk_size)
             n = len(cells[part])
-            if start is None and self.warm is not None and self.poses is None:  # a grid's first line: walked
+            if start is None and self.warm is not None and self.warm.walks and self.poses is None:  # (walked)
                 st, ok = self.warm.walk(cells[part])
             else:
                 if start is None:

@@ -11,10 +11,11 @@ task coordinates and the solve are one kernel call, the evaluation another
 decisions are the sweeper's, in the same order: the same poses are redone, in
 the same way, and the values are the numpy path's to rounding
 (``tests/test_compiled.py``).  A grid's first line, which the numpy path solves
-from q = 0 cell by cell, is walked along (:meth:`WarmBatches.walk`): each cell
-from its neighbour, from q = 0 where the walk cannot vouch for its branch (a
-cell that failed, jumped, or ended past a joint limit, which has no mode code),
-and the mode of every walked cell checked as a predicted cell's.
+from q = 0 cell by cell, is walked along (:meth:`WarmBatches.walk`, where the
+joints' limits allow, :func:`walkable`): each cell from its neighbour, from q = 0
+where the walk cannot vouch for its branch (a cell that failed, jumped, or ended
+past a joint limit, which has no mode code), and the mode of every walked cell
+checked as a predicted cell's.
 """
 
 from __future__ import annotations
@@ -55,6 +56,7 @@ class WarmBatches:
         self.stall_tol = float(sys.stall_tol)
         low, high = sys.limit_bounds()  # (the sweep's limits: fixed while it runs)
         self.bounds = (_float64(low), _float64(high), self.jump_limit)
+        self.walks = walkable(sys, low, high)
         self._kept: dict[str, tuple] = {}  # (_leading)
         assert STATUS[UNREACHABLE] == "unreachable" and STATUS[JOINT_LIMIT] == "joint-limit"
         assert STATUS[MODE_CHANGE] == "mode-change"
@@ -224,6 +226,22 @@ class WarmBatches:
         residual[idx] = solved.residual
         done[idx] = solved.converged
         violation[idx] = -1 if solved.limit_violation is None else solved.limit_violation
+
+
+def walkable(sys, low: np.ndarray, high: np.ndarray) -> bool:
+    """Whether a grid's first line may be walked (:meth:`WarmBatches.walk`): where every free joint has finite
+    limits, a revolute one less than a full turn apart.
+
+    A joint free to turn further (a continuous one, a ball joint written as three of them) has solutions a
+    full turn apart, or another triple of angles for the same ball rotation, along which a walk and a solve
+    from q = 0 part ways (joints 2 pi apart; where the triple changes a limb's branch sign, a cell in the
+    reference mode for the walk and in another for the cold solve): such lines are solved from q = 0.
+    """
+    free = np.asarray(sys.free_dofs, int)
+    kinds = np.array([sys.kin.dof_kind[d] for d in free.tolist()], object)
+    span = high[free] - low[free]
+    revolute = kinds == "revolute"
+    return bool(np.all(np.isfinite(span)) and np.all(span[revolute] < 2 * np.pi))
 
 
 def warm_batches(sweeper: _Sweeper, jump_limit: float) -> WarmBatches | None:
