@@ -296,12 +296,16 @@ def test_first_lines_are_walked(mechanisms, name, line, monkeypatch):
     if (status == 0).all():  # a full turn of psi inside the workspace: walked all along
         assert sum(walked) == n - 1, walked
     else:  # past the reach or the limits: walked where it can, the other cells from q = 0
-        assert 0 < sum(walked) < n - 1 and (status == 0).any(), (walked, status)
+        assert sum(walked) < n - 1 and (status == 0).any(), (walked, status)
+        if name == "tricept":  # (two cells past a limit from q = 0, then walked on: resumed after a stop)
+            assert sum(walked) > 0, walked
     small = sweep(mech, line, chunk_size=5, progress=False)
     monkeypatch.setattr(workspace, "JUMP_LIMIT", 0.0)  # (any move is a jump: the walk stops at every cell)
     walked.clear()
     stopped = sweep(mech, line, progress=False)
-    assert sum(walked) == 0 and len(walked) > 0, walked
+    assert sum(walked) == 0, walked
+    if (status == 0).all():  # (each cell tried from the one before it, and solved from q = 0 at once)
+        assert len(walked) == n - 1, walked
     for other in (slow, stopped, small):
         assert np.array_equal(status, other["status"].values.ravel()), (status, other["status"].values.ravel())
         for variable in ("kappa", "singular_values", "joints", "pose"):

@@ -101,8 +101,9 @@ class WarmBatches:
         """``_Sweeper._solve`` of a sweep's first line (no earlier slice to predict it from): its first pose
         from q = 0, the others each from the one before it (:func:`pkm_dhj.compiled.pose.walk`), a pose the
         walk stops at (not converged, jumped, or outside the joint limits) from q = 0, the walk going on after
-        it from a pose within the limits.  Stores the cells' results in the sweeper; returns the solved poses
-        and which are valid starts.
+        it from a pose within the limits (after a run of such poses, solved from q = 0 in batches of 1, 2, 4,
+        ... poses, from the last of a batch).  Stores the cells' results in the sweeper; returns the solved
+        poses and which are valid starts.
 
         Continuation from q = 0 walks each pose from the reference, in steps of up to 30 deg: tens of Newton
         solves where a step from the neighbour along the line takes one.  Working modes are checked as for
@@ -119,17 +120,19 @@ class WarmBatches:
         out = self._outputs(n)
         fk, residual, done = out[:3], out[3], out[5]
         violation, redo, code = np.empty(n, np.intp), np.empty(n, np.bool_), np.empty(n, np.int8)
-        at = 0
+        at, block = 0, 1
         while at < n:
-            one = np.array([at])
-            self._put(one, arrays, fk, residual, done, violation, sys.solve_from_reference(values[one], tol))
+            idx = np.arange(at, min(n, at + block))
+            self._put(idx, arrays, fk, residual, done, violation, sys.solve_from_reference(values[idx], tol))
+            last = int(idx[-1])
             # no walk from a pose not solved, or outside the joint limits (no mode code to check the branch
-            # by): the next from q = 0 too
-            if at + 1 == n or not done[at] or violation[at] >= 0:
-                at += 1
+            # by): the next ones from q = 0 too, in twice as many at a time (a run of failing cells in few calls)
+            if last + 1 == n or not done[last] or violation[last] >= 0:
+                at, block = last + 1, 2 * block
                 continue
             tols = (tol, self.stall_tol, REFINE)
-            at = walk(self.cache["tables"], arrays, values, at + 1, tols, self.jump_limit, self.bounds[:2], out)
+            at = walk(self.cache["tables"], arrays, values, last + 1, tols, self.jump_limit, self.bounds[:2], out)
+            block = 1
         # (every pose is solved: the checks' joint limits and statuses only, no pose redone)
         theta = arrays[0]
         predicted = np.ascontiguousarray(theta[:, self.free])  # (numpy may lay out a column selection in F order)
