@@ -873,7 +873,6 @@ def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s1, ca
     depend on the others of its batch; a pose's residuals and factors stay in ``s1`` (in cache)."""
     theta, R_s, p_s, angles = state
     fkR, fkp, fkax, residual, worst, done, flipped = out
-    r1, J1, A1, piv1, Ab1, pivb1, step, y = s1.r[0], s1.J[0], s1.A[0], s1.piv[0], s1.Ab[0], s1.pivb[0], s1.step, s1.y
     n = theta.shape[0]
     if max_iter < 1:  # no iteration: nothing checked, nothing converged, no placements (as the numpy solver)
         for i in range(n):
@@ -895,16 +894,10 @@ def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s1, ca
             read_unknowns(t, theta[i], p_s[i], angles[i], predicted)
             if carried and carry[i]:
                 update(t, theta[i], R_s[i], p_s[i], angles[i], error, w)
-        stop, ok, e, at, e_prev, kind = first_steps(
-            t, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], r1, J1, A1, piv1, Ab1, pivb1, tol,
-            stall_tol, refine, max_iter, base, w, step, y,
+        stop, ok, turned, e, at = newton_pose(
+            t, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], s1, tol, stall_tol, refine, max_iter,
+            base, w,
         )  # fmt: skip
-        if stop == 0:
-            stop, ok, e, at = further_steps(
-                t, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], r1, J1, A1, piv1, Ab1, pivb1, e,
-                e_prev, kind, tol, stall_tol, refine, max_iter, base, w, step, y,
-            )  # fmt: skip
-        turned = ok and is_flipped(t, R_s[i], p_s[i], fkR[i], fkp[i], w)
         if carrying:  # (a pose turned half a turn, a spurious solution, or not solved, has no error to carry)
             carried = ok and not turned and prediction_error(t, theta[i], p_s[i], angles[i], predicted, error)
         residual[i] = e
@@ -914,6 +907,28 @@ def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s1, ca
         if stop > iterations:
             iterations = stop
     return iterations
+
+
+@njit(**JIT)
+def newton_pose(
+    t, theta, R_s, p_s, angles, fkR, fkp, fkax, s1, tol, stall_tol, refine, max_iter, base, w
+) -> tuple[int, bool, bool, float, int]:  # fmt: skip
+    """One pose's Newton iterations in ``s1`` (one pose's :data:`NewtonScratch`): :func:`first_steps`, then
+    :func:`further_steps` where it goes on.  Returns the last iteration, whether it converged, whether it
+    turned half a turn (:func:`is_flipped`: a spurious solution), its largest residual and the index of the
+    worst equation."""
+    r1, J1, A1, piv1, Ab1, pivb1, step, y = s1.r[0], s1.J[0], s1.A[0], s1.piv[0], s1.Ab[0], s1.pivb[0], s1.step, s1.y
+    it, ok, e, at, e_prev, kind = first_steps(
+        t, theta, R_s, p_s, angles, fkR, fkp, fkax, r1, J1, A1, piv1, Ab1, pivb1, tol, stall_tol, refine, max_iter,
+        base, w, step, y,
+    )  # fmt: skip
+    if it == 0:
+        it, ok, e, at = further_steps(
+            t, theta, R_s, p_s, angles, fkR, fkp, fkax, r1, J1, A1, piv1, Ab1, pivb1, e, e_prev, kind, tol,
+            stall_tol, refine, max_iter, base, w, step, y,
+        )  # fmt: skip
+    turned = ok and is_flipped(t, R_s, p_s, fkR, fkp, w)
+    return it, ok, turned, e, at
 
 
 @njit(**JIT)
@@ -1100,11 +1115,10 @@ def walk(t, state, values, first, tols, jump_limit, bounds, out) -> int:
     base = base_kind(tr)
     work = make_work(tr.n_unknowns, tr.parent.shape[0])
     one = make_newton_scratch(tr, base)
-    shift = np.empty((4, tr.n_unknowns))  # the two poses before, the start and the move carried
+    shift = np.empty((3, tr.n_unknowns))  # the pose two before, the start and the move carried
     trig = np.full((1, 3, 4), np.nan)
     w, s1 = byref(work), byref(one)
-    r1, J1, A1, piv1, Ab1, pivb1, step, y = s1.r[0], s1.J[0], s1.A[0], s1.piv[0], s1.Ab[0], s1.pivb[0], s1.step, s1.y
-    older, last, start, move = shift[0], shift[1], shift[2], shift[3]
+    older, start, move = shift[0], shift[1], shift[2]
     free, clamp = tr.free_dofs, tr.clamp
     low, high = bounds
     stop = n
@@ -1120,25 +1134,13 @@ def walk(t, state, values, first, tols, jump_limit, bounds, out) -> int:
         start_trig(w.trig, trig, 0)
         if i >= 2 and done[i - 1] and done[i - 2]:
             read_unknowns(tr, theta[i - 2], p_s[i - 2], angles[i - 2], older)
-            read_unknowns(tr, theta[i - 1], p_s[i - 1], angles[i - 1], last)
-            small = True
-            for k in range(move.shape[0]):
-                move[k] = last[k] - older[k]
-                if not abs(move[k]) <= CARRY_LIMIT * clamp[k]:
-                    small = False
-            if small:
+            # (the move of the pose before, as a prediction error from the one before it)
+            if prediction_error(tr, theta[i - 1], p_s[i - 1], angles[i - 1], older, move):
                 update(tr, theta[i], R_s[i], p_s[i], angles[i], move, w)
         read_unknowns(tr, theta[i], p_s[i], angles[i], start)
-        it, ok, e, at, e_prev, kind = first_steps(
-            tr, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], r1, J1, A1, piv1, Ab1, pivb1, tol,
-            stall_tol, refine, 40, base, w, step, y,
+        it, ok, turned, e, at = newton_pose(
+            tr, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], s1, tol, stall_tol, refine, 40, base, w
         )  # fmt: skip
-        if it == 0:
-            it, ok, e, at = further_steps(
-                tr, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], r1, J1, A1, piv1, Ab1, pivb1, e,
-                e_prev, kind, tol, stall_tol, refine, 40, base, w, step, y,
-            )  # fmt: skip
-        turned = ok and is_flipped(tr, R_s[i], p_s[i], fkR[i], fkp[i], w)
         jumped = False
         for k in range(free.shape[0]):
             if not abs(theta[i, free[k]] - start[k]) <= jump_limit * clamp[k]:
