@@ -75,6 +75,14 @@ def test_a_singular_block_falls_back_to_the_whole_system_step(centred_stewart):
         assert np.count_nonzero(np.all(block == 0.0, axis=0)) == 2, block
         with pytest.raises(np.linalg.LinAlgError):
             np.linalg.solve(J, residual[0])
+        # numpy: the folded pose's step from the normal equations, the regular one's its LU step, as each alone
+        J_both = sys_.jacobian(state, fk)
+        steps = sys_._step(residual, sys_._factor(J_both))
+        assert sys_._factor(J_both)[0] == "square"
+        alone = [sys_._step(residual[k : k + 1], sys_._factor(J_both[k : k + 1]))[0] for k in (0, 1)]
+        np.testing.assert_array_equal(steps, np.array(alone))
+        regular = -np.linalg.solve(J_both[1], residual[1])
+        np.testing.assert_allclose(steps[1], regular / max(1.0, np.max(np.abs(regular) / sys_.clamp)), rtol=1e-14)
         fast = sys_.solve(state.take(slice(None)))
         with compiled.disabled():
             slow = sys_.solve(state.take(slice(None)))

@@ -1,5 +1,6 @@
 """Sweeps: labelled results, agreement with the closed form and the single-pose API, failures, files, workers."""
 
+import contextlib
 from pathlib import Path
 
 import numpy as np
@@ -81,6 +82,52 @@ def test_tricept_sweep_matches_single_poses(tricept, tricept_sweep):
         conf = pkm_dhj.solve_pose(tricept, x=x, y=y, z=z, check_limits=False)
         assert ds["kappa"].values[i, j, k] == pytest.approx(conf.dexterity().kappa, rel=1e-12)
         np.testing.assert_allclose(ds["joints"].values[i, j, k], conf.theta, rtol=0, atol=1e-11)
+
+
+def _cold_status(mech, task: dict) -> str:
+    """A pose's status from ``solve_pose`` (continuation from q = 0) and ``.dexterity()``."""
+    from pkm_dhj.errors import JointLimitError, ModeChangeError, SingularityError, UnreachablePoseError
+
+    try:
+        pkm_dhj.solve_pose(mech, **task).dexterity()
+    except JointLimitError:  # (before its base class)
+        return "joint-limit"
+    except UnreachablePoseError:
+        return "unreachable"
+    except ModeChangeError:
+        return "mode-change"
+    except SingularityError as error:
+        return f"singular-{error.kind}"
+    return "ok"
+
+
+@pytest.mark.parametrize("compiled_path", [True, False], ids=["compiled", "numpy"])
+@pytest.mark.parametrize(
+    "model, grid",
+    [
+        # an arm of the Delta folds past its limit on a branch next to the reference one's: predicted from
+        # the slice before, the arm followed that branch along a row of cells solved within the limits from q = 0
+        ("delta.urdf", ["x=0:0.5:11", "y=-0.2:0.2:9", "z=-0.3"]),
+        ("spm.urdf", ["roll=-80deg:80deg:5", "pitch=-80deg:80deg:5", "yaw=-90deg:90deg:4"]),
+    ],
+)
+def test_a_cell_past_a_joint_limit_is_one_whose_pose_from_q0_is(model, grid, compiled_path):
+    """A warm-started cell that ends past a joint limit has no mode code to check its branch by: it is solved
+    again from q = 0, so that every cell's status is the one ``solve_pose`` and ``.dexterity()`` give there."""
+    from pkm_dhj import compiled
+
+    mech = pkm_dhj.load(MODELS / model)
+    with contextlib.nullcontext() if compiled_path else compiled.disabled():
+        ds = sweep(mech, grid, progress=False)
+        names = [axis.split("=")[0] for axis in grid]
+        status = ds["status"].values
+        seen = set()
+        for idx in np.ndindex(status.shape):
+            task = {name: float(ds[name].values[i]) for name, i in zip(names, idx)}
+            expected = _cold_status(mech, task)
+            assert STATUS[status[idx]] == expected, (idx, task)
+            seen.add(expected)
+    assert {"ok", "joint-limit"} <= seen
 
 
 @pytest.mark.parametrize("name", ["rps", "tricept"])

@@ -423,8 +423,9 @@ class PoseSystem:
     def _factor(self, J: np.ndarray):
         """What the Newton steps need of a Jacobian: J itself, or its damped normal matrix.
 
-        Square systems are solved by LU directly; over-determined ones (and
-        batches with an exactly singular J) by damped normal equations.
+        Square systems are solved by LU directly (a pose whose J is exactly
+        singular by damped normal equations, :meth:`_square_step`); over-determined ones by damped normal
+        equations.
         """
         m, n = J.shape[1], J.shape[2]
         if m == n and self.full_rank and self.stall_tol == 0:
@@ -473,14 +474,9 @@ class PoseSystem:
     def _step(self, r: np.ndarray, factor) -> np.ndarray:
         """Damped Gauss-Newton step (N, n_unknowns), each pose's step clamped."""
         if factor[0] == "square":
-            try:
-                step = -np.linalg.solve(factor[1], r[:, :, None])[:, :, 0]
-            except np.linalg.LinAlgError:  # an exactly singular J in the batch
-                factor = self._normal_factor(factor[1])
-        if factor[0] == "normal":
-            _, J, A = factor
-            g = np.einsum("nki,nk->ni", J, r)
-            step = -np.linalg.solve(A, g[:, :, None])[:, :, 0]
+            step = self._square_step(factor[1], r)
+        elif factor[0] == "normal":
+            step = self._normal_step(factor, r)
         elif factor[0] == "minnorm":
             _, J, A = factor
             y = np.linalg.solve(A, r[:, :, None])
@@ -488,6 +484,28 @@ class PoseSystem:
         ratio = np.abs(step) / self.clamp
         limit = np.maximum(1.0, ratio.max(axis=1))
         return step / limit[:, None]
+
+    def _square_step(self, J: np.ndarray, r: np.ndarray) -> np.ndarray:
+        """The Newton step ``-J^-1 r`` (N, n), by LU; a pose whose J is exactly singular (a zero pivot) takes the
+        damped normal-equation step instead, the other poses of its batch keep theirs (as on the compiled path)."""
+        try:
+            return -np.linalg.solve(J, r[:, :, None])[:, :, 0]
+        except np.linalg.LinAlgError:
+            pass
+        step = np.empty((J.shape[0], J.shape[2]))
+        for i in range(J.shape[0]):  # (rare: an exactly singular J in the batch)
+            try:
+                step[i] = -np.linalg.solve(J[i], r[i])
+            except np.linalg.LinAlgError:
+                step[i] = self._normal_step(self._normal_factor(J[i : i + 1]), r[i : i + 1])[0]
+        return step
+
+    @staticmethod
+    def _normal_step(factor, r: np.ndarray) -> np.ndarray:
+        """The damped Gauss-Newton step ``-(J^T J + mu I)^-1 J^T r`` (N, n) of ``factor = ("normal", J, A)``."""
+        _, J, A = factor
+        g = np.einsum("nki,nk->ni", J, r)
+        return -np.linalg.solve(A, g[:, :, None])[:, :, 0]
 
     def solve_from_reference(self, values: np.ndarray, tol: float | None = None) -> SolveResult:
         """Solve from the reference configuration q = 0 by continuation (see :meth:`continue_from`)."""

@@ -15,8 +15,10 @@ slice is swept the same way along its own shortest axis, down to a line of
 poses solved by continuation from the reference configuration (on the compiled
 path: its first pose, the others walked along the line from it, see
 ``_Sweeper.solve_cells``).  A cell whose
-Newton solve fails, or moves a joint by more than one step limit from its
-prediction, is redone by continuation from q = 0.  Poses are solved and
+Newton solve fails, moves a joint by more than one step limit from its
+prediction, or ends past a joint limit (where no mode code tells its branch),
+is redone by continuation from q = 0: a joint-limit cell is one whose pose from
+q = 0 is past a limit, as for ``solve_pose``.  Poses are solved and
 evaluated in batches of ``chunk_size`` (by default 1024 on the numpy path, 4096
 on the compiled one, whose per-batch cost is Python's and so worth spreading
 over more poses), so working memory is bounded by the batch; the result arrays
@@ -136,10 +138,14 @@ class _Sweeper:
             state = guess.take(slice(None))
             sys.set_task(state, values)
             result = sys.solve(state, tol=self.tol)
-            # Continuation from q = 0 where there was no neighbour to start from, where Newton failed,
-            # or where it jumped far from the prediction (it may have left the assembly mode).
+            # Continuation from q = 0 where there was no neighbour to start from, where Newton failed, where
+            # it jumped far from the prediction (it may have left the assembly mode), or where it ended past a
+            # joint limit (a pose there has no mode code to check its branch by: it may be another branch's,
+            # next to the reference one's within the limits)
             jump = np.abs(result.state.theta - guess.theta)[:, sys.free_dofs] / sys.clamp[: len(sys.free_dofs)]
             redo = cold | ~result.converged | (jump.max(axis=1, initial=0.0) > JUMP_LIMIT)
+            if result.limit_violation is not None:
+                redo |= result.converged & (result.limit_violation >= 0)
             if redo.any():
                 idx = np.flatnonzero(redo)
                 result.put(idx, sys.solve_from_reference(values[idx], tol=self.tol))

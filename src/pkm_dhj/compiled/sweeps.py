@@ -88,8 +88,8 @@ class WarmBatches:
         fk, residual, done = out[:3], out[3], out[5]
         violation, redo, code = np.empty(n, np.intp), np.empty(n, np.bool_), np.empty(n, np.int8)
         warm_checks(arrays[0], predicted, self.free, self.clamp, self.bounds, cold, done, (violation, redo, code))
-        # continuation from q = 0 where there was no neighbour to start from, where Newton failed, or where it
-        # jumped far from the prediction (it may have left the working mode)
+        # continuation from q = 0 where there was no neighbour to start from, where Newton failed, where it
+        # jumped far from the prediction (it may have left the working mode), or where it ended past a joint limit
         if redo.any():
             idx = np.flatnonzero(redo)
             self._put(idx, arrays, fk, residual, done, violation, sys.solve_from_reference(values[idx], tol))
@@ -293,10 +293,10 @@ def warm_checks(theta, predicted, free, clamp, bounds, cold, done, checks) -> No
     ``theta`` (n, ndof): the solved joints; ``predicted`` (n, nfree): the free joints as predicted; ``bounds``:
     the widened joint limits (low, high) (``PoseSystem.limit_bounds``) and the jump limit; ``cold``, ``done``
     (n,): poses without a prediction, converged poses.  Writes ``checks``: ``violation``, the first joint
-    outside its bounds or -1 (``PoseSystem.limit_violations``); ``redo``, cold, not converged, or a free
-    joint moved by more than the jump limit times its Newton step limit ``clamp`` (the largest such move is
-    NaN, and no jump, where one is NaN, as numpy's max); ``code``, the status so far (ok, unreachable,
-    joint-limit).
+    outside its bounds or -1 (``PoseSystem.limit_violations``); ``redo``, cold, not converged, outside the
+    bounds (no mode code to check its branch by), or a free joint moved by more than the jump limit times its
+    Newton step limit ``clamp`` (the largest such move is NaN, and no jump, where one is NaN, as numpy's max);
+    ``code``, the status so far (ok, unreachable, joint-limit).
     """
     low, high, jump_limit = bounds
     violation, redo, code = checks
@@ -314,7 +314,7 @@ def warm_checks(theta, predicted, free, clamp, bounds, cold, done, checks) -> No
                 finite = False
             elif x > jump:
                 jump = x
-        redo[i] = cold[i] or not done[i] or (finite and jump > jump_limit)
+        redo[i] = cold[i] or not done[i] or first >= 0 or (finite and jump > jump_limit)
         code[i] = (JOINT_LIMIT if first >= 0 else OK) if done[i] else UNREACHABLE
 
 
