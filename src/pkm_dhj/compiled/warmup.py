@@ -1,7 +1,7 @@
 """Compiling the kernels ahead of use, and knowing cheaply whether they are compiled.
 
 numba compiles a kernel on its first call and caches it on disk; compiling
-them all from scratch takes about :data:`COMPILE_ESTIMATE_S` seconds (2-core
+them all from scratch takes :data:`COMPILE_ESTIMATE` (2-core
 machine), loading them from the cache about half a second.  :func:`warm`
 runs every kernel on a tiny five-bar (written here, so that it works from an
 installed package without the bundled models), then writes a marker file
@@ -27,8 +27,9 @@ import time
 from pathlib import Path
 from typing import TextIO
 
-COMPILE_ESTIMATE_S = 60  # measured from an empty cache on the 2-core development machine (54-62 s)
-NOTICE = f"compiling the kernels (once per installation, about {COMPILE_ESTIMATE_S} s)..."
+# measured from an empty cache: 70-85 s on the 2-core development machine, 130-170 s on a slower host of its kind
+COMPILE_ESTIMATE = "one to three minutes"
+NOTICE = f"compiling the kernels (once per installation, {COMPILE_ESTIMATE} on 2 cores)..."
 # the files whose numba cache entries are this package's
 MODULES = ("linalg", "svd", "pose", "dexterity", "bordered", "loops", "sweeps")
 MARKER_PREFIX = "pkm_dhj-kernels-"
