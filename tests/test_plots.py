@@ -198,3 +198,26 @@ def test_plot_of_the_readme_sweeps_still_draws(mechanisms, tmp_path):
     assert [ax.get_title().split(",")[0] for ax in panels(fig)] == ["z = 300 mm", "z = 750 mm", "z = 1200 mm"]
     fig = plot_sweep(sweep(mechanisms["3rps"], ["z=536.4mm:736.4mm:3", "theta=0:40deg:3", "psi=0:360deg:5"]))
     assert [ax.get_title() for ax in panels(fig)] == ["z = 536.4 mm", "z = 636.4 mm", "z = 736.4 mm"]
+
+
+def test_panels_differ_in_one_coordinate_the_further_ones_held_at_their_middle(mechanisms, tmp_path):
+    """Five coordinates vary: the panels go along the third (z), roll and yaw are held at their middle values in
+    every panel (before, the panels' combinations moved every other coordinate at once); ``--at`` holds others."""
+    grid = ["x=-50mm:50mm:3", "y=-20mm:20mm:3", "z=550mm:650mm:3", "roll=-0.1:0.1:3", "pitch=0:0:1", "yaw=-0.2:0.2:5"]
+    ds = sweep(mechanisms["stewart"], grid)
+    fig = plot_sweep(ds, panels=3)
+    axes = panels(fig)
+    assert len(axes) == 3
+    for ax, z in zip(axes, ds["z"].values, strict=True):
+        title = ax.get_title()
+        for part in (f"z = {1000 * z:.4g} mm", "roll = 0°", "yaw = 0°", "pitch = 0°"):
+            assert part in title, f"panel title {title!r} lacks {part!r}"
+        assert all(len(line) <= 48 for line in title.split("\n")), title
+        values = np.ma.masked_invalid(np.ma.getdata(mesh_of(ax).get_array())).compressed()
+        held = ds["kappa"].sel(z=z, roll=0.0, yaw=0.0).squeeze().values.ravel()
+        np.testing.assert_allclose(np.sort(values), np.sort(held[np.isfinite(held)]), rtol=1e-12)
+    nc, png = tmp_path / "five.nc", tmp_path / "five.png"
+    save(ds, nc)
+    assert main(["plot", str(nc), "-o", str(png), "--at", "yaw=0.2", "roll=-100mrad"]) == 2  # (no mrad unit)
+    assert main(["plot", str(nc), "-o", str(png), "--at", "yaw=11.4deg", "roll=-0.1"]) == 0  # nearest: 0.2 rad
+    assert main(["plot", str(nc), "-o", str(png), "--at", "spin=0"]) == 2

@@ -243,6 +243,65 @@ def test_universal_closure_axes_not_perpendicular(model_text, write_urdf):
     assert "<pkm:closure name='leg1_S'>" in message and "perpendicular" in message
 
 
+def test_universal_closure_needs_both_axes(model_text, write_urdf):
+    """Without ``axis`` a universal closure would take frame1's z axis unasked: refused, naming the attribute."""
+    universal = 'name="leg1_S" type="universal" axis2="1 0 0"'
+    text = edit(model_text("3rps"), 'name="leg1_S" type="spherical"', universal)
+    _, message = load_broken(write_urdf, "universal_one_axis", text, ClosureError)
+    assert "<pkm:closure name='leg1_S'>" in message and "attribute 'axis' is required" in message
+
+
+@pytest.mark.parametrize(
+    "old, new, expected",
+    [
+        (
+            '<pkm:jacobian method="eq12"',
+            '<pkm:jacobain method="eq12"',
+            "unknown element <pkm:jacobain>: did you mean 'jacobian'?",
+        ),
+        (
+            '<pkm:jacobian method="eq12"',
+            '<pkm:jacobian mehtod="eq12"',
+            "unknown attribute 'mehtod' of <pkm:jacobian>: did you mean 'method'?",
+        ),
+        (
+            '<pkm:platform link="platform"',
+            '<pkm:platform lnk="platform"',
+            "unknown attribute 'lnk' of <pkm:platform>: did you mean 'link'?",
+        ),
+        ('name="leg2_S" type="spherical"', 'name="leg2_S" typ="spherical"', "unknown attribute 'typ' of <pkm:closure>"),
+    ],
+    ids=["element", "jacobian attribute", "platform attribute", "closure attribute"],
+)
+def test_unknown_pkm_names_are_refused(model_text, write_urdf, old, new, expected):
+    """A misspelt pkm: element or attribute would be ignored (the defaults used instead): refused, with the file,
+    the element and the nearest known name."""
+    text = edit(model_text("3rps"), old, new)
+    _, message = load_broken(write_urdf, "unknown_name", text, ModelError)
+    assert expected in message
+
+
+def test_a_pkm_element_below_robot_is_refused(model_text, write_urdf):
+    """A pkm: element inside a link would not be read: refused."""
+    text = edit(model_text("3rps"), '<pkm:actuated joint="leg2_P"/>', "")
+    text = edit(text, '<link name="base">', '<link name="base"><pkm:actuated joint="leg2_P"/>')
+    _, message = load_broken(write_urdf, "nested", text, ModelError)
+    assert "<pkm:actuated joint='leg2_P'>" in message and "must be a child of <robot>" in message
+
+
+def test_a_closure_axis_its_type_does_not_use_is_warned_of(model_text, write_urdf):
+    text = edit(model_text("3rps"), 'name="leg1_S" type="spherical"', 'name="leg1_S" type="spherical" axis="1 0 0"')
+    path = write_urdf("spherical_axis", text)
+    with pytest.warns(UserWarning, match=r"<pkm:closure name='leg1_S'>.*'axis' is not used by a spherical closure"):
+        pkm_dhj.load(path)
+
+
+def test_jacobian_angles_are_three(model_text, write_urdf):
+    text = edit(model_text("3rps"), '<pkm:jacobian method="eq12"', '<pkm:jacobian angles="0deg 120deg" method="eq12"')
+    _, message = load_broken(write_urdf, "two_angles", text, ModelError)
+    assert "<pkm:jacobian>" in message and "2 values given" in message
+
+
 def test_closure_axis_zero_vector(model_text, write_urdf):
     text = edit(model_text("3rps"), 'name="leg1_S" type="spherical"', 'name="leg1_S" type="revolute" axis="0 0 0"')
     _, message = load_broken(write_urdf, "zero_axis", text, ClosureError)

@@ -109,11 +109,22 @@ def _cold_status(mech, task: dict) -> str:
         # the slice before, the arm followed that branch along a row of cells solved within the limits from q = 0
         ("delta.urdf", ["x=0:0.5:11", "y=-0.2:0.2:9", "z=-0.3"]),
         ("spm.urdf", ["roll=-80deg:80deg:5", "pitch=-80deg:80deg:5", "yaw=-90deg:90deg:4"]),
+        # tilted up to a half turn: a warm start reached a constraint singularity at a cell that continuation from
+        # q = 0 does not reach
+        (
+            "3rps.urdf",
+            [
+                "z=0.5575925796497713:0.7507019918873221:3",
+                "psi=-0.2607295316135011:2.6989208223790735:3",
+                "theta=1.7780270878997912:3.141592653589793:3",
+            ],
+        ),
     ],
 )
-def test_a_cell_past_a_joint_limit_is_one_whose_pose_from_q0_is(model, grid, compiled_path):
-    """A warm-started cell that ends past a joint limit has no mode code to check its branch by: it is solved
-    again from q = 0, so that every cell's status is the one ``solve_pose`` and ``.dexterity()`` give there."""
+def test_each_cell_has_the_status_of_its_pose_from_q0(model, grid, compiled_path):
+    """A warm-started cell that ends past a joint limit, or at a singular pose, has no mode code to check its
+    branch by: it is solved again from q = 0, so that every cell's status is the one ``solve_pose`` and
+    ``.dexterity()`` give there (on the same path)."""
     from pkm_dhj import compiled
 
     mech = pkm_dhj.load(MODELS / model)
@@ -127,7 +138,7 @@ def test_a_cell_past_a_joint_limit_is_one_whose_pose_from_q0_is(model, grid, com
             expected = _cold_status(mech, task)
             assert STATUS[status[idx]] == expected, (idx, task)
             seen.add(expected)
-    assert {"ok", "joint-limit"} <= seen
+    assert "ok" in seen and len(seen) > 1
 
 
 @pytest.mark.parametrize("name", ["rps", "tricept"])

@@ -230,7 +230,8 @@ def _make_spec(
     beta_from = "user" if beta is not None else "model file" if settings.angles is not None else beta_note
     beta = tuple(beta) if beta is not None else settings.angles if settings.angles is not None else beta_default
     if len(beta) != 3 or not np.all(np.isfinite(beta)):
-        raise OptionError(f"beta needs three finite angles, got {beta}")
+        where = f" (<pkm:jacobian angles=...> in {mech.source})" if beta_from == "model file" else ""
+        raise OptionError(f"beta{where} needs three finite angles, got {beta}")
     if method == "eq14":
         if mech.f != 3:
             raise OptionError(f"eq. 14 needs a 3-DOF mechanism; {mech.name} has f = {mech.f}")

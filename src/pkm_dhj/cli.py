@@ -132,6 +132,12 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", required=True, help="image file")
     p.add_argument("--panels", type=positive_int, default=3, help="number of panels (slices)")
     p.add_argument("--radius", help="clip x-y maps to a cylinder of this radius, e.g. 500mm")
+    p.add_argument(
+        "--at",
+        nargs="+",
+        metavar="NAME=VALUE",
+        help="hold coordinates at the grid values nearest these (e.g. --at yaw=0 pitch=5deg) before plotting",
+    )
 
     p = sub.add_parser("view", help="show the mechanism (and a sweep) in the browser with meshcat")
     model_arg(p)
@@ -380,6 +386,29 @@ def sweep_merit_rows(merit: dict, status: dict) -> list[tuple[str, str]]:
     ]
 
 
+def held_at(ds, items: list[str] | None):
+    """The sweep at the grid values nearest ``NAME=VALUE`` items (each coordinate kept as a dimension of one)."""
+    from .errors import CoordinateError
+
+    if not items:
+        return ds
+    from .units import parse_kind
+
+    chosen = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        if not sep or name not in ds["kappa"].dims:
+            dims = " ".join(str(d) for d in ds["kappa"].dims)
+            raise CoordinateError(f"--at {item}: expected NAME=VALUE with NAME one of the sweep's coordinates: {dims}")
+        try:
+            value = parse_kind(text, coordinate_kind(name), name)
+        except ValueError as exc:
+            raise CoordinateError(f"--at {item}: {exc}") from None
+        k = int(np.abs(ds[name].values - value).argmin())
+        chosen[name] = slice(k, k + 1)
+    return ds.isel(chosen)
+
+
 def cmd_plot(args) -> int:
     from .plots import plot_sweep
     from .results import open_sweep
@@ -388,6 +417,7 @@ def cmd_plot(args) -> int:
         return study_cli.plot_store(args)
     check_output(args.output, _image_formats(), inputs=(args.sweep,))
     ds = open_sweep(args.sweep)
+    ds = held_at(ds, args.at)
     plot_sweep(ds, args.output, panels=args.panels, radius=parse_length(args.radius, "radius"))
     print(f"wrote {args.output}")
     return 0

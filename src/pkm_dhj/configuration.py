@@ -15,6 +15,7 @@ import pinocchio as pin
 
 from .analysis import STATUS, DhjSpec, evaluate, make_spec, reference_mode
 from .errors import CoordinateError, JointLimitError, ModeChangeError, SingularityError, UnreachablePoseError
+from .kinematics import PRISMATIC
 from .memo import per_object
 from .options import Derivation, Method, Mode
 from .solve import POSE_EQUATION, PoseState, SolveResult, system, task_array
@@ -200,9 +201,10 @@ def _raise_unreachable(
         d = int(result.limit_violation[0])
         lower, upper = system(mech, "inverse").limits
         name, value = mech.dof_names[d], float(result.state.theta[0, d])
+        unit = "m" if mech.kinematics.dof_kind[d] == PRISMATIC else "rad"
         raise JointLimitError(
-            f"{mech.name}: {what} puts joint '{name}' at {value:.6g} (m or rad), outside its URDF limits "
-            f"[{lower[d]:.6g}, {upper[d]:.6g}]",
+            f"{mech.name}: {what} puts joint '{name}' at {value:.6g} {unit}, outside its URDF limits "
+            f"[{lower[d]:.6g}, {upper[d]:.6g}] {unit}",
             name,
             value,
             float(lower[d]),

@@ -50,6 +50,8 @@ def parse_axis(text: str) -> Axis:
             if count > MAX_AXIS_VALUES:
                 raise ValueError(f"COUNT {count} is more than {MAX_AXIS_VALUES:,} values on one axis")
             values = np.linspace(start, stop, count)
+            # a value that is zero but for linspace's rounding (-1.1e-16 at the middle of -0.9:0.9:7) is zero
+            values[np.abs(values) <= 1e-14 * max(abs(start), abs(stop))] = 0.0
         else:
             items = spec.split(",")
             if len(items) > MAX_AXIS_VALUES:

@@ -47,6 +47,7 @@ from .rotations import ORIENTATIONS
 from .sources import (
     NAMESPACE,
     Overrides,
+    check_vocabulary,
     describe,
     joint_values_of,
     names_of,
@@ -139,6 +140,7 @@ def loads(
     root = _parse_xml(xml, source)
     _check_tree(root, source)
     _check_joints(root, source)
+    check_vocabulary(root, source)
     adopt_conventions(root, source)
     overrides = Overrides(
         platform, reference, names_of(task), orientation, names_of(actuated), joint_values_of(reference_q)
@@ -386,7 +388,8 @@ class _Builder:
         if f1.joint == f2.joint:
             raise self.error(ClosureError, f"frames '{f1.name}' and '{f2.name}' are on the same body", el)
         M1, M2 = self.world(f1), self.world(f2)
-        axis = self.vector(el, "axis", (0.0, 0.0, 1.0))
+        # (a universal closure names both its axes; the others' axis is frame1's z axis unless given)
+        axis = self.vector(el, "axis", (0.0, 0.0, 1.0) if kind != "universal" else None)
         axis2 = self.vector(el, "axis2", (0.0, 0.0, 1.0) if kind != "universal" else None)
         placement = el.get("placement", "reference")
         if placement not in PLACEMENTS:
@@ -506,6 +509,8 @@ class _Builder:
             problem = "must be positive" if radius <= 0 else value_problem(radius, "length", scale)
             if problem is not None:
                 raise self.error(ModelError, f"radius={el.get('radius')}: the size of the point set {problem}", el)
+        if angles is not None and len(angles) != 3:
+            raise self.error(ModelError, f"angles: {len(angles)} values given; beta_1..3 are three angles", el)
         for text, angle in zip(el.get("angles", "").split(), angles or ()):
             if value_problem(angle, "angle", scale) is not None:
                 raise self.error(

@@ -106,8 +106,15 @@ def _panel_title(fixed: str, failed: int) -> str:
     if failed:
         parts.append(f"{failed} failed")
     text = ", ".join(parts)
-    if len(text) > 48 and fixed:  # a long list of fixed coordinates: the failed count on its own line
-        text = fixed + (f"\n{failed} failed" if failed else "")
+    if len(text) > 48 and fixed:  # a long list of fixed coordinates: lines of a few values, the failed count last
+        lines, line = [], ""
+        for item in fixed.split(", "):
+            if line and len(line) + len(item) > 40:
+                lines.append(line)
+                line = ""
+            line = f"{line}, {item}" if line else item
+        lines.append(line)
+        text = ",\n".join(lines) + (f"\n{failed} failed" if failed else "")
     return text
 
 
@@ -286,10 +293,12 @@ def plot_xy_maps(
 
 @_plain_text
 def plot_slices(ds, path=None, panels: int = 3, cmap: str = DEFAULT_CMAP, scale: Scale = "auto"):
-    """kappa over the first two coordinates that vary (the first horizontal), one panel per value of the others.
+    """kappa over the first two coordinates that vary (the first horizontal), the panels along the third (``panels``
+    of its values, first to last); a fourth and further ones held at their middle values.
 
     Panels are titled with the values of the other coordinates (those that vary
-    and those held fixed).  With one coordinate varying: kappa along it.
+    and those held fixed).  With one coordinate varying: kappa along it.  Other
+    cuts: select them first (``ds.sel(yaw=0.0, method="nearest")``, ``pkm-dhj plot --at yaw=0``).
     """
     plt = _pyplot()
     sizes = dict(ds["kappa"].sizes)
@@ -297,6 +306,9 @@ def plot_slices(ds, path=None, panels: int = 3, cmap: str = DEFAULT_CMAP, scale:
     if len(varying) == 1:
         return _plot_line(plt, ds, varying[0], path)
     a, b = varying[:2]
+    # the panels go along the next coordinate that varies; any further one is held at its middle value (named in
+    # the titles): the panels then differ in one coordinate only
+    ds = ds.isel({name: slice(sizes[name] // 2, sizes[name] // 2 + 1) for name in varying[3:]})
     cut = _Panels(ds, (a, b), panels)
     (fa, _), (fb, _) = _display(ds, a), _display(ds, b)
     A, B = np.meshgrid(fa * ds[a].values, fb * ds[b].values, indexing="ij")

@@ -17,6 +17,63 @@ def tag(name: str) -> str:
     return f"{{{NAMESPACE}}}{name}"
 
 
+# the ``pkm:`` elements and their attributes (``from``: where an element written by the loader came from)
+ATTRIBUTES: dict[str, tuple[str, ...]] = {
+    "closure": ("name", "type", "frame1", "frame2", "axis", "axis2", "placement"),
+    "actuated": ("joint",),
+    "platform": ("link", "reference"),
+    "task": ("coordinates", "orientation"),
+    "jacobian": ("method", "motion", "rows", "radius", "angles", "independent"),
+    "reference": ("joint", "value"),
+}
+# closure attributes that mean something for some closure types only
+CLOSURE_AXES = {"axis": ("revolute", "universal", "cylindrical", "prismatic", "planar"), "axis2": ("universal",)}
+
+
+def check_vocabulary(root, source: str) -> None:
+    """Refuse ``pkm:`` elements and attributes the format does not have (a misspelt one would be ignored), and
+    ``pkm:`` elements that are not children of ``<robot>`` (they would not be read); warn of a closure axis that its
+    type does not use.  Raises ModelError naming the file, the element and the nearest known name."""
+    import difflib
+    import warnings
+
+    def nearest(word: str, known) -> str:
+        close = difflib.get_close_matches(word, list(known), n=1, cutoff=0.6)
+        return f"did you mean '{close[0]}'? " if close else ""
+
+    for el in root.iter(f"{{{NAMESPACE}}}*"):
+        name = etree.QName(el).localname
+        if name not in ATTRIBUTES:
+            known = ", ".join(f"<pkm:{k}>" for k in ATTRIBUTES)
+            raise ModelError(
+                f"unknown element <pkm:{name}>: {nearest(name, ATTRIBUTES)}the pkm: elements are {known}",
+                source,
+                describe(el),
+            )
+        if el.getparent() is not root:
+            raise ModelError(
+                f"a <pkm:{name}> element must be a child of <robot>, where it is read", source, describe(el)
+            )
+        allowed = ATTRIBUTES[name]
+        for attribute in el.attrib:
+            if etree.QName(attribute).namespace is not None or attribute in allowed or attribute == "from":
+                continue
+            raise ModelError(
+                f"unknown attribute '{attribute}' of <pkm:{name}>: {nearest(attribute, allowed)}"
+                f"its attributes are {', '.join(allowed)}",
+                source,
+                describe(el),
+            )
+        kind = el.get("type")
+        for attribute, types in CLOSURE_AXES.items():
+            if name == "closure" and attribute in el.attrib and kind not in types:
+                warnings.warn(
+                    f"{source}: {describe(el)}: attribute '{attribute}' is not used by a {kind} closure "
+                    f"(only by {', '.join(types)})",
+                    stacklevel=4,
+                )
+
+
 def describe(element) -> str:
     """``<pkm:closure name='leg1_S'> (line 12)`` for messages."""
     tag = etree.QName(element).localname

@@ -277,7 +277,7 @@ def _sweep(args, study: Study) -> int:
 
 def plot_store(args) -> int:
     """``pkm-dhj plot X.zarr``: a study's merits over its design grid, or a streamed sweep's maps."""
-    from .cli import parse_length
+    from .cli import held_at, parse_length
     from .cli_inputs import _image_formats
     from .files import check_output
     from .plots import plot_study, plot_sweep
@@ -289,8 +289,13 @@ def plot_store(args) -> int:
     if ds.attrs[FINGERPRINT].get("kind") == "sweep":
         ds = ds.load()
         check_sweep(ds, args.sweep)
+        ds = held_at(ds, getattr(args, "at", None))
         plot_sweep(ds, args.output, panels=args.panels, radius=parse_length(args.radius, "radius"))
     else:
+        if getattr(args, "at", None):
+            from .errors import OptionError
+
+            raise OptionError("--at holds the coordinates of a sweep; a design study is plotted over its design grid")
         plot_study(ds, args.output)
     print(f"wrote {args.output}")
     return 0

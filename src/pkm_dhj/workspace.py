@@ -16,9 +16,9 @@ poses solved by continuation from the reference configuration (on the compiled
 path: its first pose, the others walked along the line from it, see
 ``_Sweeper.solve_cells``).  A cell whose
 Newton solve fails, moves a joint by more than one step limit from its
-prediction, or ends past a joint limit (where no mode code tells its branch),
-is redone by continuation from q = 0: a joint-limit cell is one whose pose from
-q = 0 is past a limit, as for ``solve_pose``.  Poses are solved and
+prediction, or ends past a joint limit, in another working mode or at a singular
+pose (where no mode code tells its branch), is redone by continuation from q = 0:
+a cell's status is the one ``solve_pose`` and ``.dexterity()`` give there.  Poses are solved and
 evaluated in batches of ``chunk_size`` (by default 1024 on the numpy path, 4096
 on the compiled one, whose per-batch cost is Python's and so worth spreading
 over more poses), so working memory is bounded by the batch; the result arrays
@@ -33,7 +33,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .analysis import DhjSpec, evaluate, make_spec, reference_mode
+from .analysis import STATUS, DhjSpec, evaluate, make_spec, reference_mode
 from .errors import CoordinateError
 from .files import signals_held
 from .grid import Axis, check_axes, parse_axis
@@ -44,6 +44,8 @@ from .solve import PoseState, SolveResult, system
 if TYPE_CHECKING:
     from .mechanism import Mechanism
 
+# the singular statuses (analysis.STATUS): a singular pose has no mode code, so a warm-started one is solved again
+SINGULAR_CODES = tuple(k for k, name in enumerate(STATUS) if name.startswith("singular-"))
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
 COMPILED_CHUNK_SIZE = 4096  # ... on the compiled path (a batch's Python costs ~0.1 ms whatever its size)
 JUMP_LIMIT = 1.0  # a warm start that moves a joint by more than one Newton step limit is redone by continuation
@@ -153,21 +155,28 @@ class _Sweeper:
         return result.state, result.converged.copy()
 
     def _evaluate(self, cells: np.ndarray, result: SolveResult) -> None:
-        """J_pa of a solved batch, stored; cells found in another working mode are solved again first.
+        """J_pa of a solved batch, stored; cells found in another working mode, or singular, are solved again
+        from q = 0 first (a singular pose has no mode code to check its branch by).
 
         Done as each batch is solved, so that the slices the next ones are
         predicted from hold the redone (reference-mode) solutions.
         """
         batch = evaluate(self.mech, self.spec, result, want_J_pa=False)
-        if self.mode >= 0:  # cells found in another mode: redone from the reference; still other: mode-change
+        # cells found in another mode, or singular: redone from the reference; still in another: mode-change
+        again_mask = np.isin(batch.code, SINGULAR_CODES)
+        if self.mode >= 0:
             assert batch.mode is not None
-            other = np.flatnonzero((batch.code == 0) & (batch.mode >= 0) & (batch.mode != self.mode))
-            if other.size:
-                redo = self.sys.solve_from_reference(self.task_values(cells[other]), tol=self.tol)
-                result.put(other, redo)
-                again = evaluate(self.mech, self.spec, redo, want_J_pa=False, reference_mode=self.mode)
-                for name in ("kappa", "singular_values", "code", "mode"):
-                    getattr(batch, name)[other] = getattr(again, name)
+            again_mask |= (batch.code == 0) & (batch.mode >= 0) & (batch.mode != self.mode)
+        other = np.flatnonzero(again_mask)
+        if other.size:
+            redo = self.sys.solve_from_reference(self.task_values(cells[other]), tol=self.tol)
+            result.put(other, redo)
+            mode = self.mode if self.mode >= 0 else None
+            again = evaluate(self.mech, self.spec, redo, want_J_pa=False, reference_mode=mode)
+            for name in ("kappa", "singular_values", "code", "mode"):
+                target = getattr(batch, name)
+                if target is not None:
+                    target[other] = getattr(again, name)
         self.kappa[cells] = batch.kappa
         self.sv[cells] = batch.singular_values
         self.status[cells] = batch.code

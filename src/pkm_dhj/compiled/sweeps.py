@@ -1,7 +1,8 @@
 """A sweep's warm-started batches on the compiled path: a kernel call solves a batch, one evaluates it.
 
 ``workspace._Sweeper`` solves each batch of a sweep from a prediction, redoes
-by continuation the poses that failed or jumped, evaluates J_pa and stores
+by continuation from q = 0 the poses that failed, jumped, or ended past a joint limit, in another working
+mode or at a singular pose (no mode code to check their branch by), evaluates J_pa and stores
 kappa, the singular values, the status, the residual, the joints and the pose
 of every cell.  On the numpy path each of those steps is a batched array
 operation with its result objects (``SolveResult``, ``DhjBatch``); here the
@@ -35,7 +36,7 @@ if TYPE_CHECKING:
     from ..poses import SolveResult
     from ..workspace import _Sweeper
 
-OK, UNREACHABLE, JOINT_LIMIT, MODE_CHANGE = 0, 1, 6, 7  # status codes (analysis.STATUS)
+OK, UNREACHABLE, SINGULAR_LIMB, SINGULAR_POINTS, JOINT_LIMIT, MODE_CHANGE = 0, 1, 2, 5, 6, 7  # (analysis.STATUS)
 # the extrapolation's polynomials round as ``workspace._extrapolate``'s numpy operations do: no fused multiply-adds
 # (a local rotation's predicted R agrees with numpy's, through BLAS and SciPy, to rounding only)
 ROUNDED_AS_NUMPY = {**KERNEL, "fastmath": False}
@@ -60,6 +61,7 @@ class WarmBatches:
         self._kept: dict[str, tuple] = {}  # (_leading)
         assert STATUS[UNREACHABLE] == "unreachable" and STATUS[JOINT_LIMIT] == "joint-limit"
         assert STATUS[MODE_CHANGE] == "mode-change"
+        assert STATUS[SINGULAR_LIMB : SINGULAR_POINTS + 1] == tuple(n for n in STATUS if n.startswith("singular-"))
 
     def solve(
         self, cells: np.ndarray, guess: PoseState, cold: np.ndarray, carry: np.ndarray
@@ -152,21 +154,20 @@ class WarmBatches:
         n = len(cells)
         mech, spec = sw.mech, sw.spec
         theta, R, p, angles = arrays
-        # cells found in another working mode (flagged mode-change by the kernel): redone from the reference;
-        # still other: mode-change
+        # cells found in another working mode (flagged mode-change by the kernel), or singular (no mode code to
+        # check the branch by): redone from the reference; still in another mode: mode-change
         ref = sw.mode if sw.mode >= 0 else None
         outputs = evaluate_arrays(mech, spec, fk, (R, p, angles), code, False, None, ref, self._evaluation_outputs(n))
         assert outputs is not None  # (checked when the batches were set up)
         _, sv, kappa, _, _ = outputs
-        if ref is not None:
-            other = np.flatnonzero(code == MODE_CHANGE)
-            if other.size:
-                from ..analysis import evaluate
+        other = np.flatnonzero((code == MODE_CHANGE) | ((code >= SINGULAR_LIMB) & (code <= SINGULAR_POINTS)))
+        if other.size:
+            from ..analysis import evaluate
 
-                again = sys.solve_from_reference(values[other], tol)
-                self._put(other, arrays, fk, residual, done, violation, again)
-                batch = evaluate(mech, spec, again, want_J_pa=False, reference_mode=sw.mode)
-                kappa[other], sv[other], code[other] = batch.kappa, batch.singular_values, batch.code
+            again = sys.solve_from_reference(values[other], tol)
+            self._put(other, arrays, fk, residual, done, violation, again)
+            batch = evaluate(mech, spec, again, want_J_pa=False, reference_mode=ref)
+            kappa[other], sv[other], code[other] = batch.kappa, batch.singular_values, batch.code
         _write_back(guess, arrays)
         batch_values = (kappa, sv, code, residual, done, theta, p, angles)
         store_cells(cells, batch_values, (sw.kappa, sw.sv, sw.status, sw.residual, sw.joints, sw.pose))
