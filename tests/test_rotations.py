@@ -68,3 +68,13 @@ def test_angular_axes_by_finite_differences(convention):
         W = dR @ np.swapaxes(rotation(convention, angles), 1, 2)  # [w]x
         w = np.stack([W[:, 2, 1], W[:, 0, 2], W[:, 1, 0]], axis=1)
         np.testing.assert_allclose(w, axes[:, k], atol=1e-8)
+
+
+@pytest.mark.parametrize("convention", ["zxz", "rpy"])
+def test_one_pose_is_rotated_as_in_a_batch(convention):
+    """The one-pose path of ``rotation`` (floats) gives the batch's matrices (numpy arrays) to rounding."""
+    angles = np.random.default_rng(3).uniform(-7.0, 7.0, (200, 3))
+    batch = rotation(convention, angles)
+    one = np.concatenate([rotation(convention, angles[i : i + 1]) for i in range(len(angles))])
+    assert one.shape == batch.shape == (200, 3, 3)
+    np.testing.assert_allclose(one, batch, rtol=0, atol=4e-16)

@@ -47,6 +47,8 @@ def check_convention(convention: str) -> None:
 def rotation(convention: str, angles: np.ndarray) -> np.ndarray:
     """Rotation matrices R_world_platform from angles (N, 3) [rad]; for zxz this is paper eq. 19."""
     check_convention(convention)
+    if angles.shape[0] == 1:  # one pose: the same products on floats, without two dozen array calls
+        return _one_rotation(convention, angles[0])
     a, b, c = angles[:, 0], angles[:, 1], angles[:, 2]
     ca, sa, cb, sb, cc, sc = np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(c), np.sin(c)
     out = np.empty((angles.shape[0], 3, 3))
@@ -71,6 +73,25 @@ def rotation(convention: str, angles: np.ndarray) -> np.ndarray:
         out[:, 2, 1] = cb * sa
         out[:, 2, 2] = cb * ca
     return out
+
+
+def _one_rotation(convention: str, angles: np.ndarray) -> np.ndarray:
+    """:func:`rotation` of one pose (3,) as (1, 3, 3): numpy's sines and cosines, the same products in floats."""
+    ca, cb, cc = np.cos(angles).tolist()
+    sa, sb, sc = np.sin(angles).tolist()
+    if convention == "zxz":
+        rows = [
+            [ca * cc - sa * cb * sc, -ca * sc - sa * cb * cc, sa * sb],
+            [sa * cc + ca * cb * sc, -sa * sc + ca * cb * cc, -ca * sb],
+            [sb * sc, sb * cc, cb],
+        ]
+    else:
+        rows = [
+            [cc * cb, cc * sb * sa - sc * ca, cc * sb * ca + sc * sa],
+            [sc * cb, sc * sb * sa + cc * ca, sc * sb * ca - cc * sa],
+            [-sb, cb * sa, cb * ca],
+        ]
+    return np.array([rows])
 
 
 def angular_axes(convention: str, angles: np.ndarray) -> np.ndarray:
