@@ -221,3 +221,5 @@ def test_panels_differ_in_one_coordinate_the_further_ones_held_at_their_middle(m
     assert main(["plot", str(nc), "-o", str(png), "--at", "yaw=0.2", "roll=-100mrad"]) == 2  # (no mrad unit)
     assert main(["plot", str(nc), "-o", str(png), "--at", "yaw=11.4deg", "roll=-0.1"]) == 0  # nearest: 0.2 rad
     assert main(["plot", str(nc), "-o", str(png), "--at", "spin=0"]) == 2
+    assert main(["plot", str(nc), "-o", str(png), "--at", "z=600"]) == 2  # (600 m: off the grid)
+    assert main(["plot", str(nc), "-o", str(png), "--at", "yaw=0", "yaw=0.1"]) == 2

@@ -281,6 +281,31 @@ def test_unknown_pkm_names_are_refused(model_text, write_urdf, old, new, expecte
     assert expected in message
 
 
+@pytest.mark.parametrize(
+    "new, expected",
+    [
+        (
+            'name="leg1_S" type="spherical" pkm:placement="reference"',
+            "'pkm:placement' of <pkm:closure> is read without",
+        ),
+        ('name="leg1_S" type="spherical" from="elsewhere"', "unknown attribute 'from' of <pkm:closure>"),
+    ],
+    ids=["qualified", "from"],
+)
+def test_qualified_and_loader_attributes_are_refused(model_text, write_urdf, new, expected):
+    text = edit(model_text("3rps"), 'name="leg1_S" type="spherical"', new)
+    _, message = load_broken(write_urdf, "attribute", text, ModelError)
+    assert expected in message
+
+
+def test_a_pkm_element_holding_an_element_is_refused(model_text, write_urdf):
+    text = edit(
+        model_text("3rps"), '<pkm:actuated joint="leg2_P"/>', '<pkm:actuated joint="leg2_P"><axis/></pkm:actuated>'
+    )
+    _, message = load_broken(write_urdf, "inner", text, ModelError)
+    assert "<pkm:actuated joint='leg2_P'>" in message and "holds an element <axis>" in message
+
+
 def test_a_pkm_element_below_robot_is_refused(model_text, write_urdf):
     """A pkm: element inside a link would not be read: refused."""
     text = edit(model_text("3rps"), '<pkm:actuated joint="leg2_P"/>', "")

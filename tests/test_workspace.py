@@ -240,3 +240,27 @@ def test_prediction_is_exact_for_polynomials_up_to_its_order(rps):
         else:
             assert not np.allclose(guess.theta[1], exact[1], rtol=1e-6)
         np.testing.assert_array_equal(guess.theta[2], history[3][0].theta[2])  # cold: the last value, unused
+
+
+@pytest.mark.parametrize("compiled_path", [True, False], ids=["compiled", "numpy"])
+def test_no_pose_is_solved_twice_from_q0(rps, monkeypatch, compiled_path):
+    """Singular and mode-change cells are solved again from q = 0 only where they were warm-started: a list of poses
+    (each solved from q = 0), a third of them singular (theta = 90 deg: the point rows see no motion), is solved from
+    q = 0 once per pose; a grid line through them likewise (its cells from q = 0 or walked)."""
+    from pkm_dhj import compiled
+    from pkm_dhj.solve import PoseSystem
+
+    solved = []
+    original = PoseSystem.solve_from_reference
+
+    def counting(self, values, tol=None):
+        solved.append(len(values))
+        return original(self, values, tol)
+
+    monkeypatch.setattr(PoseSystem, "solve_from_reference", counting)
+    poses = np.array([[z, theta, psi] for z in (0.55, 0.65) for theta in (0.3, np.pi / 2, 0.5) for psi in (0.1, 2.0)])
+    with contextlib.nullcontext() if compiled_path else compiled.disabled():
+        ds = sweep_poses(rps, poses)
+    status = ds["status"].values
+    assert (status == STATUS.index("singular-points")).sum() == 4 and (status == 0).sum() == 8
+    assert sum(solved) == len(poses)

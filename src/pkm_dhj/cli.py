@@ -400,11 +400,21 @@ def held_at(ds, items: list[str] | None):
         if not sep or name not in ds["kappa"].dims:
             dims = " ".join(str(d) for d in ds["kappa"].dims)
             raise CoordinateError(f"--at {item}: expected NAME=VALUE with NAME one of the sweep's coordinates: {dims}")
+        if name in chosen:
+            raise CoordinateError(f"--at {item}: {name} is held twice")
         try:
             value = parse_kind(text, coordinate_kind(name), name)
         except ValueError as exc:
             raise CoordinateError(f"--at {item}: {exc}") from None
-        k = int(np.abs(ds[name].values - value).argmin())
+        grid = np.asarray(ds[name].values, float)
+        step = float(np.diff(np.sort(grid)).max()) if grid.size > 1 else 0.0
+        if not grid.min() - step / 2 <= value <= grid.max() + step / 2:  # (beyond half a step: not a nearest value)
+            shown = "m" if coordinate_kind(name) == "length" else "rad"
+            raise CoordinateError(
+                f"--at {item}: {value:.6g} {shown} is outside the sweep's {name} values "
+                f"{grid.min():.6g}..{grid.max():.6g} {shown} (numbers without a unit are SI)"
+            )
+        k = int(np.abs(grid - value).argmin())
         chosen[name] = slice(k, k + 1)
     return ds.isel(chosen)
 

@@ -17,7 +17,7 @@ def tag(name: str) -> str:
     return f"{{{NAMESPACE}}}{name}"
 
 
-# the ``pkm:`` elements and their attributes (``from``: where an element written by the loader came from)
+# the ``pkm:`` elements and their attributes (the loader marks the elements it writes with ``from``, after the check)
 ATTRIBUTES: dict[str, tuple[str, ...]] = {
     "closure": ("name", "type", "frame1", "frame2", "axis", "axis2", "placement"),
     "actuated": ("joint",),
@@ -31,11 +31,14 @@ CLOSURE_AXES = {"axis": ("revolute", "universal", "cylindrical", "prismatic", "p
 
 
 def check_vocabulary(root, source: str) -> None:
-    """Refuse ``pkm:`` elements and attributes the format does not have (a misspelt one would be ignored), and
-    ``pkm:`` elements that are not children of ``<robot>`` (they would not be read); warn of a closure axis that its
-    type does not use.  Raises ModelError naming the file, the element and the nearest known name."""
+    """Refuse ``pkm:`` elements and attributes the format does not have (a misspelt one would be ignored), also
+    ``pkm:``-qualified attributes, ``pkm:`` elements that are not children of ``<robot>`` or that hold elements
+    (they would not be read); warn of a closure axis that its type does not use.  Raises ModelError naming the
+    file, the element and the nearest known name."""
     import difflib
     import warnings
+
+    from .closure import CLOSURE_TYPES
 
     def nearest(word: str, known) -> str:
         close = difflib.get_close_matches(word, list(known), n=1, cutoff=0.6)
@@ -54,19 +57,29 @@ def check_vocabulary(root, source: str) -> None:
             raise ModelError(
                 f"a <pkm:{name}> element must be a child of <robot>, where it is read", source, describe(el)
             )
+        inner = [child for child in el if isinstance(child.tag, str)]  # (comments are no elements)
+        if inner:
+            held = etree.QName(inner[0]).localname
+            message = f"<pkm:{name}> holds an element <{held}>: pkm: elements hold attributes only"
+            raise ModelError(message, source, describe(el))
         allowed = ATTRIBUTES[name]
         for attribute in el.attrib:
-            if etree.QName(attribute).namespace is not None or attribute in allowed or attribute == "from":
+            space = etree.QName(attribute).namespace
+            if (space is not None and space != NAMESPACE) or (space is None and attribute in allowed):
                 continue
-            raise ModelError(
-                f"unknown attribute '{attribute}' of <pkm:{name}>: {nearest(attribute, allowed)}"
-                f"its attributes are {', '.join(allowed)}",
-                source,
-                describe(el),
-            )
+            local = etree.QName(attribute).localname
+            if space is not None and local in allowed:  # (read unqualified only)
+                problem = f"attribute 'pkm:{local}' of <pkm:{name}> is read without the prefix: write {local}=..."
+            else:
+                shown = f"pkm:{local}" if space else local
+                problem = (
+                    f"unknown attribute '{shown}' of <pkm:{name}>: {nearest(local, allowed)}"
+                    f"its attributes are {', '.join(allowed)}"
+                )
+            raise ModelError(problem, source, describe(el))
         kind = el.get("type")
         for attribute, types in CLOSURE_AXES.items():
-            if name == "closure" and attribute in el.attrib and kind not in types:
+            if name == "closure" and kind in CLOSURE_TYPES and attribute in el.attrib and kind not in types:
                 warnings.warn(
                     f"{source}: {describe(el)}: attribute '{attribute}' is not used by a {kind} closure "
                     f"(only by {', '.join(types)})",

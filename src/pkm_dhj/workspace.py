@@ -44,8 +44,9 @@ from .solve import PoseState, SolveResult, system
 if TYPE_CHECKING:
     from .mechanism import Mechanism
 
-# the singular statuses (analysis.STATUS): a singular pose has no mode code, so a warm-started one is solved again
-SINGULAR_CODES = tuple(k for k, name in enumerate(STATUS) if name.startswith("singular-"))
+# the statuses of a warm-started cell that is solved again from q = 0 (analysis.STATUS): another working mode, or
+# a singular pose (no mode code to check its branch by)
+AGAIN_CODES = tuple(k for k, name in enumerate(STATUS) if name.startswith("singular-") or name == "mode-change")
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
 COMPILED_CHUNK_SIZE = 4096  # ... on the compiled path (a batch's Python costs ~0.1 ms whatever its size)
 JUMP_LIMIT = 1.0  # a warm start that moves a joint by more than one Newton step limit is redone by continuation
@@ -136,6 +137,7 @@ class _Sweeper:
         sys = self.sys
         if cold.all():
             result = sys.solve_from_reference(values, tol=self.tol)
+            redo = cold
         else:
             state = guess.take(slice(None))
             sys.set_task(state, values)
@@ -151,27 +153,24 @@ class _Sweeper:
             if redo.any():
                 idx = np.flatnonzero(redo)
                 result.put(idx, sys.solve_from_reference(values[idx], tol=self.tol))
-        self._evaluate(cells, result)
+        self._evaluate(cells, result, redo)
         return result.state, result.converged.copy()
 
-    def _evaluate(self, cells: np.ndarray, result: SolveResult) -> None:
+    def _evaluate(self, cells: np.ndarray, result: SolveResult, from_reference: np.ndarray) -> None:
         """J_pa of a solved batch, stored; cells found in another working mode, or singular, are solved again
-        from q = 0 first (a singular pose has no mode code to check its branch by).
+        from q = 0 first (a singular pose has no mode code to check its branch by), but for those solved from
+        q = 0 already (``from_reference``).
 
         Done as each batch is solved, so that the slices the next ones are
         predicted from hold the redone (reference-mode) solutions.
         """
-        batch = evaluate(self.mech, self.spec, result, want_J_pa=False)
+        mode = self.mode if self.mode >= 0 else None
+        batch = evaluate(self.mech, self.spec, result, want_J_pa=False, reference_mode=mode)
         # cells found in another mode, or singular: redone from the reference; still in another: mode-change
-        again_mask = np.isin(batch.code, SINGULAR_CODES)
-        if self.mode >= 0:
-            assert batch.mode is not None
-            again_mask |= (batch.code == 0) & (batch.mode >= 0) & (batch.mode != self.mode)
-        other = np.flatnonzero(again_mask)
+        other = np.flatnonzero(np.isin(batch.code, AGAIN_CODES) & ~from_reference)
         if other.size:
             redo = self.sys.solve_from_reference(self.task_values(cells[other]), tol=self.tol)
             result.put(other, redo)
-            mode = self.mode if self.mode >= 0 else None
             again = evaluate(self.mech, self.spec, redo, want_J_pa=False, reference_mode=mode)
             for name in ("kappa", "singular_values", "code", "mode"):
                 target = getattr(batch, name)

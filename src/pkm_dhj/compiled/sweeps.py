@@ -97,7 +97,7 @@ class WarmBatches:
             self._put(idx, arrays, fk, residual, done, violation, sys.solve_from_reference(values[idx], tol))
             code[idx] = np.where(done[idx], np.int8(OK), np.int8(UNREACHABLE))
             code[idx[(violation[idx] >= 0) & done[idx]]] = JOINT_LIMIT
-        return self._finish(cells, values, guess, arrays, out, violation, code)
+        return self._finish(cells, values, guess, arrays, out, violation, code, redo)
 
     def walk(self, cells: np.ndarray) -> tuple[PoseState, np.ndarray]:
         """``_Sweeper._solve`` of a sweep's first line (no earlier slice to predict it from): its first pose
@@ -122,10 +122,12 @@ class WarmBatches:
         out = self._outputs(n)
         fk, residual, done = out[:3], out[3], out[5]
         violation, redo, code = np.empty(n, np.intp), np.empty(n, np.bool_), np.empty(n, np.int8)
+        from_reference = np.zeros(n, np.bool_)
         at, block = 0, 1
         while at < n:
             idx = np.arange(at, min(n, at + block))
             self._put(idx, arrays, fk, residual, done, violation, sys.solve_from_reference(values[idx], tol))
+            from_reference[idx] = True
             last = int(idx[-1])
             # no walk from a pose not solved, or outside the joint limits (no mode code to check the branch
             # by): the next ones from q = 0 too, in twice as many at a time (a run of failing cells in few calls)
@@ -141,12 +143,15 @@ class WarmBatches:
         warm_checks(
             theta, predicted, self.free, self.clamp, self.bounds, np.zeros(n, np.bool_), done, (violation, redo, code)
         )
-        return self._finish(cells, values, state, arrays, out, violation, code)
+        return self._finish(cells, values, state, arrays, out, violation, code, from_reference)
 
-    def _finish(self, cells, values, guess, arrays, out, violation, code) -> tuple[PoseState, np.ndarray]:
+    def _finish(
+        self, cells, values, guess, arrays, out, violation, code, from_reference
+    ) -> tuple[PoseState, np.ndarray]:
         """Evaluate a solved batch (``arrays``, ``out``: the solve kernel's), redo by continuation from q = 0 the
-        poses found in another working mode, store the cells' results; returns the poses (``guess``, written
-        back) and which are valid starts."""
+        poses found in another working mode or singular but for those solved from q = 0 already
+        (``from_reference``), store the cells' results; returns the poses (``guess``, written back) and which are
+        valid starts."""
         sw = self.sweeper
         sys = sw.sys
         tol = float(sw.tol)
@@ -160,7 +165,8 @@ class WarmBatches:
         outputs = evaluate_arrays(mech, spec, fk, (R, p, angles), code, False, None, ref, self._evaluation_outputs(n))
         assert outputs is not None  # (checked when the batches were set up)
         _, sv, kappa, _, _ = outputs
-        other = np.flatnonzero((code == MODE_CHANGE) | ((code >= SINGULAR_LIMB) & (code <= SINGULAR_POINTS)))
+        redone = (code == MODE_CHANGE) | ((code >= SINGULAR_LIMB) & (code <= SINGULAR_POINTS))
+        other = np.flatnonzero(redone & ~from_reference)
         if other.size:
             from ..analysis import evaluate
 
