@@ -18,7 +18,8 @@ path: its first pose, the others walked along the line from it, see
 Newton solve fails, moves a joint by more than one step limit from its
 prediction, or ends past a joint limit, in another working mode or at a singular
 pose (where no mode code tells its branch), is redone by continuation from q = 0:
-a cell's status is the one ``solve_pose`` and ``.dexterity()`` give there.  Poses are solved and
+a failed or singular cell's status is the one ``solve_pose`` and ``.dexterity()`` give
+there, an ok cell is in the reference working mode.  Poses are solved and
 evaluated in batches of ``chunk_size`` (by default 1024 on the numpy path, 4096
 on the compiled one, whose per-batch cost is Python's and so worth spreading
 over more poses), so working memory is bounded by the batch; the result arrays
