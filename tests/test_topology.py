@@ -360,3 +360,22 @@ def test_dangling_branch_is_reported(write_urdf):
     assert mech.idle == 7
     # the flap is no attachment point: the default point set is that of the Delta
     assert pkm_dhj.make_spec(mech).p == pytest.approx(pkm_dhj.make_spec(pkm_dhj.load("models/delta.urdf")).p)
+
+
+def test_a_mode_change_next_to_a_singular_reference_says_how_to_choose_the_mode(ur5):
+    """The README's UR5 pose, reached by continuation from its singular q = 0, is in another mode than the generic
+    configuration next to q = 0: the error names the file and says how to give a reference in the mode wanted;
+    solved from the forward solution's configuration, it keeps its own mode."""
+    from pkm_dhj.errors import ModeChangeError
+
+    q = dict(zip(UR5_JOINTS, (0.3, -1.0, 1.2, -0.5, 0.7, 0.1)))
+    forward = pkm_dhj.solve_forward(ur5, **q)
+    assert forward.dexterity(p=0.1).kappa == pytest.approx(22.1209843613, rel=1e-9)
+    task = forward.task_coordinates
+    inverse = pkm_dhj.solve_pose(ur5, **task)
+    np.testing.assert_allclose(inverse.theta, forward.theta, atol=1e-9)
+    with pytest.raises(ModeChangeError) as info:
+        inverse.dexterity(p=0.1)
+    message = str(info.value)
+    assert "ur5_robot.urdf" in message and "q = 0 is singular" in message and "--reference-q" in message
+    assert pkm_dhj.solve_pose(ur5, start=forward, **task).dexterity(p=0.1).kappa == pytest.approx(22.1209843613)

@@ -691,3 +691,25 @@ def test_joint_limits_make_a_pose_unreachable(mechanisms):
     assert err.joint in str(err) and "limits" in str(err)
     conf = pkm_dhj.solve_pose(mechanisms["3rps"], z=5.0, theta=0.0, psi=0.0, check_limits=False)
     assert conf.residual < 1e-10
+
+
+def test_task_angles_of_the_other_orientation_are_named(model_text):
+    with pytest.raises(ModelError) as info:
+        pkm_dhj.loads(model_text("3rps"), source="rps.urdf", task=["z", "roll", "pitch"])
+    assert '(roll, pitch: angles of orientation="rpy", --orientation rpy)' in str(info.value)
+
+
+def test_an_export_assembled_by_placing_the_platform_says_so(model_text):
+    """Only the floating platform moves to assemble the file: the warning says so (no empty list of joints)."""
+    text = edit(
+        model_text("3rps"), '<origin xyz="0 0 0.6364" rpy="0 0 0"/>', '<origin xyz="0 0 0.6564" rpy="0.1 0 0"/>'
+    )
+    with pytest.warns(UserWarning, match=r"tilt.urdf: .* apart\); assembled nearest it by placing the platform$"):
+        mech = pkm_dhj.loads(text, source="tilt.urdf")
+    assert mech.reference.residual[0] < 1e-12
+
+
+def test_solve_forward_refuses_a_dict_as_its_start(model_text):
+    mech = pkm_dhj.loads(model_text("3rps"), source="rps.urdf")
+    with pytest.raises(TypeError, match="start must be a Configuration, not dict"):
+        pkm_dhj.solve_forward(mech, {"leg1_P": 0.1, "leg2_P": 0.1, "leg3_P": 0.1})

@@ -94,9 +94,11 @@ class Assembly:
         if turned:
             t = max(turned, key=lambda g: g.turn)
             apart += f", '{t.closure}' turned {math.degrees(t.turn):.4g} deg"
-        moves = sorted(self.moved.items(), key=lambda kv: -abs(kv[1]))
-        shown = ", ".join(self.shown(name, value) for name, value in moves[:4] if abs(value) > 0)
-        more = f" and {len(moves) - 4} more" if len(moves) > 4 else ""
+        moves = [kv for kv in sorted(self.moved.items(), key=lambda kv: -abs(kv[1])) if abs(kv[1]) > 0]
+        if not moves:  # (only the floating platform moved)
+            return f"the closures do not hold at {start} ({apart}); assembled nearest it by placing the platform"
+        shown = ", ".join(self.shown(name, value) for name, value in moves[:4])
+        more = f" and {len(moves) - 4} more ({', '.join(name for name, _ in moves[4:])})" if len(moves) > 4 else ""
         return f"the closures do not hold at {start} ({apart}); assembled nearest it, joints moved: {shown}{more}"
 
     def shown(self, joint: str, value: float) -> str:

@@ -149,7 +149,14 @@ class Configuration:
         batch = evaluate(mech, spec, solved, check_limits=False, derivation=derivation, reference_mode=mode)
         status = STATUS[batch.code[0]]
         if status == "mode-change":
-            raise ModeChangeError(f"{mech.name}: at {self._describe()} the pose is {batch.reasons[0]}")
+            hint = ""
+            if mech.structure.reference_singular:  # (the reference's mode is then a generic neighbour's)
+                hint = (
+                    "; the reference configuration q = 0 is singular, so the reference mode is that of a generic "
+                    "configuration next to it: give a reference in the mode wanted (reference_q=..., --reference-q) "
+                    "or solve from a start configuration"
+                )
+            raise ModeChangeError(f"{_model(mech)}: at {self._describe()} the pose is {batch.reasons[0]}{hint}")
         if status != "ok":
             raise SingularityError(f"{mech.name}: {batch.reasons[0]} at {self._describe()}", status.split("-")[-1])
         return Dexterity(batch.J_pa[0], batch.singular_values[0], float(batch.kappa[0]), spec.rows, spec.method, spec)
@@ -308,6 +315,11 @@ def solve_forward(
 
     Actuator values are displacements from q = 0, keyed by joint name.
     """
+    if start is not None and not isinstance(start, Configuration):
+        raise TypeError(
+            f"solve_forward: start must be a Configuration, not {type(start).__name__}; give the actuator values as "
+            "keywords (solve_forward(mech, leg1_P=0.1, ...) or solve_forward(mech, **values))"
+        )
     names = mech.actuator_names
     actuators = checked_actuators(mech, actuators)
     missing = [n for n in names if n not in actuators]

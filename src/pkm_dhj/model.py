@@ -474,9 +474,13 @@ class _Builder:
         allowed = POSITION_NAMES + ORIENTATIONS[orientation]
         bad = [c for c in coords if c not in allowed]
         if bad or len(set(coords)) != len(coords) or not coords:
+            other = [o for o, names in ORIENTATIONS.items() if o != orientation and all(c in names for c in bad)]
+            hint = ""
+            if bad and other:
+                hint = f' ({", ".join(bad)}: angles of orientation="{other[0]}", --orientation {other[0]})'
             raise self.error(
                 ModelError,
-                f"task coordinates {list(coords)} must be distinct names among {list(allowed)}",
+                f"task coordinates {list(coords)} must be distinct names among {list(allowed)}{hint}",
                 el,
             )
         return coords, cast(Orientation, orientation)
