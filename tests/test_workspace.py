@@ -264,3 +264,22 @@ def test_no_pose_is_solved_twice_from_q0(rps, monkeypatch, compiled_path):
     status = ds["status"].values
     assert (status == STATUS.index("singular-points")).sum() == 4 and (status == 0).sum() == 8
     assert sum(solved) == len(poses)
+
+
+def test_a_sweep_takes_make_specs_options(rps):
+    """``sweep(mech, grid, p=...)`` is ``sweep(mech, grid, spec=make_spec(mech, p=...))``; not both at once."""
+    from pkm_dhj import make_spec
+    from pkm_dhj.errors import OptionError
+
+    grid = ["z=0.6:0.65:2", "theta=0:20deg:3", "psi=0:90deg:2"]
+    by_options = sweep(rps, grid, p=0.3, method="eq12")
+    by_spec = sweep(rps, grid, spec=make_spec(rps, p=0.3, method="eq12"))
+    plain = sweep(rps, grid)
+    np.testing.assert_array_equal(by_options["kappa"].values, by_spec["kappa"].values)
+    assert not np.allclose(by_options["kappa"].values[:, 1:], plain["kappa"].values[:, 1:])  # (p matters off theta 0)
+    listed = sweep_poses(rps, np.array([[0.6, 0.2, 0.5]]), p=0.3, method="eq12")
+    assert listed["kappa"].values[0] == pytest.approx(
+        pkm_dhj.solve_pose(rps, z=0.6, theta=0.2, psi=0.5).dexterity(p=0.3).kappa
+    )
+    with pytest.raises(OptionError, match="either spec or make_spec's options"):
+        sweep(rps, grid, spec=make_spec(rps), p=0.3)

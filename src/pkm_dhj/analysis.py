@@ -216,7 +216,7 @@ def _make_spec(
         raise ModelError(
             "no platform-side joint centre lies off O' in the platform plane, so there is no default size of the "
             "point set: give it with <pkm:jacobian radius=...>, the p option (--p), or in Python "
-            "make_spec(mech, p=...) (sweep(..., spec=make_spec(mech, p=0.1)))",
+            "p=... (make_spec(mech, p=0.1), sweep(mech, grid, p=0.1), conf.dexterity(p=0.1))",
             mech.source,
         )
     if not (np.isfinite(p) and p > 0):

@@ -297,6 +297,15 @@ def batch_size(chunk_size: int | None, compiled: bool) -> int:
     return COMPILED_CHUNK_SIZE if compiled else CHUNK_SIZE
 
 
+def _spec_of(mech: Mechanism, spec: DhjSpec | None, options: dict) -> DhjSpec:
+    """``spec``, or the spec of ``make_spec(mech, **options)``; not both."""
+    if spec is not None and options:
+        from .errors import OptionError
+
+        raise OptionError(f"give either spec or make_spec's options ({', '.join(sorted(options))}), not both")
+    return spec if spec is not None else make_spec(mech, **options)
+
+
 def sweep_arrays(mech: Mechanism, spec: DhjSpec, axes: list[Axis], chunk_size: int | None = None):
     """The result arrays of a sweep over the grid of ``axes``, without a dataset or a progress bar.
 
@@ -315,6 +324,7 @@ def sweep(
     chunk_size: int | None = None,
     workers: int = 1,
     progress: bool | None = None,
+    **options,
 ):
     """kappa(J_pa) over the Cartesian product of ``axes``; returns an ``xarray.Dataset``.
 
@@ -328,7 +338,10 @@ def sweep(
             on the compiled one).
         workers: processes to use (the last axis is split between them).
         progress: show a progress bar (default: when stderr is a terminal).
+        options: :func:`make_spec`'s keywords (``method``, ``rows``, ``motion``, ``p``, ``beta``,
+            ``independent``, ``systematic``) instead of ``spec``, e.g. ``sweep(mech, grid, p=0.1)``.
     """
+    spec = _spec_of(mech, spec, options)
     axes = [
         parse_axis(a) if isinstance(a, str) else a if isinstance(a, Axis) else Axis(a[0], np.asarray(a[1], float))
         for a in axes
@@ -336,7 +349,6 @@ def sweep(
     check_axes(mech, axes)
     if (chunk_size is not None and int(chunk_size) < 1) or int(workers) < 1:
         raise CoordinateError(f"chunk_size and workers must be positive, got {chunk_size} and {workers}")
-    spec = spec or make_spec(mech)
     shape = tuple(len(a.values) for a in axes)
     n = int(np.prod([float(s) for s in shape]))
     check_memory(mech, n)
@@ -447,20 +459,21 @@ def sweep_poses(
     spec: DhjSpec | None = None,
     chunk_size: int | None = None,
     progress: bool | None = None,
+    **options,
 ):
     """kappa(J_pa) at an explicit list of task poses (P, f) [SI], in ``mech.task`` order.
 
     The poses need not be neighbours, so each is solved by continuation from
     the reference configuration (batched).  The dataset's dimension is
-    ``sample``, with the task coordinates as coordinates along it.
+    ``sample``, with the task coordinates as coordinates along it.  ``options``: as for :func:`sweep`.
     """
+    spec = _spec_of(mech, spec, options)
     poses = np.atleast_2d(np.asarray(poses, float))
     if poses.size == 0 or not np.all(np.isfinite(poses)):
         raise CoordinateError(f"{mech.name}: give at least one pose, with finite values")
     if poses.shape[1] != mech.f:
         raise CoordinateError(f"{mech.name}: poses need {mech.f} columns ({' '.join(mech.task)}), got {poses.shape[1]}")
     solved = _checked_poses(mech, poses)
-    spec = spec or make_spec(mech)
     axes = [Axis("sample", np.arange(len(poses), dtype=float))]
     sweeper = _Sweeper(
         mech, spec, axes, chunk_size, _progress_bar(len(poses), progress, f"poses {mech.name}"), poses=solved
