@@ -38,3 +38,14 @@ def test_describe_json_of_a_serial_arm(capsys):
     assert report["structure"]["mobility"] == 6 and report["structure"]["reference_singular"] is True
     assert report["topology"] == "graph" and report["closures"] == []
     assert "error" in report["jacobian"] and "--p" in report["jacobian"]["error"]  # no default point set size
+
+
+def test_describe_names_no_closures_and_lists_only_real_gaps(capsys):
+    """A serial arm has no closures to assemble (not a largest gap of 0 m); the 3-RPS's closures meet at q = 0 to
+    round-off (4e-29 m), which is not listed as a gap."""
+    argv = ["describe", UR5, "--platform", "tool0", "--task", "x,y,z,roll,pitch,yaw", "--orientation", "rpy"]
+    assert main([*argv, "--actuated", UR5_JOINTS]) == 0
+    assert "    assembly    no closures: nothing to assemble at q = 0" in capsys.readouterr().out
+    assert main(["describe", "models/3rps.urdf"]) == 0
+    out = capsys.readouterr().out
+    assert "the closures hold at q = 0" in out and "apart at the start" not in out

@@ -86,7 +86,9 @@ class Assembly:
         """One line: what was apart and how far the joints moved."""
         start = "q = 0" if not self.start else "the given reference configuration"
         worst = self.largest_gap
-        if worst is None or not self.needed:
+        if worst is None:
+            return f"no closures: nothing to assemble at {start}"
+        if not self.needed:
             gap = f"{worst.distance:.3g} m" if worst is not None else "0 m"
             return f"the closures hold at {start} (largest gap {gap}, tolerance {self.tolerance:.3g} m)"
         turned = [g for g in self.gaps if g.turn > CAD_TOLERANCE]

@@ -7,6 +7,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+# closure gaps at the start listed by ``describe``: above these (smaller ones are the round-off of frames that meet)
+GAP_SHOWN = 1e-12  # [m]
+TURN_SHOWN = 1e-9  # [rad]
+
 if TYPE_CHECKING:
     from .mechanism import Mechanism
 
@@ -160,7 +164,7 @@ def text(mech: Mechanism) -> str:
     )
     lines.append(f"    assembly    {asm['summary']}")
     for gap in asm.get("gaps", []):
-        if gap["distance"] > 0 or gap["turn"] > 0:
+        if gap["distance"] > GAP_SHOWN or gap["turn"] > TURN_SHOWN:  # (not the round-off of closures that meet)
             turn = f", turned {math.degrees(gap['turn']):.4g} deg" if gap["turn"] > 1e-9 else ""
             lines.append(f"      {gap['closure']:<12} {gap['distance']:.3g} m apart at the start{turn}")
     if mech.misfit > 0:
