@@ -48,50 +48,33 @@ def rotation(convention: str, angles: np.ndarray) -> np.ndarray:
     """Rotation matrices R_world_platform from angles (N, 3) [rad]; for zxz this is paper eq. 19."""
     check_convention(convention)
     if angles.shape[0] == 1:  # one pose: the same products on floats, without two dozen array calls
-        return _one_rotation(convention, angles[0])
-    a, b, c = angles[:, 0], angles[:, 1], angles[:, 2]
-    ca, sa, cb, sb, cc, sc = np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(c), np.sin(c)
+        cos, sin = np.cos(angles[0]).tolist(), np.sin(angles[0]).tolist()
+        return np.array([_entries(convention, cos, sin)])
+    cos = [np.cos(angles[:, k]) for k in range(3)]
+    sin = [np.sin(angles[:, k]) for k in range(3)]
     out = np.empty((angles.shape[0], 3, 3))
-    if convention == "zxz":  # paper eq. 19 with (a, b, c) = (psi, theta, phi)
-        out[:, 0, 0] = ca * cc - sa * cb * sc
-        out[:, 0, 1] = -ca * sc - sa * cb * cc
-        out[:, 0, 2] = sa * sb
-        out[:, 1, 0] = sa * cc + ca * cb * sc
-        out[:, 1, 1] = -sa * sc + ca * cb * cc
-        out[:, 1, 2] = -ca * sb
-        out[:, 2, 0] = sb * sc
-        out[:, 2, 1] = sb * cc
-        out[:, 2, 2] = cb
-    else:  # Rz(yaw) Ry(pitch) Rx(roll) with (a, b, c) = (roll, pitch, yaw)
-        out[:, 0, 0] = cc * cb
-        out[:, 0, 1] = cc * sb * sa - sc * ca
-        out[:, 0, 2] = cc * sb * ca + sc * sa
-        out[:, 1, 0] = sc * cb
-        out[:, 1, 1] = sc * sb * sa + cc * ca
-        out[:, 1, 2] = sc * sb * ca - cc * sa
-        out[:, 2, 0] = -sb
-        out[:, 2, 1] = cb * sa
-        out[:, 2, 2] = cb * ca
+    for i, row in enumerate(_entries(convention, cos, sin)):
+        for j, entry in enumerate(row):
+            out[:, i, j] = entry
     return out
 
 
-def _one_rotation(convention: str, angles: np.ndarray) -> np.ndarray:
-    """:func:`rotation` of one pose (3,) as (1, 3, 3): numpy's sines and cosines, the same products in floats."""
-    ca, cb, cc = np.cos(angles).tolist()
-    sa, sb, sc = np.sin(angles).tolist()
-    if convention == "zxz":
-        rows = [
+def _entries(convention: str, cos, sin) -> list:
+    """The rows of R from the cosines and sines of the angles (a, b, c): floats, or arrays of poses."""
+    ca, cb, cc = cos
+    sa, sb, sc = sin
+    if convention == "zxz":  # paper eq. 19 with (a, b, c) = (psi, theta, phi)
+        return [
             [ca * cc - sa * cb * sc, -ca * sc - sa * cb * cc, sa * sb],
             [sa * cc + ca * cb * sc, -sa * sc + ca * cb * cc, -ca * sb],
             [sb * sc, sb * cc, cb],
         ]
-    else:
-        rows = [
-            [cc * cb, cc * sb * sa - sc * ca, cc * sb * ca + sc * sa],
-            [sc * cb, sc * sb * sa + cc * ca, sc * sb * ca - cc * sa],
-            [-sb, cb * sa, cb * ca],
-        ]
-    return np.array([rows])
+    # Rz(yaw) Ry(pitch) Rx(roll) with (a, b, c) = (roll, pitch, yaw)
+    return [
+        [cc * cb, cc * sb * sa - sc * ca, cc * sb * ca + sc * sa],
+        [sc * cb, sc * sb * sa + cc * ca, sc * sb * ca - cc * sa],
+        [-sb, cb * sa, cb * ca],
+    ]
 
 
 def angular_axes(convention: str, angles: np.ndarray) -> np.ndarray:

@@ -28,6 +28,7 @@ from numba import njit
 
 from ..poses import PoseState
 from ..solve import REFINE
+from ..workspace import AGAIN_CODES
 from . import _arrays, _float64, _outputs, _system_cache, _write_back, evaluate_arrays, evaluation_outputs
 from .linalg import KERNEL, rodrigues, unowned
 from .pose import continuation, walk
@@ -36,7 +37,7 @@ if TYPE_CHECKING:
     from ..poses import SolveResult
     from ..workspace import _Sweeper
 
-OK, UNREACHABLE, SINGULAR_LIMB, SINGULAR_POINTS, JOINT_LIMIT, MODE_CHANGE = 0, 1, 2, 5, 6, 7  # (analysis.STATUS)
+OK, UNREACHABLE, JOINT_LIMIT, MODE_CHANGE = 0, 1, 6, 7  # status codes (analysis.STATUS)
 # the extrapolation's polynomials round as ``workspace._extrapolate``'s numpy operations do: no fused multiply-adds
 # (a local rotation's predicted R agrees with numpy's, through BLAS and SciPy, to rounding only)
 ROUNDED_AS_NUMPY = {**KERNEL, "fastmath": False}
@@ -61,7 +62,6 @@ class WarmBatches:
         self._kept: dict[str, tuple] = {}  # (_leading)
         assert STATUS[UNREACHABLE] == "unreachable" and STATUS[JOINT_LIMIT] == "joint-limit"
         assert STATUS[MODE_CHANGE] == "mode-change"
-        assert STATUS[SINGULAR_LIMB : SINGULAR_POINTS + 1] == tuple(n for n in STATUS if n.startswith("singular-"))
 
     def solve(
         self, cells: np.ndarray, guess: PoseState, cold: np.ndarray, carry: np.ndarray
@@ -165,8 +165,7 @@ class WarmBatches:
         outputs = evaluate_arrays(mech, spec, fk, (R, p, angles), code, False, None, ref, self._evaluation_outputs(n))
         assert outputs is not None  # (checked when the batches were set up)
         _, sv, kappa, _, _ = outputs
-        redone = (code == MODE_CHANGE) | ((code >= SINGULAR_LIMB) & (code <= SINGULAR_POINTS))
-        other = np.flatnonzero(redone & ~from_reference)
+        other = np.flatnonzero(np.isin(code, AGAIN_CODES) & ~from_reference)
         if other.size:
             from ..analysis import evaluate
 
