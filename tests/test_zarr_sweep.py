@@ -132,3 +132,32 @@ def test_pose_lists_and_netcdf_refuse_store_options(tmp_path, capsys):
     netcdf = tmp_path / "p.nc"
     assert main(["sweep", MODEL, "--poses", str(poses), "-o", str(netcdf), "--block", "100"]) == 2
     assert f"{netcdf}: --block is for sweeps written to a Zarr store (-o NAME.zarr)" in capsys.readouterr().err
+
+
+def _with_theta_zero_as(store: Path, value: float) -> None:
+    """Rewrite a store's recorded grid as an older grid would have it: theta's 0 written as ``value``."""
+    import zarr
+
+    group = zarr.open_group(str(store), mode="r+")
+    recorded = dict(group.attrs)
+    fingerprint = recorded["pkm_dhj_store"]
+    assert fingerprint["grid"]["theta"][0] == 0.0
+    fingerprint["grid"]["theta"][0] = value
+    group.attrs["pkm_dhj_store"] = fingerprint
+
+
+def test_a_store_whose_grid_differs_by_rounding_resumes(uninterrupted, tmp_path, capsys):
+    """A grid value that is zero but for linspace rounding (1e-17) is the same grid; 1e-6 rad is another."""
+    import shutil
+
+    rounded, moved = tmp_path / "rounded.zarr", tmp_path / "moved.zarr"
+    shutil.copytree(uninterrupted, rounded)
+    shutil.copytree(uninterrupted, moved)
+    _with_theta_zero_as(rounded, 1.2e-17)
+    _with_theta_zero_as(moved, 1e-6)
+    capsys.readouterr()
+    assert main([*ARGV, "-o", str(rounded), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert (summary["computed"], summary["skipped"]) == (0, 63)
+    assert main([*ARGV, "-o", str(moved)]) == 2
+    assert "holds another study (the grid differs)" in capsys.readouterr().err

@@ -149,7 +149,10 @@ def _check_same(path: Path, want: dict) -> None:
     have = read_fingerprint(path)
     if have == want:
         return
-    differs = [k for k in want if have.get(k) != want[k]] or ["its layout"]
+    differs = [k for k in want if not _same_entry(k, have.get(k), want[k])]
+    if not differs and have.keys() == want.keys():
+        return
+    differs = differs or ["its layout"]
     if "grid" in differs and "block" in differs:
         differs.remove("block")  # the blocks follow the grid
     words = {
@@ -167,6 +170,28 @@ def _check_same(path: Path, want: dict) -> None:
     raise SweepFileError(
         f"holds another study ({what}); remove it or write to another store to start a new one", str(path)
     )
+
+
+ROUNDING = 1e-12
+"""Grid and design values that differ by less than this (relative to the axis's largest value) are the same.
+The grid writes 0.0 for a value that is zero but for linspace rounding; a store written before that keeps
+the rounded value (1e-17), and resumes."""
+
+
+def _same_entry(key: str, have: Any, want: Any) -> bool:
+    """Whether one fingerprint entry matches: exactly, or for the grid and the design values to rounding."""
+    if have == want:
+        return True
+    if key not in ("grid", "params") or not isinstance(have, dict) or have.keys() != want.keys():
+        return False
+    for name, values in want.items():
+        old = have[name]
+        if not isinstance(old, list) or len(old) != len(values):
+            return False
+        scale = max((abs(v) for v in values), default=0.0)
+        if any(abs(a - b) > ROUNDING * max(scale, 1e-300) for a, b in zip(old, values)):
+            return False
+    return True
 
 
 def read_fingerprint(path: str | os.PathLike) -> dict:
