@@ -157,23 +157,34 @@ def test_ur5_loads_at_its_singular_reference(ur5):
     assert st.n_constraints == 0 and st.n_rates == 6
 
 
-def test_ur5_J_a_is_the_inverse_frame_jacobian(ur5):
-    """One limb, six actuators: N = I, T = the frame Jacobian, S = I, so J_a = T^-1 (METHOD.md sec. 7)."""
-    model = ur5.model
+def _J_a_is_the_inverse_frame_jacobian(mech, joints, frame_name: str, seed: int) -> None:
+    """One limb, all joints actuated: N = I, T = the frame Jacobian, S = I, so J_a = T^-1 (METHOD.md sec. 7)."""
+    model = mech.model
     data = model.createData()
-    frame = model.getFrameId("tool0")
-    rng = np.random.default_rng(3)
+    frame = model.getFrameId(frame_name)
+    rng = np.random.default_rng(seed)
+    idx_q = [model.joints[model.getJointId(j)].idx_q for j in joints]
+    lower, upper = model.lowerPositionLimit[idx_q], model.upperPositionLimit[idx_q]
+    checked = 0
     for _ in range(N_POSES):
-        q = rng.uniform(-np.pi, np.pi, 6)
-        conf = pkm_dhj.solve_forward(ur5, **dict(zip(UR5_JOINTS, q)))
+        q = rng.uniform(np.maximum(lower, -np.pi), np.minimum(upper, np.pi))
+        conf = pkm_dhj.solve_forward(mech, **dict(zip(joints, q)))
         J_a = conf.generalized_jacobian().J_a[0]
         pin.computeJointJacobians(model, data, conf.pinocchio_q())
         pin.updateFramePlacements(model, data)
-        jac = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)  # [v; w] at tool0, world axes
+        jac = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)[
+            :, [model.joints[model.getJointId(j)].idx_v for j in joints]
+        ]
         if np.linalg.cond(jac) > 1e6:
             continue
         assert _relative(J_a, np.linalg.inv(jac)) < RTOL
         assert np.abs(conf.p_world_Oprime - data.oMf[frame].translation).max() < 1e-12
+        checked += 1
+    assert checked > N_POSES // 2
+
+
+def test_ur5_J_a_is_the_inverse_frame_jacobian(ur5):
+    _J_a_is_the_inverse_frame_jacobian(ur5, UR5_JOINTS, "tool0", seed=3)
 
 
 def test_ur5_kappa_from_the_command_line(capsys):
@@ -379,3 +390,48 @@ def test_a_mode_change_next_to_a_singular_reference_says_how_to_choose_the_mode(
     message = str(info.value)
     assert "ur5_robot.urdf" in message and "q = 0 is singular" in message and "--reference-q" in message
     assert pkm_dhj.solve_pose(ur5, start=forward, **task).dexterity(p=0.1).kappa == pytest.approx(22.1209843613)
+
+
+# ---------------------------------------------------------------------------
+# a redundant arm with a gripper: the Panda of example-robot-data
+# ---------------------------------------------------------------------------
+
+PANDA = "package://example-robot-data/robots/panda_description/urdf/panda.urdf"
+PANDA_JOINTS = tuple(f"panda_joint{k}" for k in range(1, 8))
+PANDA_OPTIONS = {"platform": "panda_hand", "task": "x y z roll pitch yaw", "orientation": "rpy"}
+
+
+@pytest.mark.filterwarnings("ignore:.*panda_finger_joint1")  # the gripper's fingers, counted as idle mobilities
+def test_a_redundant_arm_is_refused_with_its_self_motion():
+    """Seven joints for six degrees of freedom: the count, the self-motion and the way out are named."""
+    with pytest.raises(MobilityError) as caught:
+        pkm_dhj.load(PANDA, actuated=PANDA_JOINTS, **PANDA_OPTIONS)
+    message = str(caught.value)
+    assert "the loops leave the platform 6 degrees of freedom, but 7 joints are declared actuated" in message
+    assert "1 would be redundant actuation" in message
+    assert "self-motion that turns panda_joint1, panda_joint3" in message
+    assert "make 1 of its joints fixed in the URDF" in message
+    six = tuple(j for j in PANDA_JOINTS if j != "panda_joint3")  # joint 3 left passive: the self-motion stays
+    with pytest.raises(
+        MobilityError, match=r"actuated joints \['panda_joint1'\] can move while the platform stays still"
+    ):
+        pkm_dhj.load(PANDA, actuated=six, **PANDA_OPTIONS)
+
+
+def test_a_locked_redundant_arm_loads_and_its_gripper_mimic_is_ignored():
+    """Joint 3 made fixed: a 6R arm. The fingers (one a <mimic> of the other) carry nothing: the coupling
+    cannot change J_pa, so it is accepted, with the fingers counted as idle mobilities."""
+    from pkm_dhj.model import resolve_package_uri
+
+    path = resolve_package_uri(PANDA)
+    text = (
+        open(path)
+        .read()
+        .replace('<joint name="panda_joint3" type="revolute"', '<joint name="panda_joint3" type="fixed"')
+    )
+    assert "<mimic" in text
+    six = tuple(j for j in PANDA_JOINTS if j != "panda_joint3")
+    with pytest.warns(UserWarning, match=r"\['panda_finger_joint1', 'panda_finger_joint2'\] move branches"):
+        mech = pkm_dhj.loads(text, str(path), actuated=six, **PANDA_OPTIONS)
+    assert mech.mobility == 6
+    _J_a_is_the_inverse_frame_jacobian(mech, six, "panda_hand", seed=5)

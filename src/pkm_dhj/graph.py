@@ -390,7 +390,7 @@ def analyse_structure(mech: Mechanism, reference: SolveResult) -> LoopStructure:
     n = sys.n_unknowns
     gains = _closure_rank_gains(mech, samples[pick])
     idle = _localised(r.idle_basis, len(sys.free_dofs))
-    idle_joints = tuple(sorted(_idle_joints(mech, idle[:, k]) for k in range(idle.shape[1])))
+    idle_joints = tuple(sorted(joints_moved_by(mech, idle[:, k]) for k in range(idle.shape[1])))
     return LoopStructure(
         n_rates=n,
         n_constraints=sys.n_equations,
@@ -437,8 +437,8 @@ def _localised(basis: np.ndarray, n_joints: int) -> np.ndarray:
     return basis @ np.linalg.inv(basis[pivots])
 
 
-def _idle_joints(mech: Mechanism, direction: np.ndarray) -> tuple[str, ...]:
-    """Names of the joints an idle mobility turns (components above 10 % of the largest)."""
+def joints_moved_by(mech: Mechanism, direction: np.ndarray) -> tuple[str, ...]:
+    """Names of the joints a motion with the platform still turns (components above 10 % of the largest)."""
     sys = system(mech, "velocity")
     nd = len(sys.free_dofs)
     weights = np.abs(direction[:nd])

@@ -35,7 +35,7 @@ from .assembly import assemble
 from .closure import CLOSURE_TYPES, Closure, FrameRef, perpendiculars
 from .conventions import adopt as adopt_conventions
 from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError
-from .graph import INEXACT_RANK_TOL, WELL_CONDITIONED, analyse_structure, null_of_platform_map
+from .graph import INEXACT_RANK_TOL, WELL_CONDITIONED, analyse_structure, joints_moved_by, null_of_platform_map
 from .jacobian import limb_mode_bases
 from .kinematics import PRISMATIC, REVOLUTE, TreeKinematics
 from .limbs import Limb, NotSerial, serial_limbs
@@ -539,6 +539,19 @@ class _Builder:
                 self.source,
             )
 
+    def check_mimic_joints(self, dangling: list[str]) -> None:
+        """Refuse a ``<mimic>`` joint on a branch that carries the platform or a closure: its coupling would be
+        ignored. On a branch that carries nothing (a gripper's fingers) the coupling cannot change J_pa."""
+        for joint in self.root.findall("joint"):
+            if joint.find("mimic") is not None and joint.get("name") not in dangling:
+                raise ModelError(
+                    f"joint '{joint.get('name')}' has a <mimic> element and its branch carries the platform or a "
+                    "closure: mimic joints are not supported there (their coupling would be ignored); model the "
+                    "coupling with a closure, or remove the element",
+                    self.source,
+                    describe(joint),
+                )
+
     def check_structure(self, mech: Mechanism) -> None:
         """Mobility, idle mobilities and actuation from the loop velocity equations (METHOD.md sec. 7).
 
@@ -579,27 +592,44 @@ class _Builder:
                 self.source,
             )
         dangling = dangling_joints(mech)
+        self.check_mimic_joints(dangling)
         if dangling:
             warnings.warn(
                 f"{self.source}: joints {dangling} move branches that neither a closure nor the platform holds; "
-                "they are counted as idle mobilities (a missing closure?)",
+                "they are counted as idle mobilities (as the fingers of a gripper do; else a closure is missing)",
                 stacklevel=4,
             )
         Z, SZ = null_of_platform_map(mech, st)
         names = mech.actuator_names
         idle = [names[k] for k in range(mech.f) if np.abs(SZ[k]).max(initial=0.0) > 1e-6]
-        if idle:
+        driven = [k for k in range(Z.shape[1]) if np.abs(SZ[:, k]).max(initial=0.0) > 1e-6]
+        turned = sorted({j for k in driven for j in joints_moved_by(mech, Z[:, k])})
+        f, count = st.mobility, mech.f
+        note = near_miss_note(mech, mech.reference)
+        if count > f:
+            what = f"the loops leave the platform {f} degrees of freedom, but {count} joints are declared actuated"
+            arm = (
+                f": with the platform still, the joints keep a self-motion that turns {', '.join(turned)} near the "
+                f"reference configuration (a redundant chain: make {count - f} of its joints fixed in the URDF)"
+                if idle
+                else ""
+            )
             raise MobilityError(
-                f"actuated joints {idle} can move while the platform stays still (they drive a branch that "
-                "carries nothing, or an idle motion); actuate joints whose motion moves the platform",
+                f"{what} ({', '.join(names)}); declare {f}; {count - f} would be redundant actuation, which the method "
+                f"does not treat{arm}{note}",
                 self.source,
             )
-        f, count = st.mobility, mech.f
-        what = f"the loops leave the platform {f} degrees of freedom, but {count} joints are declared actuated"
-        if count != f:
-            extra = f"; {count - f} would be redundant actuation, which the method does not treat" if count > f else ""
-            note = near_miss_note(mech, mech.reference)
-            raise MobilityError(f"{what} ({', '.join(names)}); declare {f}{extra}{note}", self.source)
+        if idle:
+            raise MobilityError(
+                f"actuated joints {idle} can move while the platform stays still, in a motion that turns "
+                f"{', '.join(turned)} near the reference configuration (a branch that carries nothing, an idle spin, "
+                "or the self-motion of a chain with more joints than the platform has degrees of freedom); actuate "
+                "joints whose motion moves the platform, or make a joint of that motion fixed in the URDF",
+                self.source,
+            )
+        if count < f:
+            what = f"the loops leave the platform {f} degrees of freedom, but {count} joints are declared actuated"
+            raise MobilityError(f"{what} ({', '.join(names)}); declare {f}{note}", self.source)
         if st.actuator_rank < st.platform_actuator_rank:
             raise MobilityError(
                 f"the actuated joints ({', '.join(names)}) are not independent: with them locked the platform "

@@ -1,5 +1,5 @@
 """Checks of a model's text and URDF tree before Pinocchio sees it: encoding, size, well-formed XML, one connected
-tree of named links, sane joints (limits, axes, no mimic), a bounded depth, and urdfdom's own messages folded in.
+tree of named links, sane joints (limits, axes), a bounded depth, and urdfdom's own messages folded in.
 """
 
 from __future__ import annotations
@@ -196,17 +196,12 @@ def _numbers(text: str | None) -> list[float] | None:
 
 
 def _check_joints(root, source: str) -> None:
-    """What Pinocchio accepts but would compute wrongly: mimic joints, zero or non-finite axes, reversed limits."""
+    """What Pinocchio accepts but would compute wrongly: zero or non-finite axes, reversed limits.
+
+    Mimic joints are checked once the platform is known (``model._Builder.check_mimic_joints``)."""
     for joint in root.findall("joint"):
         name, kind = joint.get("name"), joint.get("type")
         where = describe(joint)
-        if joint.find("mimic") is not None:
-            raise ModelError(
-                f"joint '{name}' has a <mimic> element: mimic joints are not supported (their coupling would be "
-                "ignored); model the coupling with a closure, or remove the element",
-                source,
-                where,
-            )
         if kind not in ("revolute", "continuous", "prismatic"):
             continue
         axis_el = joint.find("axis")
