@@ -71,6 +71,51 @@ def test_limb_hanging_from_the_platform_meets_it_at_its_first_joint():
         np.testing.assert_allclose(b.J_pa, a.J_pa, atol=1e-9)
 
 
+def welded_plate_3rps(leg3_on_plate: bool) -> str:
+    """The tree-layout 3-RPS with its platform in two parts: leg 2 ends in its S (three revolutes) carrying a
+    plate, welded to the platform by a fixed closure whose frames lie 5 cm off the S centre. With
+    ``leg3_on_plate``, leg 3's S closes on the plate instead of the platform (no serial limbs: a graph)."""
+    tree = (MODELS / "3rps_tree.urdf").read_text()
+    off = np.array([0.04, -0.03, 0.01])  # the plate's origin from leg 2's S centre [m]
+    A3 = np.array([0.0, 0.25, 0.0])  # leg 3's S centre in the platform frame
+    plate = (
+        joint("leg2_S1", "revolute", "leg2_tip", "leg2_s1", axis=(1, 0, 0))
+        + joint("leg2_S2", "revolute", "leg2_s1", "leg2_s2", axis=(0, 1, 0))
+        + joint("leg2_S3", "revolute", "leg2_s2", "leg2_s3", axis=(0, 0, 1))
+        + joint("plate_mount", "fixed", "leg2_s3", "plate", tuple(off))
+        + joint("plate_A3", "fixed", "plate", "plate_A3", tuple(A3 - A2 - off))
+        + joint("platform_weld", "fixed", "platform", "platform_weld", tuple(A2 + off))
+        + '<pkm:closure name="plate_weld" type="fixed" frame1="platform_weld" frame2="plate"/>'
+    )
+    text = tree.replace('<pkm:closure name="leg2_S" type="spherical" frame1="leg2_tip" frame2="platform_A2"/>', plate)
+    assert text != tree and 'name="platform_A3"' in text
+    if leg3_on_plate:
+        text = text.replace('frame1="leg3_tip" frame2="platform_A3"', 'frame1="leg3_tip" frame2="plate_A3"')
+    return text
+
+
+@pytest.mark.parametrize("leg3_on_plate", [False, True], ids=["limbs", "graph"])
+def test_a_part_welded_to_the_platform_gives_its_joint_centre(leg3_on_plate):
+    """A platform in two parts (a fixed closure): the point set comes from the limbs' joint centres, not from
+    where the weld's frames happen to lie, so p, beta and kappa are the one-part model's."""
+    ref = pkm_dhj.load(MODELS / "3rps.urdf")
+    welded = pkm_dhj.loads(welded_plate_3rps(leg3_on_plate), source="3rps_welded")
+    assert welded.topology == ("graph" if leg3_on_plate else "limbs")
+    spec, want = make_spec(welded), make_spec(ref)
+    assert spec.p == pytest.approx(want.p, abs=1e-12)
+    # (the graph's points come in another order: closure frames first; the same points, J_pa's rows permuted)
+    angles = np.sort(np.mod(spec.beta, 2 * np.pi))
+    np.testing.assert_allclose(angles, np.sort(np.mod(want.beta, 2 * np.pi)), atol=1e-12)
+    assert spec.beta_from == "the angles of the three platform joint centres"
+    for task in ({"z": 0.6364, "theta": 0.0, "psi": 0.0}, {"z": 0.62, "theta": 0.3, "psi": 0.7}):
+        a = pkm_dhj.solve_pose(ref, **task).dexterity()
+        b = pkm_dhj.solve_pose(welded, **task).dexterity()
+        assert b.kappa == pytest.approx(a.kappa, rel=1e-10)
+        np.testing.assert_allclose(b.singular_values, a.singular_values, rtol=1e-10)
+        if not leg3_on_plate:
+            np.testing.assert_allclose(b.J_pa, a.J_pa, atol=1e-9)
+
+
 def test_continuous_joint_on_any_axis():
     text = RPS.replace('<joint name="leg3_R" type="revolute">', '<joint name="leg3_R" type="continuous">')
     cont = pkm_dhj.loads(text, source="3rps_continuous")

@@ -93,9 +93,11 @@ def reference_solution(mech: Mechanism) -> SolveResult:
 def attachment_points(mech: Mechanism) -> np.ndarray:
     """Platform-side joint centres in R0 at q = 0, (k, 3) [m].
 
-    Serial limbs: each limb's joint centre on the platform.  Otherwise the
-    origins of the closure frames fixed to the platform body, of the joints
-    hanging from it and, in the tree layout, of the joint that carries it.
+    Serial limbs: each limb's joint centre on the platform.  Otherwise, on the
+    platform's rigid body (its link and the parts welded to it by fixed
+    closures, :func:`platform_parts`): the origins of the other closures' frames,
+    of the joints hanging from it that are part of a loop, and of the joints that
+    carry it (the platform link's in the tree layout, each welded part's).
     """
     ref = reference_solution(mech)
     fk, R, p = ref.placements, ref.state.R[0], ref.state.p[0]
@@ -103,12 +105,15 @@ def attachment_points(mech: Mechanism) -> np.ndarray:
         frames = [limb.attachment for limb in mech.limbs]
     else:
         body = mech.platform.joint
-        frames = [fr for c in mech.closures for fr in (c.frame1, c.frame2) if fr.joint == body]
+        parts = platform_parts(mech)
+        frames = [fr for c in mech.closures if c.n_permissions for fr in (c.frame1, c.frame2) if fr.joint in parts]
         model = mech.model
         frames += [
             FrameRef(model.names[j], j, np.eye(3), np.zeros(3))
             for j in range(1, model.njoints)
-            if (model.parents[j] == body and _holds_closure(mech, j)) or (j == body and not mech.floating)
+            if (model.parents[j] in parts and j not in parts and _holds_closure(mech, j))
+            or (j == body and not mech.floating)
+            or (j in parts and j != body)
         ]
     out = []
     for frame in frames:
@@ -117,6 +122,22 @@ def attachment_points(mech: Mechanism) -> np.ndarray:
         _, pw = frame.world(fk.R[:, frame.joint], fk.p[:, frame.joint])
         out.append(R.T @ (pw[0] - p))
     return np.array(out).reshape(-1, 3)
+
+
+def platform_parts(mech: Mechanism) -> set[int]:
+    """The joints (Pinocchio indices) whose bodies are the platform's: its link's, and those welded to it by
+    fixed closures, directly or through other welded parts (the base, 0, excluded)."""
+    parts = {mech.platform.joint}
+    welds = [(c.frame1.joint, c.frame2.joint) for c in mech.closures if c.n_permissions == 0]
+    grown = True
+    while grown:
+        grown = False
+        for a, b in welds:
+            for inside, other in ((a, b), (b, a)):
+                if inside in parts and other not in parts and other != 0:
+                    parts.add(other)
+                    grown = True
+    return parts
 
 
 def _holds_closure(mech: Mechanism, joint: int) -> bool:

@@ -29,7 +29,9 @@ class Limb:
         closure: the implicit joint at the end of the limb (None for the limb
             that carries the platform in the tree layout).
         actuated: position of the actuated joint in ``dofs`` or None (passive).
-        attachment: frame whose origin is the limb's joint centre on the platform.
+        attachment: frame whose origin is the limb's joint centre on the platform: its closure's frame, or the
+            origin of its joint next to the platform (below it, or the last one where the limb carries the
+            platform in the tree or carries a part of it welded on by a fixed closure).
         mode_basis: (m, n_t) fixed basis, set by the loader at the reference
             configuration, on which the limb's working mode is read (see
             :func:`pkm_dhj.jacobian.limb_mode_matrix`); None until then.
@@ -100,9 +102,16 @@ def serial_limbs(
         down = [j for j in supports[plat.joint] if j not in supports[jP]]
         joints = movable(ground_chain) + movable(reversed(down))
         signs = [1] * len(movable(ground_chain)) + [-1] * len(movable(down))
-        # the limb meets the platform at the closure frame, or at the first joint below the platform
+        # the limb meets the platform at the first joint below the platform, or at the closure frame; through a
+        # weld (a fixed closure: a part of the platform carried by the limb) at the limb's last joint
         first_below = next(iter(movable(down)), None)
-        att = plat if first_below is None else FrameRef(model.names[first_below], first_below, np.eye(3), np.zeros(3))
+        last_up = (movable(ground_chain) or [None])[-1]
+        if first_below is not None:
+            att = FrameRef(model.names[first_below], first_below, np.eye(3), np.zeros(3))
+        elif c.n_permissions == 0 and last_up is not None:
+            att = FrameRef(model.names[last_up], last_up, np.eye(3), np.zeros(3))
+        else:
+            att = plat
         limbs.append((c.name, joints, signs, c, att))
     owner: dict[int, str] = {}
     for name, joints, *_ in limbs:
