@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from contextlib import nullcontext
 
 import numpy as np
@@ -210,15 +211,23 @@ def test_a_forward_single_pose_is_the_batched_pose(mechanisms, which):
 def test_messages_name_the_pose(mechanisms):
     """The pose text of the errors (formatted only when one is raised) is as given, to six digits."""
     mech = mechanisms["3rps"]
-    with pytest.raises(pkm_dhj.JointLimitError, match=r"^3rps: z=2\.5, theta=0\.1, psi=0\.2 puts joint 'leg1_P' at "):
+    named = re.escape(mech.label)  # (every message names the model and its file)
+    with pytest.raises(
+        pkm_dhj.JointLimitError, match=rf"^{named}: z=2\.5, theta=0\.1, psi=0\.2 puts joint 'leg1_P' at "
+    ):
         pkm_dhj.solve_pose(mech, z=2.5, theta=0.1, psi=0.2)
-    with pytest.raises(pkm_dhj.UnreachablePoseError, match=r"^delta: cannot reach x=2, y=1e-07, z=-0\.512346 \("):
+    with pytest.raises(
+        pkm_dhj.UnreachablePoseError,
+        match=rf"^{re.escape(mechanisms['delta'].label)}: cannot reach x=2, y=1e-07, z=-0\.512346: ",
+    ):
         pkm_dhj.solve_pose(mechanisms["delta"], check_limits=False, x=2.0, y=1e-7, z=-0.5123456789)
     with pytest.raises(pkm_dhj.CoordinateError, match="not task coordinates: foo"):
         pkm_dhj.solve_pose(mech, z=0.6, theta=0.1, psi=0.2, foo=1.0)
     with pytest.raises(pkm_dhj.CoordinateError, match="missing psi"):
         pkm_dhj.solve_pose(mech, z=0.6, theta=0.1)
-    with pytest.raises(pkm_dhj.JointLimitError, match=r"^3rps: actuator values leg1_P=0\.9, leg2_P=0\.9, leg3_P=0\.9 "):
+    with pytest.raises(
+        pkm_dhj.JointLimitError, match=rf"^{named}: actuator values leg1_P=0\.9, leg2_P=0\.9, leg3_P=0\.9 "
+    ):
         pkm_dhj.solve_forward(mech, **{n: 0.9 for n in mech.actuator_names})
 
 

@@ -444,7 +444,7 @@ def test_wrong_task_and_actuator_names(mechanisms):
     with pytest.raises(CoordinateError) as info:
         pkm_dhj.solve_pose(mech, x=0.0, theta=0.1, psi=0.2)
     message = str(info.value)
-    assert message.startswith("3rps:") and "z theta psi" in message and "missing z" in message and "x" in message
+    assert message.startswith("3rps (") and "z theta psi" in message and "missing z" in message and "x" in message
     with pytest.raises(CoordinateError) as info:
         pkm_dhj.solve_forward(mech, leg1_P=0.0, leg2_P=0.0, leg3_R=0.0)
     message = str(info.value)
@@ -530,7 +530,7 @@ def test_unreachable_inverse_problem(tricept_2dof):
     assert exc.closure in {c.name for c in mech.closures}
     assert exc.residual > 0.1
     assert f"closure '{exc.closure}'" in message and f"{exc.residual:.3g}" in message
-    assert message.startswith("tricept:") and "x=2" in message
+    assert message.startswith("tricept (tricept_2dof.urdf): ") and "x=2" in message
 
 
 # ---------------------------------------------------------------------------
@@ -554,7 +554,7 @@ def test_actuation_singularity_platform_in_the_base_plane(mechanisms):
         conf.dexterity()
     assert info.value.kind == "actuation"
     message = str(info.value)
-    assert message.startswith("3rps:") and "actuation singularity" in message and "z=0" in message
+    assert message.startswith("3rps (") and "actuation singularity" in message and "z=0" in message
     # a little above the base plane the pose is regular again
     assert np.isfinite(pkm_dhj.solve_pose(mech, z=0.01, theta=0.0, psi=0.0, check_limits=False).dexterity().kappa)
 
@@ -679,7 +679,9 @@ def test_constraint_singularity():
         conf.dexterity()
     assert info.value.kind == "constraint"
     message = str(info.value)
-    assert message.startswith("cs_3rps:") and "constraint singularity" in message and "theta=0" in message
+    assert (
+        message.startswith("cs_3rps (cs_3rps.urdf): ") and "constraint singularity" in message and "theta=0" in message
+    )
 
 
 def test_joint_limits_make_a_pose_unreachable(mechanisms):

@@ -226,7 +226,7 @@ def _make_spec(
         raise OptionError(f"method must be 'eq12' or 'eq14', not '{method}'")
     if independent not in ("translation", "rotation"):
         raise OptionError(f"independent must be 'translation' or 'rotation', not '{independent}'")
-    units = units_verdict(mech.actuator_kinds, method, independent, mech.actuator_names, f"{mech.name} ({mech.source})")
+    units = units_verdict(mech.actuator_kinds, method, independent, mech.actuator_names, mech.label)
     p_default, beta_default, beta_note = (
         default_points(mech)
         if (p is None and settings.radius is None) or (beta is None and settings.angles is None)
@@ -247,7 +247,7 @@ def _make_spec(
     if p > LENGTH_LIMIT * mech.length_scale:
         raise OptionError(
             f"the size p = {p:.3g} m of the point set is beyond {LENGTH_LIMIT:.0e} times the model size "
-            f"({mech.length_scale:.3g} m) of {mech.name}"
+            f"({mech.length_scale:.3g} m) of {mech.label}"
         )
     beta_from = "user" if beta is not None else "model file" if settings.angles is not None else beta_note
     beta = tuple(beta) if beta is not None else settings.angles if settings.angles is not None else beta_default
@@ -256,12 +256,12 @@ def _make_spec(
         raise OptionError(f"beta{where} needs three finite angles, got {beta}")
     if method == "eq14":
         if mech.f != 3:
-            raise OptionError(f"eq. 14 needs a 3-DOF mechanism; {mech.name} has f = {mech.f}")
+            raise OptionError(f"eq. 14 needs a 3-DOF mechanism; {mech.label} has f = {mech.f}")
         wanted = ("x", "y", "z") if independent == "translation" else tuple(mech.pose_coordinates[3:])
         if sorted(mech.task) != sorted(wanted):
             raise OptionError(
                 f"eq. 14 with {independent} coordinates needs the task coordinates {' '.join(wanted)}; "
-                f"{mech.name} has {' '.join(mech.task)} (use eq. 12 with point rows)"
+                f"{mech.label} has {' '.join(mech.task)} (use eq. 12 with point rows)"
             )
         return DhjSpec("eq14", (), float(p), beta, independent, "partitioned form", units, beta_from)
     if rows is not None:
@@ -272,7 +272,7 @@ def _make_spec(
         if len(rows) != mech.f:
             where = "the motion option" if motion is not None else f"<pkm:jacobian motion=...> in {mech.source}"
             raise OptionError(
-                f"motion type {name} ({where}) has {len(rows)} degrees of freedom; {mech.name} has f = {mech.f}"
+                f"motion type {name} ({where}) has {len(rows)} degrees of freedom; {mech.label} has f = {mech.f}"
             )
     elif not systematic and settings.rows is not None:
         rows, chosen = settings.rows, "model file"
@@ -283,7 +283,7 @@ def _make_spec(
         chosen = "systematic rule"
     row_indices(rows)
     if len(rows) != mech.f:
-        raise OptionError(f"{len(rows)} rows given ({' '.join(rows)}) for {mech.name}, which has f = {mech.f}")
+        raise OptionError(f"{len(rows)} rows given ({' '.join(rows)}) for {mech.label}, which has f = {mech.f}")
     return DhjSpec("eq12", tuple(rows), float(p), beta, independent, chosen, units, beta_from)
 
 
@@ -463,7 +463,7 @@ def evaluate(
             sign = np.sign(np.linalg.det(M)).astype(np.int8)  # (LU: a closed form loses the sign near singularities)
         else:
             if J.shape[1] != 6:
-                raise OptionError(f"eq. 14 needs a square J; {mech.name} has {J.shape[1]} rows (use eq12)")
+                raise OptionError(f"eq. 14 needs a square J; {mech.label} has {J.shape[1]} rows (use eq12)")
             cols = slice(3, 6) if spec.independent == "translation" else slice(0, 3)
             s_w = np.linalg.svd(gj.J_c[sel][:, :, cols], compute_uv=False)
             invertible = s_w[:, -1] > 1e-12 * s_w[:, 0]

@@ -259,7 +259,7 @@ def _print_table(rows: list[tuple[str, str]]) -> None:
 
 def _pose_rows(conf) -> list[tuple[str, str]]:
     mech = conf.mechanism
-    rows = [("model", f"{mech.name} ({mech.source})")]
+    rows = [("model", mech.label)]
     for name, value in conf.coordinates.items():
         tag = "task" if name in mech.task else "parasitic"
         shown = f"{1000 * value:12.6f} mm" if coordinate_kind(name) == "length" else f"{np.degrees(value):12.6f} deg"

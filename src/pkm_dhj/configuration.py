@@ -156,9 +156,9 @@ class Configuration:
                     "configuration next to it: give a reference in the mode wanted (reference_q=..., --reference-q) "
                     "or solve from a start configuration"
                 )
-            raise ModeChangeError(f"{_model(mech)}: at {self._describe()} the pose is {batch.reasons[0]}{hint}")
+            raise ModeChangeError(f"{mech.label}: at {self._describe()} the pose is {batch.reasons[0]}{hint}")
         if status != "ok":
-            raise SingularityError(f"{mech.name}: {batch.reasons[0]} at {self._describe()}", status.split("-")[-1])
+            raise SingularityError(f"{mech.label}: {batch.reasons[0]} at {self._describe()}", status.split("-")[-1])
         return Dexterity(batch.J_pa[0], batch.singular_values[0], float(batch.kappa[0]), spec.rows, spec.method, spec)
 
     def _describe(self) -> str:
@@ -187,11 +187,6 @@ def pinocchio_configuration(mech: Mechanism, theta, R_world_platform, p_world_Op
     return kin.pin_configuration(np.asarray(theta, float), freeflyer)
 
 
-def _model(mech: Mechanism) -> str:
-    """``3rps (models/3rps.urdf)``: the model's name, then its file, for messages."""
-    return mech.name if mech.source in ("", mech.name) else f"{mech.name} ({mech.source})"
-
-
 def _raise_unreachable(
     mech: Mechanism, result: SolveResult, what: str | Callable[[], str], check_limits: bool = True
 ) -> None:
@@ -210,7 +205,7 @@ def _raise_unreachable(
         name, value = mech.dof_names[d], float(result.state.theta[0, d])
         unit = "m" if mech.kinematics.dof_kind[d] == PRISMATIC else "rad"
         raise JointLimitError(
-            f"{mech.name}: {what} puts joint '{name}' at {value:.6g} {unit}, outside its URDF limits "
+            f"{mech.label}: {what} puts joint '{name}' at {value:.6g} {unit}, outside its URDF limits "
             f"[{lower[d]:.6g}, {upper[d]:.6g}] {unit}",
             name,
             value,
@@ -219,7 +214,7 @@ def _raise_unreachable(
         )
     if flipped:
         raise UnreachablePoseError(
-            f"{mech.name}: at {what} the closure equations only hold with a closure turned half a turn from its "
+            f"{mech.label}: at {what} the closure equations only hold with a closure turned half a turn from its "
             "reference orientation (a spurious solution); start from a configuration nearer to the pose",
             str(result.worst[0]),
             float(result.residual[0]),
@@ -228,7 +223,7 @@ def _raise_unreachable(
         closure, residual = str(result.worst[0]), float(result.residual[0])
         where = "the platform's pose" if closure == POSE_EQUATION else f"closure '{closure}'"  # (not a closure)
         raise UnreachablePoseError(
-            f"{mech.name}: cannot reach {what} ({mech.source}): {where} keeps a residual of {residual:.3g} "
+            f"{mech.label}: cannot reach {what}: {where} keeps a residual of {residual:.3g} "
             f"(m or rad) after {result.iterations} iterations; the pose is outside the workspace or the "
             "starting configuration is too far from it",
             closure,
@@ -325,10 +320,10 @@ def solve_forward(
     missing = [n for n in names if n not in actuators]
     extra = [n for n in actuators if n not in names]
     if missing or extra:
-        raise CoordinateError(f"{_model(mech)}: actuators are {' '.join(names)}; missing {missing}, unknown {extra}")
+        raise CoordinateError(f"{mech.label}: actuators are {' '.join(names)}; missing {missing}, unknown {extra}")
     values = np.array([[float(actuators[n]) for n in names]])
     if not np.all(np.isfinite(values)):
-        raise CoordinateError(f"{_model(mech)}: actuator values must be finite, got {actuators}")
+        raise CoordinateError(f"{mech.label}: actuator values must be finite, got {actuators}")
 
     def text() -> str:  # numbers only (checked above), formatted only for an error message
         return "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items())

@@ -101,7 +101,7 @@ def check_axes(mech: Mechanism, axes: list[Axis]) -> None:
                 raise CoordinateError(f"{mech.source}: grid axis {a.name}: {problem}")
     if sorted(names) != sorted(mech.task):
         raise CoordinateError(
-            f"{mech.name}: a sweep grid needs one axis for each task coordinate ({' '.join(mech.task)}); "
+            f"{mech.label}: a sweep grid needs one axis for each task coordinate ({' '.join(mech.task)}); "
             f"got {' '.join(names) or 'none'}"
         )
 

@@ -250,7 +250,7 @@ def jacobian_at(
     derivation = derivation or mech.topology
     if derivation == "limbs":
         if mech.topology != "limbs":
-            raise OptionError(f"{mech.name} is not made of serial limbs ({mech.topology_note}); use the graph")
+            raise OptionError(f"{mech.label} is not made of serial limbs ({mech.topology_note}); use the graph")
         return generalized_jacobian(mech, solved.placements, solved.state.p, with_twists)
     if derivation != "graph":
         raise OptionError(f"derivation must be 'limbs' or 'graph', not '{derivation}'")

@@ -69,6 +69,11 @@ class Mechanism:
     _systems: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
+    def label(self) -> str:
+        """``3rps (models/3rps.urdf)``: the model's name, then its file, as messages name the model."""
+        return self.name if self.source in ("", self.name) else f"{self.name} ({self.source})"
+
+    @property
     def structure(self) -> LoopStructure:
         """Generic dimensions of the loop velocity equations (mobility, idle mobilities), found by the loader."""
         if self._structure is None:

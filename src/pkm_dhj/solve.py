@@ -718,12 +718,12 @@ def task_array(mech: Mechanism, coordinates: dict[str, float]) -> np.ndarray:
     extra = [c for c in coordinates if c not in mech.task]
     if missing or extra:
         raise CoordinateError(
-            f"{mech.name}: the task coordinates are {' '.join(mech.task)}"
+            f"{mech.label}: the task coordinates are {' '.join(mech.task)}"
             + (f"; missing {' '.join(missing)}" if missing else "")
             + (f"; not task coordinates: {' '.join(extra)}" if extra else "")
         )
     row = [float(coordinates[c]) for c in mech.task]
     values = np.array([row])
     if not all(map(math.isfinite, row)):
-        raise CoordinateError(f"{mech.name}: task coordinates must be finite, got {coordinates}")
+        raise CoordinateError(f"{mech.label}: task coordinates must be finite, got {coordinates}")
     return values

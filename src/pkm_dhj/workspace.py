@@ -416,7 +416,7 @@ def check_memory(mech: Mechanism, n_poses: int) -> None:
         return
     if needed > MEMORY_SHARE * available:
         raise CoordinateError(
-            f"{mech.name}: a sweep of {n_poses:,} poses needs about {needed / 2**30:.3g} GiB for its results "
+            f"{mech.label}: a sweep of {n_poses:,} poses needs about {needed / 2**30:.3g} GiB for its results "
             f"({per_pose} bytes a pose) and {available / 2**30:.3g} GiB are available; use a smaller grid, or "
             "split it into several sweeps"
         )
@@ -470,9 +470,11 @@ def sweep_poses(
     spec = _spec_of(mech, spec, options)
     poses = np.atleast_2d(np.asarray(poses, float))
     if poses.size == 0 or not np.all(np.isfinite(poses)):
-        raise CoordinateError(f"{mech.name}: give at least one pose, with finite values")
+        raise CoordinateError(f"{mech.label}: give at least one pose, with finite values")
     if poses.shape[1] != mech.f:
-        raise CoordinateError(f"{mech.name}: poses need {mech.f} columns ({' '.join(mech.task)}), got {poses.shape[1]}")
+        raise CoordinateError(
+            f"{mech.label}: poses need {mech.f} columns ({' '.join(mech.task)}), got {poses.shape[1]}"
+        )
     solved = _checked_poses(mech, poses)
     axes = [Axis("sample", np.arange(len(poses), dtype=float))]
     sweeper = _Sweeper(
