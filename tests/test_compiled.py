@@ -9,6 +9,7 @@ touching the kernels.
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -238,7 +239,8 @@ def test_six_dof_rows_of_either_sign_and_the_fallback(mechanisms):
     mech = mechanisms["stewart"]
     base = make_spec(mech)
     swapped = make_spec(mech, rows=(base.rows[1], base.rows[0]) + tuple(base.rows[2:]))
-    repeated = make_spec(mech, rows=(base.rows[0],) * 2 + tuple(base.rows[2:]))
+    # (make_spec refuses a row given twice: the spec made directly, as the kernels may still be given one)
+    repeated = dataclasses.replace(base, rows=(base.rows[0],) * 2 + tuple(base.rows[2:]))
     assert _square_rows(base, 6, 0)[1] == 1 and _square_rows(swapped, 6, 0)[1] == -1
     assert _square_rows(repeated, 6, 0)[1] == 0
     values = _random_poses(mech, "stewart", 40)

@@ -21,6 +21,7 @@ from pkm_dhj import (
     MobilityError,
     ModelError,
     NameNotFound,
+    OptionError,
     SingularityError,
     TopologyError,
     UnreachablePoseError,
@@ -567,6 +568,35 @@ def test_point_rows_that_cannot_see_the_motion(mechanisms):
         conf.dexterity(rows=["$0,10", "$0,20", "$0,30"])
     assert info.value.kind == "points"
     assert "point rows" in str(info.value) and "theta=0" in str(info.value)
+
+
+def test_point_rows_blind_at_the_reference_only_are_accepted(mechanisms):
+    """The same rows see every motion once the platform tilts (the parasitic motions move O'): a regular J_pa."""
+    conf = pkm_dhj.solve_pose(mechanisms["3rps"], z=0.62, theta=0.3, psi=0.7)
+    assert np.isfinite(conf.dexterity(rows=["$0,10", "$0,20", "$0,30"]).kappa)
+
+
+def test_point_rows_blind_everywhere_are_refused(mechanisms, model_text, write_urdf):
+    """A translational Delta measured with the rows of motion type 1T2R (z velocities of three points: equal
+    for every translation) would be singular at every pose: refused, naming where the rows came from and the
+    systematic rule's rows; a row given twice too."""
+    delta = mechanisms["delta"]
+    with pytest.raises(OptionError) as info:
+        pkm_dhj.make_spec(delta, motion="1T2R")
+    message = str(info.value)
+    assert message.startswith(f"{delta.label}: the point rows $1,20 $2,20 $3,20 (motion type 1T2R, the motion option)")
+    assert (
+        "they see 1 of its 3 degrees of freedom" in message and "the systematic rule picks $0,10 $0,20 $0,30" in message
+    )
+    text = model_text("delta")
+    start = text.index("<pkm:jacobian")
+    path = write_urdf(
+        "delta_1t2r", text[:start] + '<pkm:jacobian motion="1T2R"/>' + text[text.index("/>", start) + 2 :]
+    )
+    with pytest.raises(OptionError, match=rf"\(motion type 1T2R, <pkm:jacobian motion=...> in {path}\) cannot"):
+        pkm_dhj.solve_pose(pkm_dhj.load(path), x=0.0, y=0.0, z=-0.48).dexterity()
+    with pytest.raises(OptionError, match=r"candidate row \$0,10 is given twice"):
+        pkm_dhj.make_spec(delta, rows=("$0,10", "$0,10", "$0,30"))
 
 
 def _constraint_singular_3rps(a=0.25, b3=0.125, h=0.6, mu=0.12, theta_ref=0.25):

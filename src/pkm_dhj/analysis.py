@@ -26,9 +26,11 @@ from .homogeneous import (
     best_rows,
     candidate_wrenches,
     canonical_motion,
+    check_distinct,
     dhj_eq14,
     inverse_dhj_eq12,
     row_indices,
+    rows_measure,
     units_verdict,
 )
 from .jacobian import GeneralizedJacobian, jacobian_at
@@ -177,10 +179,14 @@ def permitted_twists_at_reference(mech: Mechanism) -> np.ndarray:
     to it when the reference is singular (METHOD.md sec. 7): the range of
     ``T N`` (the same space as the null space of J_c for serial limbs).
     """
+    return permitted_twists(mech, mech.structure.sample)
+
+
+def permitted_twists(mech: Mechanism, solved: SolveResult) -> np.ndarray:
+    """A basis (6, f) of the platform twists the loops permit at one solved configuration, at O' in R0 axes."""
     from .graph import feasible_motions, loop_equations
 
     st = mech.structure
-    solved = st.sample
     eq = loop_equations(mech, solved.state, solved.placements)
     N, _ = feasible_motions(eq.K, st.n_feasible)
     U, _, _ = np.linalg.svd((eq.T @ N)[0])  # unit-free platform twists of the feasible motions
@@ -265,26 +271,65 @@ def _make_spec(
             )
         return DhjSpec("eq14", (), float(p), beta, independent, "partitioned form", units, beta_from)
     if rows is not None:
-        rows, chosen = tuple(rows), "user"
+        rows, chosen, where = tuple(rows), "user", "the rows option"
     elif motion is not None or (not systematic and settings.rows is None and settings.motion is not None):
         name = canonical_motion(str(motion or settings.motion))
         rows, chosen = MOTION_ROWS[name], f"motion type {name}"
+        where = "the motion option" if motion is not None else f"<pkm:jacobian motion=...> in {mech.source}"
         if len(rows) != mech.f:
-            where = "the motion option" if motion is not None else f"<pkm:jacobian motion=...> in {mech.source}"
             raise OptionError(
                 f"motion type {name} ({where}) has {len(rows)} degrees of freedom; {mech.label} has f = {mech.f}"
             )
+        where = f"motion type {name}, {where}"
     elif not systematic and settings.rows is not None:
-        rows, chosen = settings.rows, "model file"
+        rows, chosen, where = settings.rows, "model file", f"<pkm:jacobian rows=...> in {mech.source}"
     else:
-        B = permitted_twists_at_reference(mech)
-        B = np.concatenate([B[:3] / p, B[3:]])
-        rows, _ = best_rows(B, mech.f, beta)
-        chosen = "systematic rule"
+        rows, _ = best_rows(_twists_in_units_of(mech, p), mech.f, beta)
+        chosen, where = "systematic rule", ""
     row_indices(rows)
+    check_distinct(rows)
     if len(rows) != mech.f:
         raise OptionError(f"{len(rows)} rows given ({' '.join(rows)}) for {mech.label}, which has f = {mech.f}")
+    if chosen != "systematic rule":
+        _check_rows_measure(mech, tuple(rows), float(p), beta, where)
     return DhjSpec("eq12", tuple(rows), float(p), beta, independent, chosen, units, beta_from)
+
+
+MEASURE_TOL = 1e-9  # rows whose smallest measure of the permitted twists is below this cannot measure them
+
+
+def _twists_in_units_of(mech: Mechanism, p: float) -> np.ndarray:
+    """:func:`permitted_twists_at_reference` (found once per mechanism) with its lengths in units of p."""
+    memo = per_object(mech)
+    if "permitted twists" not in memo:
+        memo["permitted twists"] = permitted_twists_at_reference(mech)
+    B = memo["permitted twists"]
+    return np.concatenate([B[:3] / p, B[3:]])
+
+
+def _check_rows_measure(mech: Mechanism, rows: tuple[str, ...], p: float, beta, where: str) -> None:
+    """Refuse point rows (given, or of a motion type) that cannot measure every motion the platform has at the
+    reference configuration: J_pa would be singular at every pose (each one ``singular-points``)."""
+    B = _twists_in_units_of(mech, p)
+    s = rows_measure(B, rows, beta)
+    if s[-1] >= MEASURE_TOL * max(float(s[0]), 1.0):
+        return
+    # (blind at the reference only, e.g. O' rows at a symmetric home pose: fine once the platform moves)
+    from .graph import N_SAMPLES, _nearby_samples
+
+    for sample in _nearby_samples(mech, mech.structure.sample, N_SAMPLES):
+        B_near = permitted_twists(mech, sample)
+        near = rows_measure(np.concatenate([B_near[:3] / p, B_near[3:]]), rows, beta)
+        if near[-1] >= MEASURE_TOL * max(float(near[0]), 1.0):
+            return
+    rank = int(np.sum(s >= MEASURE_TOL * max(float(s[0]), 1.0)))
+    best, _ = best_rows(B, mech.f, beta)
+    raise OptionError(
+        f"{mech.label}: the point rows {' '.join(rows)} ({where}) cannot measure every motion the platform has "
+        f"(they see {rank} of its {mech.f} degrees of freedom at the reference configuration and next to it), so "
+        f"J_pa would be singular at every pose; the systematic rule picks {' '.join(best)} (give no rows and no "
+        "motion type to use it), or choose the rows of the platform's own motion type"
+    )
 
 
 @dataclass
@@ -459,7 +504,8 @@ def evaluate(
             J_ok = np.full_like(M, np.nan)
             if want_J_pa:
                 J_ok[good] = np.linalg.inv(M[good])
-            s_ok = 1.0 / s_m[:, ::-1]
+            with np.errstate(divide="ignore"):  # (an exactly singular M: s_ok inf, and the pose not good)
+                s_ok = 1.0 / s_m[:, ::-1]
             sign = np.sign(np.linalg.det(M)).astype(np.int8)  # (LU: a closed form loses the sign near singularities)
         else:
             if J.shape[1] != 6:

@@ -138,6 +138,21 @@ def row_indices(rows) -> list[int]:
     return [CANDIDATE_ROWS.index(r) for r in rows]
 
 
+def check_distinct(rows) -> None:
+    """Refuse a candidate row given twice (J_pa would be singular at every pose)."""
+    twice = sorted({r for r in rows if list(rows).count(r) > 1})
+    if twice:
+        raise OptionError(f"candidate row {' '.join(twice)} is given twice: J_pa needs {len(rows)} different rows")
+
+
+def rows_measure(permitted_twists_R0: np.ndarray, rows, beta=DEFAULT_BETA) -> np.ndarray:
+    """Singular values (descending) of the chosen rows applied to an orthonormal basis of the permitted twists
+    (lengths in units of p): how well the rows measure the platform's motions, the systematic rule's score
+    (its smallest value); 0 where a motion the platform has moves none of the chosen point components."""
+    B, _ = np.linalg.qr(permitted_twists_R0)
+    return np.linalg.svd(candidate_wrenches(1.0, beta)[row_indices(rows)] @ B, compute_uv=False)
+
+
 def best_rows(permitted_twists_R0: np.ndarray, f: int, beta=DEFAULT_BETA) -> tuple[tuple[str, ...], float]:
     """The systematic rule: the f rows maximising the smallest singular value.
 
