@@ -161,7 +161,7 @@ def default_points(mech: Mechanism) -> tuple[float | None, tuple[float, ...], st
     points = attachment_points(mech)
     radius = np.hypot(points[:, 0], points[:, 1])
     off = radius > 1e-6 * mech.length_scale
-    paper = "the paper's default, 11 pi/6 - (i - 1) 2 pi/3"
+    paper = "the paper's default, 11 pi/6 - 2 pi (i - 1)/3"
     if not off.any():
         return None, DEFAULT_BETA, f"{paper} (no platform joint centre off O')"
     p = float(radius[off].mean())

@@ -33,13 +33,26 @@ class ModelError(PkmError):
 class NameNotFound(ModelError):
     """A link, joint or frame name that the model does not have."""
 
-    def __init__(self, kind: str, name: str, available, source=None, element=None):
+    def __init__(self, kind: str, name: str, available, source=None, element=None, note: str = ""):
         self.kind = kind
         self.name = name
         self.available = sorted(set(available))
         shown = ", ".join(self.available[:40])
         more = " ..." if len(self.available) > 40 else ""
-        super().__init__(f"no {kind} named '{name}'; the model has: {shown}{more}", source, element)
+        near = None if note else nearest(name, self.available)  # (a note says what the name is)
+        why = f" ({note})" if note else ""
+        listing = f"did you mean '{near}'? The model has: " if near else "the model has: "
+        super().__init__(f"no {kind} named '{name}'{why}; {listing}{shown}{more}", source, element)
+
+
+def nearest(name: str, available, cutoff: float = 0.75) -> str | None:
+    """The available name closest to ``name`` (case aside), where one is close enough to be a typo (difflib's
+    similarity ratio at least ``cutoff``)."""
+    import difflib
+
+    lowered = {str(a).lower(): str(a) for a in available}
+    close = difflib.get_close_matches(str(name).lower(), list(lowered), n=1, cutoff=cutoff)
+    return lowered[close[0]] if close else None
 
 
 class TopologyError(ModelError):

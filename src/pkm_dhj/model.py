@@ -34,7 +34,7 @@ from lxml import etree
 from .assembly import assemble
 from .closure import CLOSURE_TYPES, Closure, FrameRef, perpendiculars
 from .conventions import adopt as adopt_conventions
-from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError
+from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError, nearest
 from .graph import INEXACT_RANK_TOL, WELL_CONDITIONED, analyse_structure, joints_moved_by, null_of_platform_map
 from .jacobian import limb_mode_bases
 from .kinematics import PRISMATIC, REVOLUTE, TreeKinematics
@@ -187,7 +187,8 @@ class _Builder:
         except ValueError as exc:
             raise ModelError(
                 f"unsupported joint ({exc}); limbs may use revolute, continuous and prismatic joints, "
-                "and the platform one floating joint",
+                "and the platform one floating joint (a planar or floating joint on a branch that carries "
+                "nothing, as a free object in a scene: make it fixed or remove it)",
                 source,
             ) from exc
 
@@ -380,8 +381,10 @@ class _Builder:
         name = self.attr(el, "name")
         kind = self.attr(el, "type")
         if kind not in CLOSURE_TYPES:
+            near = nearest(str(kind), CLOSURE_TYPES)
+            guess = f"did you mean '{near}'? " if near else ""
             raise self.error(
-                ClosureError, f"unknown closure type '{kind}'; expected one of {sorted(CLOSURE_TYPES)}", el
+                ClosureError, f"unknown closure type '{kind}'; {guess}expected one of {sorted(CLOSURE_TYPES)}", el
             )
         f1 = self.frame(self.attr(el, "frame1"), el)
         f2 = self.frame(self.attr(el, "frame2"), el)
@@ -422,7 +425,8 @@ class _Builder:
         for el in self.root.findall(tag("reference")):
             name, text = self.attr(el, "joint"), self.attr(el, "value")
             if name not in self.kin.dof_names:
-                raise NameNotFound("one-DOF joint", name, self.kin.dof_names, self.source, describe(el))
+                note = self.joint_note(name)
+                raise NameNotFound("one-DOF joint", name, self.kin.dof_names, self.source, describe(el), note)
             if name in out:
                 raise self.error(ModelError, f"joint '{name}' is given a reference value twice", el)
             kind = "length" if self.kin.dof_kind[self.kin.dof_names.index(name)] == PRISMATIC else "angle"
@@ -444,6 +448,13 @@ class _Builder:
             out[name] = value
         return out
 
+    def joint_note(self, name: str) -> str:
+        """Why a joint of the file is not a one-DOF joint (``'leg3_tip' is a fixed joint``), or ""."""
+        for el in self.root.findall("joint"):
+            if el.get("name") == name:
+                return f"'{name}' is a {el.get('type')} joint"
+        return ""
+
     def actuated(self) -> dict[int, int]:
         """Actuated joints: {order of declaration: dof index}."""
         out: dict[int, int] = {}
@@ -451,7 +462,7 @@ class _Builder:
             name = self.attr(el, "joint")
             if name not in self.kin.dof_names:
                 movable = self.kin.dof_names
-                raise NameNotFound("one-DOF joint", name, movable, self.source, describe(el))
+                raise NameNotFound("one-DOF joint", name, movable, self.source, describe(el), self.joint_note(name))
             d = self.kin.dof_names.index(name)
             if d in out.values():
                 raise self.error(ModelError, f"joint '{name}' is declared actuated twice", el)

@@ -35,14 +35,14 @@ def check_vocabulary(root, source: str) -> None:
     ``pkm:``-qualified attributes, ``pkm:`` elements that are not children of ``<robot>`` or that hold elements
     (they would not be read); warn of a closure axis that its type does not use.  Raises ModelError naming the
     file, the element and the nearest known name."""
-    import difflib
     import warnings
 
     from .closure import CLOSURE_TYPES
+    from .errors import nearest as nearest_name
 
     def nearest(word: str, known) -> str:
-        close = difflib.get_close_matches(word, list(known), n=1, cutoff=0.6)
-        return f"did you mean '{close[0]}'? " if close else ""
+        close = nearest_name(word, known, cutoff=0.6)
+        return f"did you mean '{close}'? " if close else ""
 
     for el in root.iter(f"{{{NAMESPACE}}}*"):
         name = etree.QName(el).localname
@@ -183,6 +183,8 @@ def resolve_package_uri(path: str | Path) -> Path:
 
 def not_utf8(data: bytes, exc: UnicodeDecodeError) -> str:
     """``not UTF-8 text: byte 0xe9 at line 3, column 7 ...``: the problem of a failed decoding of ``data``."""
+    if data[:2] in (b"\xff\xfe", b"\xfe\xff"):
+        return "not UTF-8 text: the file is UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8"
     line = data.count(b"\n", 0, exc.start) + 1
     column = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
     return (

@@ -198,7 +198,10 @@ def _numbers(text: str | None) -> list[float] | None:
 def _check_joints(root, source: str) -> None:
     """What Pinocchio accepts but would compute wrongly: zero or non-finite axes, reversed limits.
 
-    Mimic joints are checked once the platform is known (``model._Builder.check_mimic_joints``)."""
+    Mimic joints are checked once the platform is known (``model._Builder.check_mimic_joints``).  Warns of
+    joints whose ``<limit>`` gives no range (no lower and upper, or equal ones: urdfdom reads [0, 0], as some CAD
+    exports write it), which are treated as unlimited."""
+    no_range = []
     for joint in root.findall("joint"):
         name, kind = joint.get("name"), joint.get("type")
         where = describe(joint)
@@ -224,3 +227,11 @@ def _check_joints(root, source: str) -> None:
                     source,
                     where,
                 )
+            if (lower or [0.0])[0] == (upper or [0.0])[0]:
+                no_range.append(name)
+    if no_range:
+        warnings.warn(
+            f"{source}: joints {no_range} have a <limit> without a range (lower = upper, or not given: read as 0): "
+            "they are treated as unlimited; give lower and upper to limit them",
+            stacklevel=4,
+        )
