@@ -294,3 +294,44 @@ def test_unitless_angle_beyond_a_turn_warns(capsys):
     assert "did you mean 33deg" in captured.err
     # read as 33 rad, the same orientation as 33 rad less five whole turns, to which it is reduced
     assert json.loads(captured.out)["pose"]["theta"] == pytest.approx(33.0 - 5 * 2 * np.pi)  # 90.76 deg
+
+
+def _strict_json(text: str):
+    """JSON as strict parsers read it: NaN and Infinity are no JSON."""
+
+    def refuse(constant):
+        raise ValueError(f"not JSON: {constant}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_json_of_a_sweep_where_no_cell_is_ok_is_strict(capsys, tmp_path):
+    grid = ["--grid", "z=100mm:200mm:3", "--grid", "theta=0:40deg:3", "--grid", "psi=0:360deg:3"]
+    assert main(["sweep", RPS, *grid, "-o", str(tmp_path / "none.nc"), "--json", "--no-progress"]) == 0
+    out = _strict_json(capsys.readouterr().out)
+    assert out["mean_kappa"] is None and out["worst_kappa"] is None and out["gci"] is None
+    assert "ok" not in out["status"]
+
+
+def test_view_takes_a_zarr_sweep_and_checks_its_page_path_first(capsys, tmp_path):
+    grid = ["--grid", "z=536.4mm:736.4mm:2", "--grid", "theta=0:40deg:3", "--grid", "psi=0:360deg:4"]
+    store = tmp_path / "sweep.zarr"
+    assert main(["sweep", RPS, *grid, "-o", str(store), "--no-progress"]) == 0
+    page = tmp_path / "page.html"
+    assert main(["view", RPS, "--sweep", str(store), "--html", str(page)]) == 0
+    ds = pkm_dhj.workspace.open_sweep(str(store))
+    assert ds["kappa"].shape == (2, 3, 4) and page.stat().st_size > 0
+    capsys.readouterr()
+    assert main(["view", RPS, "--sweep", str(store), "--html", str(tmp_path / "no" / "page.html")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"pkm-dhj: error: {tmp_path / 'no' / 'page.html'}: the folder") and "does not exist" in err
+    assert main(["sweep", RPS, *grid, "-o", str(tmp_path / "x.txt")]) == 2
+    assert "unknown format 'txt'; use one of nc, zarr" in capsys.readouterr().err
+
+
+def test_view_of_a_pose_past_the_limits_with_no_limits(capsys, tmp_path):
+    pose = ["--pose", "z=2m", "theta=0", "psi=0"]
+    assert main(["view", RPS, *pose, "--html", str(tmp_path / "a.html")]) == 2
+    assert "use --no-limits to ignore them" in capsys.readouterr().err
+    assert main(["view", RPS, *pose, "--no-limits", "--html", str(tmp_path / "a.html")]) == 0
+    assert (tmp_path / "a.html").stat().st_size > 0

@@ -581,3 +581,44 @@ def test_readme_failure_behaviour_states_the_limits():
         assert figure in section, figure
     for status in ("`0`", "`2`", "`130`", "`143`"):
         assert status in section, status
+
+
+def test_limits_without_a_range_are_unlimited_with_a_warning(model_text, write_urdf):
+    """A <limit> with effort and velocity only (urdfdom reads [0, 0], as CAD exports write it): unlimited, said so."""
+    limit = '<limit lower="-1.57079632679" upper="1.57079632679" effort="1000" velocity="1"/>'
+    path = write_urdf("no_range", edit(model_text("3rps"), limit, '<limit effort="1000" velocity="1"/>'))
+    with pytest.warns(UserWarning, match=r"joints \['leg1_R'\] have a <limit> without a range .* treated as unlimited"):
+        mech = pkm_dhj.load(path)
+    lower, upper = mech.system("inverse").limits
+    k = mech.dof_names.index("leg1_R")
+    assert lower[k] == -np.inf and upper[k] == np.inf
+
+
+def test_names_one_letter_off_get_a_suggestion(capsys, model_text, write_urdf):
+    text = model_text("3rps")
+    path = write_urdf("typo", edit(text, '<pkm:actuated joint="leg3_P"/>', '<pkm:actuated joint="leg3_p"/>'))
+    one_line_error(capsys, ["describe", path], path, "no one-DOF joint named 'leg3_p'; did you mean 'leg3_P'?")
+    path = write_urdf("fixed", edit(text, '<pkm:actuated joint="leg3_P"/>', '<pkm:actuated joint="leg3_tip"/>'))
+    one_line_error(capsys, ["describe", path], path, "no one-DOF joint named 'leg3_tip' ('leg3_tip' is a fixed joint)")
+    path = write_urdf("kind", edit(text, 'name="leg3_S" type="spherical"', 'name="leg3_S" type="sperical"'))
+    one_line_error(capsys, ["describe", path], path, "unknown closure type 'sperical'; did you mean 'spherical'?")
+
+
+def test_a_utf16_file_is_named_as_such(capsys, model_text, tmp_path):
+    path = tmp_path / "utf16.urdf"
+    path.write_bytes(model_text("3rps").encode("utf-16"))
+    one_line_error(capsys, ["describe", path], path, "the file is UTF-16", "save it as UTF-8")
+
+
+@pytest.mark.parametrize(
+    "grid, expected",
+    [
+        (["Z=536.4mm:736.4mm:5", "theta=0:40deg:3", "psi=0"], "unknown coordinate 'Z'; did you mean 'z'?"),
+        (["=1:2:3", "theta=0:40deg:3", "psi=0"], "grid '=1:2:3': no coordinate name"),
+        (["z=0.6", "z=0.7", "theta=0", "psi=0"], "got z z theta psi: given twice: z"),
+        (["x=0", "theta=0", "psi=0"], "got x theta psi: missing z; not task coordinates: x"),
+    ],
+)
+def test_grid_names_say_what_is_wrong(capsys, tmp_path, grid, expected):
+    argv = ["sweep", RPS, *[a for g in grid for a in ("--grid", g)], "-o", tmp_path / "g.nc"]
+    one_line_error(capsys, argv, "3rps.urdf", expected)

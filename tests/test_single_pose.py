@@ -226,7 +226,8 @@ def test_messages_name_the_pose(mechanisms):
     with pytest.raises(pkm_dhj.CoordinateError, match="missing psi"):
         pkm_dhj.solve_pose(mech, z=0.6, theta=0.1)
     with pytest.raises(
-        pkm_dhj.JointLimitError, match=rf"^{named}: actuator values leg1_P=0\.9, leg2_P=0\.9, leg3_P=0\.9 "
+        pkm_dhj.JointLimitError,
+        match=rf"^{named}: actuator value leg1_P=0\.9 m is outside the joint's URDF limits \[-0\.4, 0\.4\] m",
     ):
         pkm_dhj.solve_forward(mech, **{n: 0.9 for n in mech.actuator_names})
 

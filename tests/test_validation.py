@@ -17,6 +17,7 @@ import pkm_dhj
 from pkm_dhj import (
     ClosureError,
     CoordinateError,
+    JointLimitError,
     MixedActuationError,
     MobilityError,
     ModelError,
@@ -449,7 +450,7 @@ def test_wrong_task_and_actuator_names(mechanisms):
     with pytest.raises(CoordinateError) as info:
         pkm_dhj.solve_forward(mech, leg1_P=0.0, leg2_P=0.0, leg3_R=0.0)
     message = str(info.value)
-    assert "leg1_P leg2_P leg3_P" in message and "leg3_R" in message and "['leg3_P']" in message
+    assert message.endswith("the actuators are leg1_P leg2_P leg3_P; missing leg3_P; not actuators: leg3_R")
 
 
 # ---------------------------------------------------------------------------
@@ -498,13 +499,15 @@ def test_unreachable_forward_problem(mechanisms):
     """Leg 1 three metres longer than legs 2 and 3: no triangle closes."""
     mech = mechanisms["3rps"]
     with pytest.raises(UnreachablePoseError) as info:
-        pkm_dhj.solve_forward(mech, leg1_P=3.0, leg2_P=0.0, leg3_P=0.0)
+        pkm_dhj.solve_forward(mech, check_limits=False, leg1_P=3.0, leg2_P=0.0, leg3_P=0.0)
     exc = info.value
     message = str(exc)
     assert exc.closure in {"leg1_S", "leg2_S", "leg3_S"}
     assert exc.residual > 0.1  # metres: the legs miss the platform by a lot
     assert f"closure '{exc.closure}'" in message and f"{exc.residual:.3g}" in message
     assert "3rps" in message and mech.source in message and "leg1_P=3" in message
+    with pytest.raises(JointLimitError, match=r"actuator value leg1_P=3 m is outside the joint's URDF limits"):
+        pkm_dhj.solve_forward(mech, leg1_P=3.0, leg2_P=0.0, leg3_P=0.0)  # (before any solve: no pose has it)
 
 
 @pytest.fixture

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import json
 import math
 import sys
 from typing import TYPE_CHECKING
@@ -19,6 +18,7 @@ from . import study_cli
 from .cli_inputs import (  # noqa: F401
     MAX_CSV_FIELD,
     _image_formats,
+    json_text,
     parse_length,
     parse_values,
     port_number,
@@ -146,6 +146,7 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--html", help="write a self-contained HTML file of the scene and exit")
     p.add_argument("--open", action="store_true", help="open the page in the default browser")
     p.add_argument("--port", type=port_number, default=None, help="web port of the meshcat server (on 127.0.0.1)")
+    p.add_argument("--no-limits", action="store_true", help="ignore the URDF joint limits (of --pose)")
     study_cli.add_parsers(sub, model_arg, dhj_args)
     sub.add_parser("compile", help="compile the numba kernels now (once per installation), or load them from the cache")
     return parser
@@ -279,14 +280,14 @@ def cmd_describe(args) -> int:
     from . import describe
 
     mech = load_model(args)
-    print(json.dumps(describe.report(mech), indent=2) if args.json else describe.text(mech))
+    print(json_text(describe.report(mech)) if args.json else describe.text(mech))
     return 0
 
 
 def cmd_solve(args) -> int:
     conf = _solve(load_model(args), args)
     if args.json:
-        print(json.dumps(solution_fields(conf), indent=2))
+        print(json_text(solution_fields(conf)))
     else:
         _print_table(_pose_rows(conf))
     return 0
@@ -315,7 +316,7 @@ def cmd_kappa(args) -> int:
         }
     )
     if args.json:
-        print(json.dumps(out, indent=2))
+        print(json_text(out))
         return 0
     rows = _pose_rows(conf)
     rows += [
@@ -352,7 +353,8 @@ def cmd_sweep(args) -> int:
     if str(args.output).lower().rstrip("/").endswith(".zarr"):
         return study_cli.sweep_to_zarr(args)
     study_cli.refuse_store_options(args)
-    check_output(args.output, ("nc",), inputs=(args.model, args.poses))
+    # (a .zarr output is streamed above; it is named here as the other format of grid sweeps)
+    check_output(args.output, ("nc",) if args.poses else ("nc", "zarr"), inputs=(args.model, args.poses))
     axes = [_in_file(args.model, parse_axis, text) for text in args.grid] if args.grid else None
     warn_unitless(args.grid, "grid")
     mech = load_model(args)
@@ -369,7 +371,7 @@ def cmd_sweep(args) -> int:
     counts = np.bincount(np.asarray(ds["status"].values).ravel(), minlength=len(STATUS))
     summary = {"output": args.output, **merit, "status": {s: int(c) for s, c in zip(STATUS, counts) if c}}
     if args.json:
-        print(json.dumps(summary, indent=2))
+        print(json_text(summary))
     else:
         wrote = ("wrote", f"{args.output} ({merit['cells']} poses, dims {' x '.join(ds['kappa'].dims)})")
         _print_table([wrote, *sweep_merit_rows(merit, summary["status"])])
@@ -436,6 +438,8 @@ def cmd_plot(args) -> int:
 def cmd_view(args) -> int:
     from . import viewer
 
+    if args.html is not None:
+        check_output(args.html, ("html", "htm"), inputs=(args.model, args.sweep))
     return (
         viewer.view(
             args.model,
@@ -445,6 +449,7 @@ def cmd_view(args) -> int:
             open_browser=args.open,
             port=args.port,
             model_options=model_options(args),
+            check_limits=not args.no_limits,
         )
         or 0
     )

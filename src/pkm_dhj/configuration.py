@@ -320,15 +320,37 @@ def solve_forward(
     missing = [n for n in names if n not in actuators]
     extra = [n for n in actuators if n not in names]
     if missing or extra:
-        raise CoordinateError(f"{mech.label}: actuators are {' '.join(names)}; missing {missing}, unknown {extra}")
+        problems = ([f"missing {' '.join(missing)}"] if missing else []) + (
+            [f"not actuators: {' '.join(extra)}"] if extra else []
+        )
+        raise CoordinateError(f"{mech.label}: the actuators are {' '.join(names)}; {'; '.join(problems)}")
     values = np.array([[float(actuators[n]) for n in names]])
     if not np.all(np.isfinite(values)):
         raise CoordinateError(f"{mech.label}: actuator values must be finite, got {actuators}")
+    if check_limits:
+        _check_actuator_limits(mech, values[0])
 
     def text() -> str:  # numbers only (checked above), formatted only for an error message
         return "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items())
 
     return _solve_one(mech, "forward", values, start, text, check_limits)
+
+
+def _check_actuator_limits(mech: Mechanism, values: np.ndarray) -> None:
+    """Refuse an actuator value outside its joint's URDF limits (no pose has it; the solver would only fail)."""
+    lower, upper = system(mech, "forward").limits
+    for k, name in enumerate(mech.actuator_names):
+        d = mech.dof_names.index(name)
+        if not lower[d] <= values[k] <= upper[d]:
+            unit = "m" if mech.kinematics.dof_kind[d] == PRISMATIC else "rad"
+            raise JointLimitError(
+                f"{mech.label}: actuator value {name}={values[k]:.6g} {unit} is outside the joint's URDF limits "
+                f"[{lower[d]:.6g}, {upper[d]:.6g}] {unit}",
+                name,
+                float(values[k]),
+                float(lower[d]),
+                float(upper[d]),
+            )
 
 
 def _solve_one(

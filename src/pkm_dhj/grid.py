@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .errors import CoordinateError
+from .errors import CoordinateError, nearest
 from .units import coordinate_kind, parse_kind, parse_quantity, unit_of, value_problem
 
 if TYPE_CHECKING:
@@ -35,6 +35,12 @@ def parse_axis(text: str) -> Axis:
         raise CoordinateError(f"grid '{text}' must look like NAME=START:STOP:COUNT, e.g. z=536.4mm:736.4mm:21")
     name, spec = text.split("=", 1)
     name = name.strip()
+    known = coordinate_names()
+    if name not in known:
+        near = nearest(name, known, cutoff=0.5)
+        guess = f"did you mean '{near}'? " if near else ""
+        what = f"unknown coordinate '{name}'" if name else "no coordinate name"
+        raise CoordinateError(f"grid '{text}': {what}; {guess}task coordinates are among {' '.join(known)}")
     try:
         if ":" in spec:
             parts = spec.split(":")
@@ -100,10 +106,26 @@ def check_axes(mech: Mechanism, axes: list[Axis]) -> None:
             if problem is not None:
                 raise CoordinateError(f"{mech.source}: grid axis {a.name}: {problem}")
     if sorted(names) != sorted(mech.task):
+        twice = sorted({n for n in names if names.count(n) > 1})
+        problems = (
+            [f"missing {' '.join(n for n in mech.task if n not in names)}"] if set(mech.task) - set(names) else []
+        )
+        problems += [f"not task coordinates: {' '.join(n for n in names if n not in mech.task)}"] * bool(
+            set(names) - set(mech.task)
+        )
+        problems += [f"given twice: {' '.join(twice)}"] * bool(twice)
         raise CoordinateError(
             f"{mech.label}: a sweep grid needs one axis for each task coordinate ({' '.join(mech.task)}); "
-            f"got {' '.join(names) or 'none'}"
+            f"got {' '.join(names) or 'none'}: {'; '.join(problems)}"
         )
+
+
+def coordinate_names() -> tuple[str, ...]:
+    """Every name a task coordinate can have: x y z and the angles of each orientation convention."""
+    from .rotations import ORIENTATIONS
+
+    angles = [a for names in ORIENTATIONS.values() for a in names]
+    return ("x", "y", "z", *dict.fromkeys(angles))
 
 
 __all__ = ["Axis", "parse_axis", "check_axes"]

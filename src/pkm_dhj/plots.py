@@ -19,7 +19,19 @@ yaw = 0°``).  Positions are drawn in mm, angles in degrees.
 Colours come from :mod:`pkm_dhj.colours`, as in the browser viewer: the same
 colour scale (viridis, linear, or log when kappa spans more than a factor of
 100), and failed cells (status other than ok) in :data:`~pkm_dhj.colours.FAILED_RGB`,
-with a legend entry and a count in the panel titles.
+with a legend entry and a count in the panel titles.  When no cell shown is ok
+there is no colour bar (nothing to scale): the figure's title says so and which
+statuses the cells have (``no cell is ok: every cell is joint-limit (27 cells)``),
+and a warning repeats it (``pkm-dhj plot`` prints it).
+
+A coarse tilt disc (psi more than 45° apart, or a single theta or psi) is drawn
+cell by cell, each pose's cell an annular sector up to half-way to its
+neighbours (failed cells tinted in the failed colour); finer ones are drawn
+smoothly (Gouraud shading) with contour lines.
+
+The figure's and the panels' titles are wrapped to the space they have,
+measured on the rendered text: never cut at the figure's edges, whatever the
+number of panels.
 
 Texts are drawn as given: a ``$`` (the J_pa rows are named ``$1,10``) is never
 read as matplotlib math text.
@@ -29,6 +41,7 @@ from __future__ import annotations
 
 import functools
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -38,6 +51,9 @@ from .colours import DEFAULT_CMAP, FAILED_RGB, ColourScale, Scale, colour_scale
 DPI = 130
 PANEL_SIZE = (4.2, 4.4)  # [in]
 FAILED_MARKER_SIZE = 6
+COARSE_PSI_STEP = math.radians(45.0)  # tilt discs with psi further apart than this are drawn cell by cell
+ARC_STEP = math.radians(2.0)  # the arcs of a coarse disc's cells are drawn in steps of at most this
+TITLE_MARGIN = 0.02  # share of the figure's width kept free of titles at each side
 KAPPA_LABEL = "kappa(J_pa) [-]"
 
 
@@ -118,6 +134,91 @@ def _panel_title(fixed: str, failed: int) -> str:
     return text
 
 
+def _status_names(ds) -> list[str]:
+    names = str(ds["status"].attrs.get("flag_meanings", "")).split()
+    if not names:
+        from .analysis import STATUS
+
+        names = list(STATUS)
+    return names
+
+
+def _status_counts(ds, status: np.ndarray) -> str:
+    """``"every cell is joint-limit"`` or ``"20 joint-limit, 7 unreachable"`` (most first)."""
+    names = _status_names(ds)
+    codes, counts = np.unique(np.asarray(status).ravel(), return_counts=True)
+    named = [(int(c), names[int(k)] if 0 <= int(k) < len(names) else f"status {int(k)}") for k, c in zip(codes, counts)]
+    named.sort(key=lambda item: -item[0])
+    if len(named) == 1:
+        return f"every cell is {named[0][1]}"
+    return ", ".join(f"{c} {name}" for c, name in named)
+
+
+def _no_ok_note(ds, shown_status: np.ndarray, shown_kappa: np.ndarray) -> str | None:
+    """The note of a figure without a single ok cell shown (None when some cell shown has a kappa)."""
+    if ((np.asarray(shown_status) == 0) & np.isfinite(shown_kappa)).any():
+        return None
+    status = np.asarray(ds["status"].values)
+    n = int(status.size)
+    if not ((status == 0) & np.isfinite(np.asarray(ds["kappa"].values, float))).any():
+        return f"no cell is ok: {_status_counts(ds, status)} ({n} cells)"
+    shown = int(np.asarray(shown_status).size)
+    return f"no cell shown is ok: {_status_counts(ds, shown_status)} ({shown} of {n} cells shown)"
+
+
+def _text_width(renderer, text: str, props) -> float:
+    return renderer.get_text_width_height_descent(text, props, ismath=False)[0]
+
+
+def _wrap_to(renderer, text: str, props, width: float) -> str:
+    """``text`` with each of its lines broken at spaces (a word too long at characters) to fit ``width`` pixels."""
+    out: list[str] = []
+    for paragraph in text.split("\n"):
+        line = ""
+        for word in paragraph.split(" "):
+            candidate = f"{line} {word}" if line else word
+            if _text_width(renderer, candidate, props) <= width or not candidate:
+                line = candidate
+                continue
+            if line:
+                out.append(line)
+            line = word
+            while len(line) > 1 and _text_width(renderer, line, props) > width:  # one word wider than the room
+                cut = len(line) - 1
+                while cut > 1 and _text_width(renderer, line[:cut], props) > width:
+                    cut -= 1
+                out.append(line[:cut])
+                line = line[cut:]
+        out.append(line)
+    return "\n".join(out)
+
+
+def _fit_titles(fig) -> None:
+    """Wrap the figure's title to its width and each panel's title to the room about its panel.
+
+    The layout is made first (constrained layout places the panels), then each
+    title's lines are measured with the renderer: a panel's title may take the
+    width about its panel's centre up to half-way to the next panel and to the
+    figure's margins.
+    """
+    renderer = fig.canvas.get_renderer()
+    fig.draw_without_rendering()
+    width = fig.bbox.width
+    margin = TITLE_MARGIN * width
+    suptitle = getattr(fig, "_suptitle", None)
+    if suptitle is not None and suptitle.get_text():
+        suptitle.set_text(_wrap_to(renderer, suptitle.get_text(), suptitle.get_fontproperties(), width - 2 * margin))
+    titled = [ax for ax in fig.axes if ax.get_title()]
+    centres = [0.5 * (ax.bbox.x0 + ax.bbox.x1) for ax in titled]
+    for ax, centre in zip(titled, centres, strict=True):
+        half = min(centre - margin, width - margin - centre)
+        for other in centres:
+            if other != centre:
+                half = min(half, 0.5 * abs(other - centre) - 0.5 * margin)
+        title = ax.title
+        title.set_text(_wrap_to(renderer, title.get_text(), title.get_fontproperties(), max(2 * half, 0.1 * width)))
+
+
 # ----- panels --------------------------------------------------------------------
 
 
@@ -167,28 +268,39 @@ def _contour(ax, X, Y, kappa: np.ndarray, scale: ColourScale, clip=None) -> None
         lines.set_clip_path(clip)
 
 
-def _failed(ax, X, Y, failed: np.ndarray) -> int:
+def _failed(ax, X, Y, failed: np.ndarray, size: float = FAILED_MARKER_SIZE) -> int:
     """Mark the failed cells of a panel; returns how many."""
     if failed.any():
-        ax.scatter(X[failed], Y[failed], s=FAILED_MARKER_SIZE, color=FAILED_RGB, zorder=3)
+        ax.scatter(X[failed], Y[failed], s=size, color=FAILED_RGB, zorder=3)
     return int(failed.sum())
 
 
-def _finish(fig, axes, mesh, scale: ColourScale, ds, any_failed: bool, path):
-    cbar = fig.colorbar(mesh, ax=list(axes), shrink=0.85)
-    label = KAPPA_LABEL if ds.attrs.get("dimensionless", 1) else f"{KAPPA_LABEL} (J_pa in {ds.attrs.get('J_pa_units')})"
-    cbar.set_label(label + (", log scale" if scale.log else ""))
-    if scale.log:  # plain tick labels (1, 10, 100): matplotlib's default ones are math text, shown here as written
-        from matplotlib.ticker import LogFormatter
+def _finish(fig, axes, mesh, scale: ColourScale, ds, any_failed: bool, path, note: str | None = None):
+    """Colour bar (none when ``note``: no cell shown is ok), failed-cell legend, title and note; saves to ``path``."""
+    if note is None:
+        cbar = fig.colorbar(mesh, ax=list(axes), shrink=0.85)
+        units = ds.attrs.get("J_pa_units")
+        label = KAPPA_LABEL if ds.attrs.get("dimensionless", 1) else f"{KAPPA_LABEL} (J_pa in {units})"
+        cbar.set_label(label + (", log scale" if scale.log else ""))
+        if scale.log:  # plain tick labels (1, 10, 100): matplotlib's default ones are math text, shown as written
+            from matplotlib.ticker import LogFormatter
 
-        cbar.ax.yaxis.set_major_formatter(LogFormatter())
-        cbar.ax.yaxis.set_minor_formatter(LogFormatter(labelOnlyBase=False))
+            cbar.ax.yaxis.set_major_formatter(LogFormatter())
+            cbar.ax.yaxis.set_minor_formatter(LogFormatter(labelOnlyBase=False))
     if any_failed:
         from matplotlib.lines import Line2D
 
         marker = Line2D([], [], ls="none", marker="o", markersize=4, color=FAILED_RGB, label="failed cell (no kappa)")
         fig.legend(handles=[marker], loc="outside lower left", fontsize="small", frameon=False)
-    fig.suptitle(_title(ds))
+    return _titled(fig, ds, path, note)
+
+
+def _titled(fig, ds, path, note: str | None):
+    """The figure's title (and the note, on a line of its own, warned about too), wrapped; saved to ``path``."""
+    fig.suptitle(_title(ds) + (f"\n{note}" if note else ""))
+    if note:
+        warnings.warn(f"{ds.attrs.get('model_name', '?')} sweep: {note}; the figure shows where they are", stacklevel=3)
+    _fit_titles(fig)
     if path is not None:
         save_figure(fig, path)
     return fig
@@ -220,25 +332,113 @@ def plot_tilt_disc(ds, path=None, z_panels: int = 3, figsize=None, cmap: str = D
     plt = _pyplot()
     d, extra = _extra_fixed(ds, {"z", "theta", "psi"})
     cut = _Panels(d, ("theta", "psi"), z_panels)
-    theta, psi = np.degrees(d["theta"].values), d["psi"].values
+    theta, psi = np.degrees(np.asarray(d["theta"].values, float)), np.asarray(d["psi"].values, float)
     T, P = np.meshgrid(theta, psi, indexing="ij")
     X, Y = T * np.cos(P), T * np.sin(P)
     colours = colour_scale(cut.kappa[cut.indices], cmap, scale)
+    note = _no_ok_note(d, cut.status[cut.indices], cut.kappa[cut.indices])
+    cells = _DiscCells(theta, psi) if _coarse_disc(theta, psi) else None
     fig, axes = _figure(plt, len(cut.indices), figsize)
     mesh, any_failed = None, False
     for ax, k in zip(axes[0], cut.indices, strict=True):
-        failed = _failed(ax, X, Y, cut.status[k] != 0)
+        if cells is None:
+            failed = _failed(ax, X, Y, cut.status[k] != 0)
+            mesh = ax.pcolormesh(
+                X, Y, np.ma.masked_invalid(cut.kappa[k]), shading="gouraud", cmap=colours.cmap, norm=colours.norm()
+            )
+            _contour(ax, X, Y, cut.kappa[k], colours)
+        else:
+            mesh = cells.draw(ax, cut.kappa[k], colours)
+            failed = _failed(ax, X, Y, cut.status[k] != 0, size=3 * FAILED_MARKER_SIZE)
         any_failed |= failed > 0
-        mesh = ax.pcolormesh(
-            X, Y, np.ma.masked_invalid(cut.kappa[k]), shading="gouraud", cmap=colours.cmap, norm=colours.norm()
-        )
-        _contour(ax, X, Y, cut.kappa[k], colours)
         ax.set_aspect("equal")
         ax.set_xlabel("theta_x = theta cos psi [deg]")
         ax.set_ylabel("theta_y = theta sin psi [deg]")
         fixed = ", ".join(t for t in (cut.fixed(k), *(_value_text(d, n, d[n].values) for n in extra)) if t)
         ax.set_title(_panel_title(fixed, failed))
-    return _finish(fig, axes[0], mesh, colours, ds, any_failed, path)
+    return _finish(fig, axes[0], mesh, colours, ds, any_failed, path, note)
+
+
+def _coarse_disc(theta_deg: np.ndarray, psi: np.ndarray) -> bool:
+    """Whether a tilt disc is too coarse for a smooth (Gouraud) map: one theta or psi, or psi over 45° apart.
+
+    With psi = 0, 180, 360° every pose lies on the theta_x axis: a smooth map
+    has no area there (and its y axis collapses to rounding errors).
+    """
+    if theta_deg.size < 2 or psi.size < 2:
+        return True
+    return bool(np.max(np.diff(np.sort(psi))) > COARSE_PSI_STEP + 1e-9)
+
+
+def _cell_edges(values: np.ndarray, lower: float | None = None, period: float | None = None) -> np.ndarray:
+    """Edges (n + 1) of the cells about sorted ``values``: half-way to each neighbour, half a step past the ends.
+
+    ``lower`` clips the first edge (theta >= 0).  With a ``period`` (psi), the
+    end cells reach at most half-way across the rest of the turn, and not past
+    the ends when the values span a whole turn (0 and 360° are one direction:
+    their two half-cells make its cell).
+    """
+    v = np.asarray(values, float)
+    if v.size == 1:
+        half = period / 8 if period else (0.25 * abs(float(v[0])) or 1.0)
+        edges = np.array([v[0] - half, v[0] + half])
+    else:
+        first, last = v[1] - v[0], v[-1] - v[-2]
+        start, stop = v[0] - first / 2, v[-1] + last / 2
+        if period is not None:
+            gap = max(period - (v[-1] - v[0]), 0.0)
+            if gap < (first + last) / 2:
+                start, stop = v[0] - gap * first / (first + last), v[-1] + gap * last / (first + last)
+        edges = np.concatenate([[start], (v[1:] + v[:-1]) / 2, [stop]])
+    if lower is not None:
+        edges = np.maximum(edges, lower)
+    return edges
+
+
+class _DiscCells:
+    """A coarse tilt disc drawn cell by cell: each pose's cell an annular sector (theta in degrees, psi in rad)."""
+
+    def __init__(self, theta_deg: np.ndarray, psi: np.ndarray):
+        self.theta_order, self.psi_order = np.argsort(theta_deg), np.argsort(psi)
+        t, p = theta_deg[self.theta_order], psi[self.psi_order]
+        self.theta_edges = _cell_edges(t, lower=0.0)
+        self.psi_edges = _cell_edges(p, period=2 * math.pi)
+        self.closed = bool(self.psi_edges[-1] - self.psi_edges[0] >= 2 * math.pi - 1e-9)
+        fine, column = [self.psi_edges[0]], []
+        for j in range(p.size):  # each cell's arc in steps of at most ARC_STEP
+            n = max(1, math.ceil((self.psi_edges[j + 1] - self.psi_edges[j]) / ARC_STEP))
+            fine.extend(np.linspace(self.psi_edges[j], self.psi_edges[j + 1], n + 1)[1:])
+            column.extend([j] * n)
+        self.column = np.array(column)
+        R, F = np.meshgrid(self.theta_edges, np.array(fine), indexing="ij")
+        self.X, self.Y = R * np.cos(F), R * np.sin(F)
+
+    def draw(self, ax, kappa: np.ndarray, colours: ColourScale):
+        """The cells of one panel (kappa over (theta, psi)), their edges and the axis limits; returns the mesh."""
+        import matplotlib
+        from matplotlib.collections import LineCollection
+
+        values = np.asarray(kappa, float)[np.ix_(self.theta_order, self.psi_order)][:, self.column]
+        tint = tuple(0.78 + 0.22 * c for c in FAILED_RGB)  # failed cells: the failed colour, pale (opaque: no seams)
+        cmap = matplotlib.colormaps[colours.cmap].with_extremes(bad=tint)
+        mesh = ax.pcolormesh(
+            self.X, self.Y, np.ma.masked_invalid(values), shading="flat", cmap=cmap, norm=colours.norm()
+        )
+        arcs = np.linspace(self.psi_edges[0], self.psi_edges[-1], 2 + int(np.ptp(self.psi_edges) / ARC_STEP))
+        lines = [np.column_stack([r * np.cos(arcs), r * np.sin(arcs)]) for r in self.theta_edges if r > 0]
+        rays = self.psi_edges if not self.closed else self.psi_edges[1:-1]
+        inner = self.theta_edges[1] if self.theta_edges.size > 2 and self.theta_edges[0] == 0 else self.theta_edges[0]
+        inner = min(inner, self.theta_edges[-1])
+        outer = self.theta_edges[-1]
+        lines += [
+            np.array([[inner * math.cos(a), inner * math.sin(a)], [outer * math.cos(a), outer * math.sin(a)]])
+            for a in rays
+        ]
+        ax.add_collection(LineCollection(lines, colors="0.35", linewidths=0.6, zorder=2))
+        pad = 0.04 * outer
+        ax.set_xlim(self.X.min() - pad, self.X.max() + pad)
+        ax.set_ylim(self.Y.min() - pad, self.Y.max() + pad)
+        return mesh
 
 
 @_plain_text
@@ -269,6 +469,7 @@ def plot_xy_maps(
     kappa = cut.kappa.copy()
     kappa[:, ~near] = np.nan  # cells just outside the cylinder are kept to draw up to its edge
     colours = colour_scale(np.where(inside, kappa, np.nan)[cut.indices], cmap, scale)
+    note = _no_ok_note(d, cut.status[cut.indices][:, inside], np.where(inside, kappa, np.nan)[cut.indices][:, inside])
     fig, axes = _figure(plt, len(cut.indices), figsize)
     mesh, any_failed = None, False
     for ax, k in zip(axes[0], cut.indices, strict=True):
@@ -288,7 +489,7 @@ def plot_xy_maps(
         ax.set_ylabel("y of O' [mm]")
         fixed = ", ".join(t for t in (cut.fixed(k), *(_value_text(d, n, d[n].values) for n in extra)) if t)
         ax.set_title(_panel_title(fixed, failed))
-    return _finish(fig, axes[0], mesh, colours, ds, any_failed, path)
+    return _finish(fig, axes[0], mesh, colours, ds, any_failed, path, note)
 
 
 @_plain_text
@@ -308,11 +509,13 @@ def plot_slices(ds, path=None, panels: int = 3, cmap: str = DEFAULT_CMAP, scale:
     a, b = varying[:2]
     # the panels go along the next coordinate that varies; any further one is held at its middle value (named in
     # the titles): the panels then differ in one coordinate only
+    whole = ds
     ds = ds.isel({name: slice(sizes[name] // 2, sizes[name] // 2 + 1) for name in varying[3:]})
     cut = _Panels(ds, (a, b), panels)
     (fa, _), (fb, _) = _display(ds, a), _display(ds, b)
     A, B = np.meshgrid(fa * ds[a].values, fb * ds[b].values, indexing="ij")
     colours = colour_scale(cut.kappa[cut.indices], cmap, scale)
+    note = _no_ok_note(whole, cut.status[cut.indices], cut.kappa[cut.indices])
     fig, axes = _figure(plt, len(cut.indices), None)
     mesh, any_failed = None, False
     for ax, k in zip(axes[0], cut.indices, strict=True):
@@ -324,7 +527,7 @@ def plot_slices(ds, path=None, panels: int = 3, cmap: str = DEFAULT_CMAP, scale:
         ax.set_xlabel(_axis_label(ds, a))
         ax.set_ylabel(_axis_label(ds, b))
         ax.set_title(_panel_title(cut.fixed(k), failed))
-    return _finish(fig, axes[0], mesh, colours, ds, any_failed, path)
+    return _finish(fig, axes[0], mesh, colours, ds, any_failed, path, note)
 
 
 def _plot_line(plt, ds, name: str, path):
@@ -351,10 +554,7 @@ def _plot_line(plt, ds, name: str, path):
     ax.set_xlabel(_axis_label(ds, name))
     ax.set_ylabel(KAPPA_LABEL)
     ax.set_title(_panel_title(", ".join(_value_text(d, n, d[n].values) for n in others), int(failed.sum())))
-    fig.suptitle(_title(ds))
-    if path is not None:
-        save_figure(fig, path)
-    return fig
+    return _titled(fig, ds, path, _no_ok_note(ds, np.asarray(d["status"].values), kappa))
 
 
 def plot_sweep(
@@ -429,6 +629,7 @@ def plot_study(ds, path=None, cmap: str = DEFAULT_CMAP):
         best_text = f"best (largest GCI, marked): {design}, GCI {float(gci[best]):.4g}"
     held = ", ".join(_value_text(ds, n, ds[n].values[i]) for n, i in fixed.items())
     fig.suptitle(f"design study of {ds.attrs.get('model_name', '?')}: {best_text}" + (f"\n({held})" if held else ""))
+    _fit_titles(fig)
     if path is not None:
         save_figure(fig, path)
     return fig

@@ -146,7 +146,8 @@ def _close_netcdf_files() -> None:
 
 
 def open_sweep(path):
-    """Open a saved sweep as an ``xarray.Dataset`` (loaded into memory), checked by :func:`check_sweep`.
+    """Open a saved sweep (NetCDF, or a finished Zarr store) as an ``xarray.Dataset`` (loaded into memory),
+    checked by :func:`check_sweep`.
 
     Raises:
         SweepFileError: naming the file: missing, unreadable, not a sweep, or damaged.
@@ -157,6 +158,8 @@ def open_sweep(path):
 
     if not os.path.exists(path):
         raise SweepFileError("no such sweep file", str(path))
+    if os.path.isdir(path):  # a Zarr store streamed by 'pkm-dhj sweep -o NAME.zarr'
+        return _open_sweep_store(path)
     read = _read_in_a_child(path)
     if isinstance(read, str):
         raise SweepFileError(f"cannot read it as a sweep: the file is damaged ({read})", str(path))
@@ -177,6 +180,19 @@ def open_sweep(path):
         text = " ".join(str(exc).split())[:300] or type(exc).__name__
         message = f"cannot read it as a sweep (NetCDF written by 'pkm-dhj sweep'): {text}"
         raise SweepFileError(message, str(path)) from None
+    check_sweep(ds, str(path))
+    return ds
+
+
+def _open_sweep_store(path):
+    """A finished Zarr store of a sweep, loaded and checked as a NetCDF sweep is."""
+    from .errors import SweepFileError
+    from .stores import FINGERPRINT, open_store
+
+    ds = open_store(path)
+    if ds.attrs[FINGERPRINT].get("kind") != "sweep":
+        raise SweepFileError("is a design study's store, not a sweep's ('pkm-dhj plot' draws it)", str(path))
+    ds = ds.load()
     check_sweep(ds, str(path))
     return ds
 

@@ -8,14 +8,13 @@ of ``--workers`` / ``--scheduler`` (:mod:`pkm_dhj.engine`).
 
 from __future__ import annotations
 
-import json
 import sys
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
-from .cli_inputs import positive_int
+from .cli_inputs import json_text, positive_int
 from .errors import OptionError
 from .study import BLOCK_POSES, MERITS, Study, best_design, design_text, merits, status_counts
 
@@ -182,7 +181,7 @@ def _design(args, study: Study) -> int:
         else {"design": designs[best], **{k: float(found[k].ravel()[best]) for k in MERITS}},
     }
     if args.json:
-        print(json.dumps(summary, indent=2))
+        print(json_text(summary))
         return 0
     dims = ", ".join([p.name for p in study.params] + [a.name for a in study.axes])  # (" x " reads as axis x)
     rows = [
@@ -258,7 +257,7 @@ def _sweep(args, study: Study) -> int:
         "skipped": count.skipped,
     }
     if args.json:
-        print(json.dumps(summary, indent=2))
+        print(json_text(summary))
         return 0
     from .cli import sweep_merit_rows
 
@@ -344,7 +343,7 @@ def cmd_optimize(args) -> int:
             ],
             "wrote": args.write_best,
         }
-        print(json.dumps(out, indent=2))
+        print(json_text(out))
         return 0
     why = {"gci": "largest GCI", "worst": "smallest worst kappa", "mean": "smallest mean kappa"}[best.objective]
     rows = _merit_rows(best.design, units, best.merits, why)

@@ -57,7 +57,13 @@ def _model_of_sweep(sweep_path, ds) -> str:
 
 
 def build_scene(
-    model_path=None, pose=None, sweep_path=None, port: int | None = None, model_options=None, **options
+    model_path=None,
+    pose=None,
+    sweep_path=None,
+    port: int | None = None,
+    model_options=None,
+    check_limits: bool = True,
+    **options,
 ) -> Scene:
     """The scene of ``pkm-dhj view``: a pose, or a sweep (and, if given, a pose in it).
 
@@ -80,7 +86,7 @@ def build_scene(
             raise OptionError("view needs a model file (argument MODEL), or a sweep that names its model (--sweep)")
         model_path = _model_of_sweep(sweep_path, ds)
     mech = load(model_path, **(model_options or {}))
-    conf = solve_pose(mech, start=None, check_limits=True, **parse_pose(mech, pose)) if pose is not None else None
+    conf = solve_pose(mech, start=None, check_limits=check_limits, **parse_pose(mech, pose)) if pose else None
     if ds is not None:
         return show_sweep(mech, ds, conf=conf, port=port, **options)
     return show_pose(mech, conf, port=port, **options)
@@ -95,6 +101,7 @@ def view(
     port: int | None = None,
     out=None,
     model_options=None,
+    check_limits: bool = True,
 ) -> int:
     """``pkm-dhj view``: serve the scene on 127.0.0.1 until Ctrl-C, or write it as HTML.
 
@@ -107,12 +114,14 @@ def view(
         port: web server port (default: the first free from 7000).
         out: where to print (default: standard output).
         model_options: keyword arguments of :func:`pkm_dhj.load` (platform, task, actuated...).
+        check_limits: refuse a pose that puts a joint outside its URDF limits (``--no-limits``: False).
 
     Returns:
-        the exit status: 0, or 1 when the server stopped by itself.
+        the exit status: 0 (written, or the server stopped by Ctrl-C, its normal end), or 1 when the server
+        stopped by itself.
     """
     out = out if out is not None else sys.stdout
-    scene = build_scene(model_path, pose, sweep_path, port=port, model_options=model_options)
+    scene = build_scene(model_path, pose, sweep_path, port=port, model_options=model_options, check_limits=check_limits)
     try:
         if html is not None:
             path = scene.save_html(html)

@@ -5,6 +5,10 @@ bar of the sweep's :class:`~pkm_dhj.colours.ColourScale` with its range, the
 failed-cell entry in :data:`~pkm_dhj.colours.FAILED_RGB` (the colour of the
 failed points), and notes (what the map shows, the pose shown, how to play the
 animation).
+
+Lines are wrapped to the legend's width as drawn (each candidate line measured
+with the renderer, in its font), after commas or at spaces, so no text runs
+past the legend's box.
 """
 
 from __future__ import annotations
@@ -25,26 +29,69 @@ LEGEND = f"{CAMERA}/legend"
 
 
 LEGEND_DPI = 100
-TITLE_WIDTH = 58  # characters on a line of the legend (title: bold, larger)
-TEXT_WIDTH = 72
+WIDTH = 5.6  # [in] the legend's width
+MARGIN = 0.14  # [in] free on each side of the texts
+FAILED_INDENT = 0.25  # [in] the failed entry's text starts right of its colour swatch
+INDENT = "    "  # the continuation lines of a wrapped line
+FONTS = {"title": (12.5, "bold"), "big": (18, "bold"), "failed": (11, "normal"), "text": (11, "normal")}
 
 
-def _wrap(text: str, width: int) -> list[str]:
-    """A long line cut after commas (the pose's coordinates), or at spaces, to ``width`` characters."""
-    import textwrap
+def _wrap(text: str, fits) -> list[str]:
+    """A long line cut after commas (the pose's coordinates), or at spaces, into lines for which ``fits(line)``.
 
-    if len(text) <= width:
+    Continuation lines are indented; a word longer than a whole line is cut
+    at characters.
+    """
+    if fits(text):
         return [text]
     out, line = [], ""
     for part in text.split(", "):
         candidate = f"{line}, {part}" if line else part
-        if len(candidate) > width and line:
+        if line and not fits(candidate + ","):
             out.append(line + ",")
-            line = "    " + part
+            line = INDENT + part
         else:
             line = candidate
     out.append(line)
-    return [w for piece in out for w in (textwrap.wrap(piece, width, subsequent_indent="    ") or [piece])]
+    return [piece for item in out for piece in _wrap_words(item, fits)]
+
+
+def _wrap_words(text: str, fits) -> list[str]:
+    """``text`` cut at spaces (a too long word at characters) into lines for which ``fits(line)``."""
+    if fits(text):
+        return [text]
+    indent = INDENT if text.startswith(INDENT) else ""
+    out, line = [], indent
+    for word in text[len(indent) :].split(" "):
+        candidate = f"{line} {word}" if line.strip() else line + word
+        if fits(candidate):
+            line = candidate
+            continue
+        if line.strip():
+            out.append(line)
+            line = INDENT
+        line += word
+        while len(line.strip()) > 1 and not fits(line):
+            cut = len(line) - 1
+            while cut > len(INDENT) + 1 and not fits(line[:cut]):
+                cut -= 1
+            out.append(line[:cut])
+            line = INDENT + line[cut:]
+    out.append(line)
+    return out
+
+
+def _measure(renderer, kind: str, room: float):
+    """``fits(text)``: whether ``text`` in the font of a ``kind`` row is at most ``room`` pixels wide."""
+    from matplotlib.font_manager import FontProperties
+
+    size, weight = FONTS[kind]
+    font = FontProperties(size=size, weight=weight)
+
+    def fits(text: str) -> bool:
+        return renderer.get_text_width_height_descent(text, font, ismath=False)[0] <= room
+
+    return fits
 
 
 def legend_png(
@@ -76,18 +123,27 @@ def _figure(title: str, lines: list[str], scale: ColourScale | None, failed: str
     from matplotlib.figure import Figure
     from matplotlib.patches import Rectangle
 
-    width, dpi, margin = 5.6, LEGEND_DPI, 0.14  # [in]
-    rows: list[tuple[str, str, float]] = [("title", t, 0.34) for t in _wrap(title, TITLE_WIDTH)]
+    width, dpi, margin = WIDTH, LEGEND_DPI, MARGIN  # [in]
+    fig = Figure(figsize=(width, 1.0), dpi=dpi, facecolor=(1, 1, 1, 0.9))
+    renderer = FigureCanvasAgg(fig).get_renderer()
+    room = 0.98 * (width - 2 * margin) * dpi  # [px] (a hair kept for rounding)
+
+    def wrapped(kind: str, text: str, indent: float = 0.0) -> list[str]:
+        return _wrap(text, _measure(renderer, kind, room - indent * dpi))
+
+    rows: list[tuple[str, str, float]] = [("title", t, 0.34) for t in wrapped("title", title)]
     if big:
-        rows.append(("big", big, 0.42))
+        rows += [("big", t, 0.42) for t in wrapped("big", big)]
     if scale is not None:
         rows.append(("bar", "", 0.80))
     if failed:
-        rows.append(("failed", failed, 0.27))
-    rows += [("text", part, 0.25) for t in lines for part in _wrap(t, TEXT_WIDTH)]
+        rows += [
+            ("failed" if k == 0 else "failed-more", t, 0.27)
+            for k, t in enumerate(wrapped("failed", failed, FAILED_INDENT))
+        ]
+    rows += [("text", part, 0.25) for t in lines for part in wrapped("text", t)]
     height = 2 * margin + sum(h for *_, h in rows)
-    fig = Figure(figsize=(width, height), dpi=dpi, facecolor=(1, 1, 1, 0.9))
-    FigureCanvasAgg(fig)
+    fig.set_size_inches(width, height)
     fig.patches.append(Rectangle((0, 0), 1, 1, transform=fig.transFigure, fill=False, edgecolor="0.5", lw=2))
 
     def at(x_in: float, y_in: float) -> tuple[float, float]:  # figure fraction of a point, inches from top left
@@ -114,9 +170,9 @@ def _figure(title: str, lines: list[str], scale: ColourScale | None, failed: str
             ax.minorticks_off()
             ax.tick_params(length=3, pad=1)
             fig.text(*at(width / 2, y + 0.54), scale.describe(), fontsize=11, ha="center", va="top")
-        elif kind == "failed":
-            fig.patches.append(
-                Rectangle(
+        elif kind in ("failed", "failed-more"):  # the colour swatch, then the text (further lines under it)
+            if kind == "failed":
+                swatch = Rectangle(
                     at(margin, y + 0.19),
                     0.17 / width,
                     0.17 / height,
@@ -124,8 +180,8 @@ def _figure(title: str, lines: list[str], scale: ColourScale | None, failed: str
                     facecolor=FAILED_RGB,
                     edgecolor="none",
                 )
-            )
-            fig.text(*at(margin + 0.25, y), text, fontsize=11, va="top")
+                fig.patches.append(swatch)
+            fig.text(*at(margin + FAILED_INDENT, y), text, fontsize=11, va="top")
         else:
             fig.text(*at(margin, y), text, fontsize=11, va="top")
         y += h
