@@ -161,3 +161,23 @@ def test_a_store_whose_grid_differs_by_rounding_resumes(uninterrupted, tmp_path,
     assert (summary["computed"], summary["skipped"]) == (0, 63)
     assert main([*ARGV, "-o", str(moved)]) == 2
     assert "holds another study (the grid differs)" in capsys.readouterr().err
+
+
+def test_a_grid_of_too_many_tasks_is_refused_before_any_store(tmp_path, capsys):
+    path = tmp_path / "huge.zarr"
+    huge = ["sweep", MODEL, "--grid", "z=536.4mm:736.4mm:100000", "--grid", "theta=0:40deg:100000"]
+    assert main([*huge, "--grid", "psi=0:360deg:100000", "-o", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "make 70,000,000,000 tasks of 16,384 poses, more than 10,000,000" in err and not path.exists()
+
+
+def test_a_store_larger_than_its_disk_is_refused_before_it_is_created(tmp_path, capsys, monkeypatch):
+    """(The disk's free space is made small: a full disk cannot be had here.)"""
+    import shutil
+
+    real = shutil.disk_usage
+    monkeypatch.setattr(shutil, "disk_usage", lambda p: real(p)._replace(free=1_000_000))
+    path = tmp_path / "big.zarr"
+    assert main([*ARGV, "-o", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "the store would take up to" in err and "GiB are free on its disk" in err and not path.exists()

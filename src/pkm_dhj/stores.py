@@ -105,9 +105,12 @@ class ZarrStore:
         self.study = study
         self.variables, coords, attrs = layout(study)
         want = fingerprint(study, kind)
-        if self.path.exists():
+        self.fresh = not self.path.exists()  # (a new store: no task is done, nothing to read)
+        self.tasks_done = 0  # (as :meth:`done` found them, and counted on as tasks are written)
+        if not self.fresh:
             _check_same(self.path, want)
         else:
+            _check_room(self.path, study, self.variables)
             _create(self.path, self.variables, coords, {**attrs, FINGERPRINT: want}, study.n_designs, study.n_blocks)
         group: Any = zarr.open_group(str(self.path), mode="r+")
         self.arrays: dict[str, Any] = {name: group[name] for name, v in self.variables.items() if v.per_task}
@@ -116,8 +119,12 @@ class ZarrStore:
             raise SweepFileError("the store's task records do not match its study: it is damaged", str(self.path))
 
     def done(self) -> np.ndarray:
-        """Which tasks have their record, (n_designs, n_blocks) booleans."""
-        return ~np.isnan(np.asarray(self.records[...])[..., -1])
+        """Which tasks have their record, (n_designs, n_blocks) booleans (read once: a resume reads every
+        record, a new store none)."""
+        shape = (self.study.n_designs, self.study.n_blocks)
+        found = np.zeros(shape, bool) if self.fresh else ~np.isnan(np.asarray(self.records[...])[..., -1])
+        self.tasks_done = int(found.sum())
+        return found
 
     def write(self, result: BlockResult) -> None:
         """The task's maps, then its record (which marks it done)."""
@@ -125,6 +132,11 @@ class ZarrStore:
         for name, values in result.arrays.items():
             self.arrays[name][region] = values
         self.records[result.design, result.block] = result.sums
+        self.tasks_done += 1
+
+    def progress(self) -> tuple[int, int]:
+        """Tasks done and tasks in all, as this process knows them (:func:`progress_of` reads the store)."""
+        return self.tasks_done, self.study.n_designs * self.study.n_blocks
 
     def finish(self) -> bool:
         """Write the figures of merit and consolidate the metadata once every task is done; whether it is."""
@@ -142,6 +154,22 @@ class ZarrStore:
             warnings.simplefilter("ignore")  # consolidated metadata is not (yet) part of the Zarr 3 spec
             zarr.consolidate_metadata(str(self.path))
         return True
+
+
+def _check_room(path: Path, study: Study, variables: dict[str, Variable]) -> None:
+    """Refuse, before creating it, a store that would not fit on its disk (its arrays uncompressed)."""
+    needed = sum(float(np.prod(v.shape, dtype=np.float64)) * np.dtype(v.dtype).itemsize for v in variables.values())
+    needed += 8.0 * study.n_designs * study.n_blocks * len(SUMS)
+    try:
+        free = float(shutil.disk_usage(path.resolve().parent).free)
+    except OSError:
+        return
+    if needed > free:
+        raise SweepFileError(
+            f"the store would take up to {needed / 2**30:.3g} GiB and {free / 2**30:.3g} GiB are free on its disk; "
+            "use a smaller grid, keep fewer maps (--merits-only), or write it elsewhere",
+            str(path),
+        )
 
 
 def _check_same(path: Path, want: dict) -> None:

@@ -47,6 +47,7 @@ if TYPE_CHECKING:
     from .analysis import DhjSpec
     from .mechanism import Mechanism
 
+MAX_TASKS = 10_000_000  # tasks of one study (each has its record, read on a resume; 1.6e11 poses by default)
 BLOCK_POSES = 16384  # poses of one task (a block of the workspace grid, one chunk of the stored maps)
 MAX_DESIGN_VALUES = 100_000  # values of one design argument
 SUMS = ("sum_inv_kappa", "sum_kappa", "min_kappa", "max_kappa") + tuple(f"count_{s}" for s in STATUS)
@@ -375,7 +376,7 @@ def make_study(
     options = dict(spec_options or {})
     make_spec(mech, **options)  # refuse bad J_pa options before any work
     shape = tuple(len(a.values) for a in axes)
-    return Study(
+    study = Study(
         mech,
         design_axes,
         axes,
@@ -385,6 +386,13 @@ def make_study(
         block_shape(shape, int(block_poses)),
         None if chunk_size is None else int(chunk_size),
     )
+    tasks = study.n_designs * study.n_blocks
+    if tasks > MAX_TASKS:
+        raise OptionError(
+            f"{mech.label}: {study.n_designs:,} design(s) of {study.poses:,} poses make {tasks:,} tasks of "
+            f"{int(block_poses):,} poses, more than {MAX_TASKS:,}; use a smaller grid (or a larger --block)"
+        )
+    return study
 
 
 # ----- the tasks ---------------------------------------------------------------------

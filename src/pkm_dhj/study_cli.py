@@ -116,10 +116,14 @@ def _run_to_store(args, study: Study, kind: str) -> tuple[Any, Any]:
     from .study import run
 
     store = ZarrStore(args.output, study, kind)
+    _OPEN_STORES[str(args.output)] = store
     with open_engine(args.workers, args.scheduler) as engine:
         count = run(study, study.designs(), engine, store, args.progress)
     store.finish()
     return count, store
+
+
+_OPEN_STORES: dict[str, Any] = {}  # the stores this process writes, by path: their progress without a read
 
 
 def _interrupted(path: str, status: int, what: str) -> int:
@@ -127,7 +131,8 @@ def _interrupted(path: str, status: int, what: str) -> int:
     from .stores import progress_of
 
     try:
-        done, total = progress_of(path)
+        store = _OPEN_STORES.get(str(path))
+        done, total = store.progress() if store is not None else progress_of(path)
         kept = f"{path} keeps {done} of {total} tasks; run the same command again to compute the rest"
     except Exception:
         kept = f"{path} was not created"
