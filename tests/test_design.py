@@ -214,3 +214,13 @@ def test_another_study_in_the_store_is_refused(tmp_path, capsys):
         status, _, err = _run(argv, capsys)
         assert status == 2, err
         assert f"{path}: holds another study ({what}); remove it or write to another store" in err
+
+
+def test_a_first_design_that_does_not_load_is_named():
+    """a = 0: the platform joints meet at O', the legs leave it four degrees of freedom; the message says which
+    design, and that a degenerate geometry (not a missing actuator) may be the cause."""
+    with pytest.raises(pkm_dhj.MobilityError) as info:
+        make_study(XACRO, ["a=0:300mm:3"], GRID)
+    message = str(info.value)
+    assert message.startswith("design a = 0 mm (the first of the design grid): ")
+    assert "leave the platform 4 degrees of freedom" in message and "joints that coincide" in message

@@ -640,7 +640,13 @@ class _Builder:
             )
         if count < f:
             what = f"the loops leave the platform {f} degrees of freedom, but {count} joints are declared actuated"
-            raise MobilityError(f"{what} ({', '.join(names)}); declare {f}{note}", self.source)
+            loose = (
+                f" (the task names {len(mech.task)}: if the mechanism should have {len(mech.task)}, a closure type "
+                "too loose or joints that coincide leave the platform more freedom)"
+                if len(mech.task) == count
+                else ""
+            )
+            raise MobilityError(f"{what} ({', '.join(names)}); declare {f}{loose}{note}", self.source)
         if st.actuator_rank < st.platform_actuator_rank:
             raise MobilityError(
                 f"the actuated joints ({', '.join(names)}) are not independent: with them locked the platform "

@@ -371,7 +371,13 @@ def make_study(
     if int(block_poses) < 1 or (chunk_size is not None and int(chunk_size) < 1):
         raise OptionError(f"poses per task and per batch must be positive, got {block_poses} and {chunk_size}")
     first = {p.name: float(p.values[0]) for p in design_axes}
-    mech = load(model, args={**fixed, **first} or None, **dict(load_options or {}))
+    try:
+        mech = load(model, args={**fixed, **first} or None, **dict(load_options or {}))
+    except ModelError as exc:
+        if design_axes:  # (the message says which design: the first of the grid)
+            units = {p.name: p.unit for p in design_axes}
+            exc.args = (f"design {design_text(first, units)} (the first of the design grid): {exc.args[0]}",)
+        raise
     check_axes(mech, list(axes))
     options = dict(spec_options or {})
     make_spec(mech, **options)  # refuse bad J_pa options before any work
