@@ -335,3 +335,20 @@ def test_view_of_a_pose_past_the_limits_with_no_limits(capsys, tmp_path):
     assert "use --no-limits to ignore them" in capsys.readouterr().err
     assert main(["view", RPS, *pose, "--no-limits", "--html", str(tmp_path / "a.html")]) == 0
     assert (tmp_path / "a.html").stat().st_size > 0
+
+
+@pytest.mark.parametrize(
+    "argv, expected",
+    [
+        (["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--metod", "eq14"], "--metod: did you mean --method?"),
+        (["sweep", RPS, "--gird", "z=0.6", "-o", "x.nc"], "unknown options: --gird: did you mean --grid?"),
+        (["design", RPS, "--workers", "two"], "argument --workers: must be a positive integer, got 'two'"),
+    ],
+)
+def test_option_errors_are_one_line_with_the_nearest_option(capsys, argv, expected):
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"pkm-dhj {argv[0]}: error: ") and expected in lines[0], lines
+    assert lines[0].endswith(f"(see pkm-dhj {argv[0]} --help)")

@@ -17,6 +17,7 @@ import numpy as np
 from . import study_cli
 from .cli_inputs import (  # noqa: F401
     MAX_CSV_FIELD,
+    OneLineParser,
     _image_formats,
     json_text,
     parse_length,
@@ -35,7 +36,7 @@ if TYPE_CHECKING:
 
 
 def get_argument_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="pkm-dhj",
         description="Dimensionally homogeneous Jacobians of parallel manipulators (Liu, Huang, Chetwynd 2011).",
     )
@@ -107,7 +108,7 @@ def get_argument_parser() -> argparse.ArgumentParser:
     pose_args(p, required_pose=True)
     dhj_args(p)
 
-    p = sub.add_parser("sweep", help="kappa(J_pa) over a grid of task coordinates, saved as NetCDF")
+    p = sub.add_parser("sweep", help="kappa(J_pa) over a grid of task coordinates, to NetCDF or a Zarr store")
     model_arg(p)
     where = p.add_mutually_exclusive_group(required=True)
     where.add_argument(
@@ -127,7 +128,7 @@ def get_argument_parser() -> argparse.ArgumentParser:
     study_cli.run_options(p)
     dhj_args(p)
 
-    p = sub.add_parser("plot", help="plot a saved sweep (PNG, PDF or SVG)")
+    p = sub.add_parser("plot", help="plot a saved sweep or design study (PNG, PDF, SVG, ...)")
     p.add_argument("sweep", help="sweep file written by 'pkm-dhj sweep'")
     p.add_argument("-o", "--output", required=True, help="image file")
     p.add_argument("--panels", type=positive_int, default=3, help="number of panels (slices)")
@@ -494,7 +495,11 @@ def main(argv=None) -> int:
     from .errors import JointLimitError, PkmError
 
     argv = sys.argv[1:] if argv is None else list(argv)
-    args = get_argument_parser().parse_args(argv)
+    parser = get_argument_parser()
+    args, extra = parser.parse_known_args(argv)
+    if extra:  # (refused by the command's own parser, which knows its options)
+        commands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+        commands.choices[args.command].refuse_unknown(extra)
     args.argv = argv
     previous = None
     shown = warnings.showwarning

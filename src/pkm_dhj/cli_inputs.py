@@ -159,18 +159,61 @@ def warn_unitless(items, what: str) -> None:
                 )
 
 
+def _whole(text: str, what: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{what}, got '{text}'") from None
+
+
 def port_number(text: str) -> int:
-    value = int(text)
+    value = _whole(text, "a port is a number from 1 to 65535")
     if not 1 <= value <= 65535:
         raise argparse.ArgumentTypeError(f"a port is a number from 1 to 65535, got {text}")
     return value
 
 
 def positive_int(text: str) -> int:
-    value = int(text)
+    value = _whole(text, "must be a positive integer")
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be a positive integer, got {text}")
     return value
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse whose errors are one line on stderr (as every error of the command line), naming the nearest
+    option of a misspelt one, and where to read the usage."""
+
+    given: list[str] = []
+
+    def parse_known_args(self, args=None, namespace=None):
+        self.given = list(sys.argv[1:] if args is None else args)  # (a subcommand's parser gets its own part)
+        return super().parse_known_args(args, namespace)
+
+    def error(self, message: str):
+        hints = self._misspelt(self.given)
+        if hints and "unrecognized arguments" not in message:
+            message += f"; unknown options: {'; '.join(hints)}"
+        sys.stderr.write(f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        raise SystemExit(2)
+
+    def refuse_unknown(self, extra: list[str]) -> None:
+        """Refuse arguments the command does not take, suggesting the nearest option of each misspelt one."""
+        hints = self._misspelt(extra)
+        self.error(f"unrecognized arguments: {' '.join(extra)}" + (f"; {'; '.join(hints)}" if hints else ""))
+
+    def _misspelt(self, words: list[str]) -> list[str]:
+        """``--gird: did you mean --grid?`` for each option among ``words`` that this parser does not take."""
+        from .errors import nearest
+
+        options = [s for action in self._actions for s in action.option_strings if s.startswith("--")]
+        hints = []
+        for word in words:
+            name = word.split("=", 1)[0]
+            if name.startswith("--") and name not in options:
+                near = nearest(name, options, cutoff=0.6)
+                hints.append(f"{name}: did you mean {near}?" if near else name)
+        return hints
 
 
 def json_text(value) -> str:
