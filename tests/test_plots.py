@@ -8,6 +8,7 @@ values, the failed-cell markers) and, for the colours, from the saved PNG.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import matplotlib
@@ -17,6 +18,7 @@ from matplotlib.collections import PathCollection, QuadMesh
 from matplotlib.text import Text
 
 from pkm_dhj import colours, viewer
+from pkm_dhj.analysis import STATUS
 from pkm_dhj.cli import main
 from pkm_dhj.errors import OptionError
 from pkm_dhj.plots import plot_sweep
@@ -35,6 +37,10 @@ STEWART_ROLL_GRID = [
 ]
 # 3-RPS: z = 1100 mm and part of z = 300 mm are beyond the joint limits (failed cells)
 RPS_GRID = ["z=300mm:1100mm:3", "theta=0:40deg:5", "psi=0:360deg:9"]
+# 3-RPS below its stroke: every cell is past the joint limits
+RPS_LOW_GRID = ["z=100mm:200mm:3", "theta=0:40deg:3", "psi=0:360deg:3"]
+# 3-RPS, three values an axis: psi = 0, 180, 360 deg put every pose on the theta_x axis
+RPS_COARSE_GRID = ["z=536.4mm:736.4mm:3", "theta=0:40deg:3", "psi=0:360deg:3"]
 
 
 @pytest.fixture(scope="module")
@@ -65,6 +71,22 @@ def panels(fig) -> list:
 
 def mesh_of(ax) -> QuadMesh:
     return next(c for c in ax.collections if isinstance(c, QuadMesh))
+
+
+def colour_bars(fig) -> list:
+    return [ax for ax in fig.axes if ax.get_label() == "<colorbar>"]
+
+
+def one_line(text: str) -> str:
+    """A text with its line breaks (and runs of spaces) as single spaces."""
+    return " ".join(text.split())
+
+
+def drawn_titles(fig) -> list[Text]:
+    """The figure's title and the panels' titles, after drawing the figure."""
+    fig.canvas.draw()
+    suptitle = [t for t in fig.texts if t.get_text() and t.get_text() == fig.get_suptitle()]
+    return suptitle + [ax.title for ax in fig.axes if ax.get_title()]
 
 
 def test_row_names_with_dollars_are_not_read_as_math_text(stewart_sweep, tmp_path):
@@ -223,3 +245,78 @@ def test_panels_differ_in_one_coordinate_the_further_ones_held_at_their_middle(m
     assert main(["plot", str(nc), "-o", str(png), "--at", "spin=0"]) == 2
     assert main(["plot", str(nc), "-o", str(png), "--at", "z=600"]) == 2  # (600 m: off the grid)
     assert main(["plot", str(nc), "-o", str(png), "--at", "yaw=0", "yaw=0.1"]) == 2
+
+
+def test_a_sweep_without_an_ok_cell_says_so_and_has_no_colour_bar(mechanisms, tmp_path, capsys):
+    """Every cell past the joint limits: there was a colour bar over nothing (1 ... 1 + 1e-9) and no word of it."""
+    ds = sweep(mechanisms["3rps"], RPS_LOW_GRID)
+    assert (ds["status"].values == STATUS.index("joint-limit")).all()
+    note = "no cell is ok: every cell is joint-limit (27 cells)"
+    with pytest.warns(UserWarning, match=re.escape(note)):
+        fig = plot_sweep(ds)
+    assert not colour_bars(fig)
+    assert note in one_line(fig.get_suptitle())
+    markers = [c for ax in panels(fig) for c in ax.collections if isinstance(c, PathCollection)]
+    assert sum(len(c.get_offsets()) for c in markers) == 27  # the failed cells are still drawn, where they are
+
+    mixed = ds.copy(deep=True)  # two statuses: both counted, the larger first
+    mixed["status"].values[:, :, 1] = STATUS.index("unreachable")
+    with pytest.warns(UserWarning):
+        fig = plot_sweep(mixed)
+    assert "no cell is ok: 18 joint-limit, 9 unreachable (27 cells)" in one_line(fig.get_suptitle())
+
+    nc, png = tmp_path / "low.nc", tmp_path / "low.png"
+    save(ds, nc)
+    capsys.readouterr()
+    assert main(["plot", str(nc), "-o", str(png)]) == 0
+    assert note in capsys.readouterr().err  # what the command prints says it too
+
+    fig = plot_sweep(sweep(mechanisms["3rps"], RPS_COARSE_GRID))  # ok cells: a colour bar, no note
+    assert len(colour_bars(fig)) == 1 and "no cell" not in fig.get_suptitle()
+
+
+def test_a_coarse_tilt_disc_is_drawn_cell_by_cell(mechanisms, tmp_path):
+    """psi = 0, 180, 360 deg: the smooth map had no area (every pose on the theta_x axis, the y axis ~1e-15 wide).
+
+    Each pose is drawn as its cell, an annular sector up to half-way to its neighbours: every piece of the mesh
+    has the kappa of the pose nearest to it (in theta, and in psi around the circle), over the whole disc.
+    """
+    ds = sweep(mechanisms["3rps"], RPS_COARSE_GRID)
+    fig = plot_sweep(ds, tmp_path / "coarse.png")
+    theta, psi = np.degrees(ds["theta"].values), ds["psi"].values
+    axes = panels(fig)
+    assert len(axes) == 3
+    for ax, z in zip(axes, ds["z"].values, strict=True):
+        for lo, hi in (ax.get_xlim(), ax.get_ylim()):
+            assert np.isfinite([lo, hi]).all() and 2 * theta.max() <= hi - lo <= 3 * theta.max(), (lo, hi)
+        mesh = mesh_of(ax)
+        corners = mesh.get_coordinates()
+        values = np.ma.masked_invalid(np.ma.asarray(mesh.get_array()).reshape(np.subtract(corners.shape[:2], 1)))
+        assert values.count() == values.size  # every cell ok here
+        centres = 0.25 * (corners[:-1, :-1] + corners[1:, :-1] + corners[:-1, 1:] + corners[1:, 1:])
+        radius, direction = np.hypot(centres[..., 0], centres[..., 1]), np.arctan2(centres[..., 1], centres[..., 0])
+        assert np.hypot(corners[..., 0], corners[..., 1]).max() > theta.max()  # the whole disc, every direction
+        assert np.ptp(centres[..., 0]) > theta.max() and np.ptp(centres[..., 1]) > theta.max()
+        i = np.abs(radius[..., None] - theta).argmin(axis=-1)
+        j = np.abs(np.angle(np.exp(1j * (direction[..., None] - psi)))).argmin(axis=-1)
+        kappa = ds["kappa"].sel(z=z).transpose("theta", "psi").values
+        np.testing.assert_allclose(values.filled(np.nan), kappa[i, j], rtol=1e-9)
+
+
+@pytest.mark.parametrize(("which", "count"), [("stewart", 1), ("stewart", 3), ("3rps", 1)])
+def test_titles_wrap_to_the_figure_and_are_never_cut(stewart_sweep, rps_sweep, which, count):
+    """A single panel's figure is narrower than the Stewart title (six J_pa rows): it was cut at both sides."""
+    ds = stewart_sweep if which == "stewart" else rps_sweep
+    fig = plot_sweep(ds, panels=count)
+    assert len(panels(fig)) == count
+    titles = drawn_titles(fig)
+    assert len(titles) == 1 + count
+    rows = ds.attrs["rows"]
+    assert one_line(titles[0].get_text()) == f"kappa(J_pa) of {ds.attrs['model_name']} (eq. 12, rows {rows})"
+    renderer = fig.canvas.get_renderer()
+    boxes = [t.get_window_extent(renderer) for t in titles]
+    for text, box in zip(titles, boxes, strict=True):
+        assert fig.bbox.x0 <= box.x0 and box.x1 <= fig.bbox.x1, (text.get_text(), box, fig.bbox)
+        assert fig.bbox.y0 <= box.y0 and box.y1 <= fig.bbox.y1, (text.get_text(), box, fig.bbox)
+    panel_boxes = sorted(boxes[1:], key=lambda b: b.x0)
+    assert all(a.x1 < b.x0 for a, b in zip(panel_boxes, panel_boxes[1:])), "panel titles overlap"

@@ -45,6 +45,15 @@ GRIDS = {
     "3rps_tree": ["z=536.4mm:736.4mm:3", "theta=0:40deg:3", "psi=0:360deg:5"],
     "tricept": ["x=-500mm:500mm:5", "y=-500mm:500mm:5", "z=300mm:1200mm:3"],
 }
+# 6-D: the legend's "shown:" line names six coordinates and kappa
+STEWART_GRID = [
+    "x=-50mm:50mm:3",
+    "y=-50mm:50mm:3",
+    "z=580mm:660mm:3",
+    "roll=-5deg:5deg:3",
+    "pitch=0:0:1",
+    "yaw=-10deg:10deg:3",
+]
 POSES = {
     "3rps": {"z": 0.6364, "theta": 0.349, "psi": 0.524},
     "3rps_tree": {"z": 0.6364, "theta": 0.349, "psi": 0.524},
@@ -436,6 +445,39 @@ def test_legend_shows_row_names_as_written():
     assert how in [t.get_text() for t in drawn]
     as_math = [t.get_text() for t in drawn if t.get_parse_math() and matplotlib.cbook.is_math_text(t.get_text())]
     assert not as_math, as_math
+
+
+def test_legend_lines_fit_the_legend_box(mechanisms):
+    """The Stewart legend's ``shown: x = 0 mm, ..., yaw = 0°, κ = ...`` line ran past the box: the yaw value
+    was cut off in the page.  Lines are wrapped to the box as drawn: the legend image the page shows has no
+    text in its right margin, every text of the legend lies inside it, and the shown line is there whole."""
+    from matplotlib.text import Text
+    from PIL import Image
+
+    from pkm_dhj.viewer import legend
+
+    mech = mechanisms["stewart"]
+    with viewer.show_sweep(mech, sweep(mech, STEWART_GRID), animate=False) as scene:
+        url = scene.record[viewer.LEGEND]["object"]["images"][0]["url"]
+        lines, scale = scene.legend_lines, scene.colour_scale
+    shown = next(line for line in lines if line.startswith("shown: "))
+    assert "yaw = 0°, κ = " in shown, shown
+    with Image.open(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))) as image:
+        pixels = np.asarray(image.convert("RGB")).astype(int)
+    h, w, _ = pixels.shape
+    margin = int(legend.MARGIN * legend.LEGEND_DPI)  # [px] free right of the texts, inside the box's border
+    strip = pixels[4 : h - 4, w - margin + 3 : w - 4]
+    assert not (strip.max(axis=-1) < 100).any(), "text runs into the legend's right margin (cut at the box edge)"
+
+    assert lines[1] == scale.describe()  # (the colour bar's line, drawn with the bar)
+    fig = legend.legend_figure(lines[0], lines[2:], scale=scale)
+    fig.canvas.draw()
+    drawn = [t for t in fig.findobj(Text) if t.get_text() and t.get_visible()]
+    renderer = fig.canvas.get_renderer()
+    for text in drawn:
+        box = text.get_window_extent(renderer)
+        assert 0 <= box.x0 and box.x1 <= fig.bbox.x1 - margin / 2, (text.get_text(), box.x1, fig.bbox.x1)
+    assert shown in " ".join(" ".join(t.get_text().split()) for t in fig.texts)
 
 
 # ---------------------------------------------------------------------------

@@ -22,6 +22,7 @@ from .cli_inputs import (  # noqa: F401
     json_text,
     parse_length,
     parse_values,
+    plural,
     port_number,
     positive_int,
     read_poses,
@@ -374,7 +375,8 @@ def cmd_sweep(args) -> int:
     if args.json:
         print(json_text(summary))
     else:
-        wrote = ("wrote", f"{args.output} ({merit['cells']} poses, dims {' x '.join(ds['kappa'].dims)})")
+        size = plural(int(merit["cells"]), "pose")
+        wrote = ("wrote", f"{args.output} ({size}, dims ({', '.join(ds['kappa'].dims)}))")
         _print_table([wrote, *sweep_merit_rows(merit, summary["status"])])
     return 0
 

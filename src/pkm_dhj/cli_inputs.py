@@ -216,6 +216,11 @@ class OneLineParser(argparse.ArgumentParser):
         return hints
 
 
+def plural(count: int, noun: str) -> str:
+    """``1 pose``, ``2 poses``."""
+    return f"{count:,} {noun}{'' if count == 1 else 's'}"
+
+
 def json_text(value) -> str:
     """``value`` as strict JSON text (indented): NaN and infinities, which JSON has no words for, as null."""
     import json

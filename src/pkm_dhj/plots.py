@@ -171,26 +171,52 @@ def _text_width(renderer, text: str, props) -> float:
 
 
 def _wrap_to(renderer, text: str, props, width: float) -> str:
-    """``text`` with each of its lines broken at spaces (a word too long at characters) to fit ``width`` pixels."""
+    """``text`` with each of its lines broken to fit ``width`` pixels: after commas (between the values of a
+    title) where it can, else at spaces, a word wider than the room at characters."""
+
+    def fits(line: str) -> bool:
+        return _text_width(renderer, line, props) <= width
+
     out: list[str] = []
     for paragraph in text.split("\n"):
+        items = paragraph.split(", ")
         line = ""
-        for word in paragraph.split(" "):
-            candidate = f"{line} {word}" if line else word
-            if _text_width(renderer, candidate, props) <= width or not candidate:
+        for k, item in enumerate(items):
+            comma = "," if k < len(items) - 1 else ""  # a comma follows every item but the last
+            candidate = f"{line}, {item}" if line else item
+            if fits(candidate + comma):
                 line = candidate
                 continue
             if line:
-                out.append(line)
-            line = word
-            while len(line) > 1 and _text_width(renderer, line, props) > width:  # one word wider than the room
-                cut = len(line) - 1
-                while cut > 1 and _text_width(renderer, line[:cut], props) > width:
-                    cut -= 1
-                out.append(line[:cut])
-                line = line[cut:]
+                out.append(line + ",")
+            line = item
+            if not fits(line + comma):
+                *full, line = _wrap_words(line, lambda text, comma=comma: fits(text + comma))
+                out += full
         out.append(line)
     return "\n".join(out)
+
+
+def _wrap_words(text: str, fits) -> list[str]:
+    """``text`` broken at spaces, a word too wide for a line at characters, into lines that fit."""
+    out: list[str] = []
+    line = ""
+    for word in text.split(" "):
+        candidate = f"{line} {word}" if line else word
+        if fits(candidate) or not candidate:
+            line = candidate
+            continue
+        if line:
+            out.append(line)
+        line = word
+        while len(line) > 1 and not fits(line):  # one word wider than the room
+            cut = len(line) - 1
+            while cut > 1 and not fits(line[:cut]):
+                cut -= 1
+            out.append(line[:cut])
+            line = line[cut:]
+    out.append(line)
+    return out
 
 
 def _fit_titles(fig) -> None:
@@ -214,7 +240,7 @@ def _fit_titles(fig) -> None:
         half = min(centre - margin, width - margin - centre)
         for other in centres:
             if other != centre:
-                half = min(half, 0.5 * abs(other - centre) - 0.5 * margin)
+                half = min(half, 0.5 * abs(other - centre) - 0.25 * margin)
         title = ax.title
         title.set_text(_wrap_to(renderer, title.get_text(), title.get_fontproperties(), max(2 * half, 0.1 * width)))
 
@@ -419,7 +445,8 @@ class _DiscCells:
         from matplotlib.collections import LineCollection
 
         values = np.asarray(kappa, float)[np.ix_(self.theta_order, self.psi_order)][:, self.column]
-        tint = tuple(0.78 + 0.22 * c for c in FAILED_RGB)  # failed cells: the failed colour, pale (opaque: no seams)
+        r, g, b = (0.78 + 0.22 * c for c in FAILED_RGB)  # failed cells: the failed colour, pale (opaque: no seams)
+        tint = (r, g, b)
         cmap = matplotlib.colormaps[colours.cmap].with_extremes(bad=tint)
         mesh = ax.pcolormesh(
             self.X, self.Y, np.ma.masked_invalid(values), shading="flat", cmap=cmap, norm=colours.norm()

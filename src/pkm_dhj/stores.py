@@ -222,8 +222,8 @@ def _same_entry(key: str, have: Any, want: Any) -> bool:
     return True
 
 
-def read_fingerprint(path: str | os.PathLike) -> dict:
-    """The ``pkm_dhj_store`` attribute of a store.
+def read_fingerprint(path: str | os.PathLike, output: bool = True) -> dict:
+    """The ``pkm_dhj_store`` attribute of a store (``output``: one to be written, else one to be read).
 
     Raises:
         SweepFileError: the folder is not a Zarr store written by pkm-dhj.
@@ -236,7 +236,8 @@ def read_fingerprint(path: str | os.PathLike) -> dict:
     except Exception:  # zarr raises several kinds on a folder that is not a store
         value = None
     if not isinstance(value, dict):
-        raise SweepFileError("exists and is not a Zarr store of pkm-dhj; remove it or choose another name", str(path))
+        what = "remove it or choose another name" if output else "give a store written by 'pkm-dhj sweep' or 'design'"
+        raise SweepFileError(f"exists and is not a Zarr store of pkm-dhj; {what}", str(path))
     return value
 
 
@@ -293,7 +294,7 @@ def open_store(path: str | os.PathLike):
 
     if not Path(path).is_dir():
         raise SweepFileError("no such Zarr store", str(path))
-    read_fingerprint(path)
+    read_fingerprint(path, output=False)
     done, total = progress_of(path)
     if done < total:
         raise SweepFileError(

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .cli_inputs import json_text, positive_int
+from .cli_inputs import json_text, plural, positive_int
 from .errors import OptionError
 from .study import BLOCK_POSES, MERITS, Study, best_design, design_text, merits, status_counts
 
@@ -188,9 +188,10 @@ def _design(args, study: Study) -> int:
     if args.json:
         print(json_text(summary))
         return 0
-    dims = ", ".join([p.name for p in study.params] + [a.name for a in study.axes])  # (" x " reads as axis x)
+    dims = "(" + ", ".join([p.name for p in study.params] + [a.name for a in study.axes]) + ")"
+    size = f"{plural(study.n_designs, 'design')} of {plural(study.poses, 'pose')}"
     rows = [
-        ("wrote", f"{args.output} ({study.n_designs} designs x {study.poses} poses, dims ({dims}))"),
+        ("wrote", f"{args.output} ({size}, dims {dims})"),
         ("tasks", f"{count.computed} computed, {count.skipped} already done (of {count.tasks})"),
     ]
     if best is None:
@@ -268,7 +269,7 @@ def _sweep(args, study: Study) -> int:
 
     _table(
         [
-            ("wrote", f"{args.output} ({cells} poses, dims {' x '.join(a.name for a in study.axes)})"),
+            ("wrote", f"{args.output} ({plural(cells, 'pose')}, dims ({', '.join(a.name for a in study.axes)}))"),
             ("chunks", f"{count.computed} computed, {count.skipped} already done (of {count.tasks})"),
             *sweep_merit_rows(merit, summary["status"]),
         ]
