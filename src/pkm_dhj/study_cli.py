@@ -115,9 +115,9 @@ def _run_to_store(args, study: Study, kind: str) -> tuple[Any, Any]:
     from .stores import ZarrStore
     from .study import run
 
-    store = ZarrStore(args.output, study, kind)
-    _OPEN_STORES[str(args.output)] = store
-    with open_engine(args.workers, args.scheduler) as engine:
+    with open_engine(args.workers, args.scheduler) as engine:  # (first: a scheduler not reached leaves no store)
+        store = ZarrStore(args.output, study, kind)
+        _OPEN_STORES[str(args.output)] = store
         count = run(study, study.designs(), engine, store, args.progress)
     store.finish()
     return count, store
