@@ -56,3 +56,18 @@ def test_cli_arg_option(capsys):
     ]
     assert main(argv) == 0
     assert json.loads(capsys.readouterr().out)["p"] == pytest.approx(0.3)
+
+
+def test_messages_name_elements_without_the_expanded_texts_line_numbers(tmp_path):
+    """The expanded URDF's line numbers are not the file's (macros, includes): an element is named without one."""
+    text = open("models/3rps.urdf.xacro").read()
+    macro = 'frame2="platform_A${i}"/>'
+    assert macro in text
+    path = tmp_path / "bad.urdf.xacro"
+    path.write_text(text.replace(macro, 'frame2="platform_B${i}"/>'))
+    with pytest.raises(pkm_dhj.NameNotFound) as info:
+        pkm_dhj.load(path)
+    message = str(info.value)
+    assert message.startswith(f"{path}: <pkm:closure name='leg1_S'>: no frame named 'platform_B1'"), message
+    assert "(line" not in message
+    assert "(line " in pkm_dhj.load("models/3rps.urdf").closures[0].element  # (a URDF's own lines are named)

@@ -104,6 +104,7 @@ def load(
     :mod:`pkm_dhj.xacro_models`).
     """
     path = resolve_package_uri(path)
+    generated = is_xacro(path) or is_mjcf(path)  # (its lines are those of the URDF made from the file)
     if is_xacro(path):
         text = expand(path, args)
     elif args:
@@ -112,16 +113,10 @@ def load(
         text = to_urdf(path)
     else:
         text = read_limited(path, MAX_MODEL_BYTES)
-    return loads(
-        text,
-        source=str(path),
-        platform=platform,
-        reference=reference,
-        task=task,
-        orientation=orientation,
-        actuated=actuated,
-        reference_q=reference_q,
+    overrides = Overrides(
+        platform, reference, names_of(task), orientation, names_of(actuated), joint_values_of(reference_q)
     )
+    return _load_text(text, str(path), overrides, generated)
 
 
 def loads(
@@ -136,15 +131,24 @@ def loads(
     reference_q=None,
 ) -> Mechanism:
     """Load and validate a mechanism from URDF text, or UTF-8 bytes (keyword arguments as for :func:`load`)."""
+    overrides = Overrides(
+        platform, reference, names_of(task), orientation, names_of(actuated), joint_values_of(reference_q)
+    )
+    return _load_text(xml, source, overrides, False)
+
+
+def _load_text(xml: str | bytes, source: str, overrides: Overrides, generated: bool) -> Mechanism:
+    """:func:`loads`; ``generated``: the text was made from ``source`` (xacro, MJCF), so the messages name its
+    elements without line numbers (those of the text made, not of the file)."""
     xml = _text_of(xml, source)
     root = _parse_xml(xml, source)
+    if generated:
+        for element in root.iter():
+            element.sourceline = 0  # (lxml: no line)
     _check_tree(root, source)
     _check_joints(root, source)
     check_vocabulary(root, source)
     adopt_conventions(root, source)
-    overrides = Overrides(
-        platform, reference, names_of(task), orientation, names_of(actuated), joint_values_of(reference_q)
-    )
     overrides.apply(root)
     # the tree as read (robot.yaml may have replaced joints); ``xml`` stays the text given, which reloads the same
     model = _pinocchio_model(etree.tostring(root, encoding="unicode"), source)
