@@ -43,6 +43,15 @@ RPS_LOW_GRID = ["z=100mm:200mm:3", "theta=0:40deg:3", "psi=0:360deg:3"]
 RPS_COARSE_GRID = ["z=536.4mm:736.4mm:3", "theta=0:40deg:3", "psi=0:360deg:3"]
 
 
+@pytest.fixture(autouse=True)
+def _close_figures():
+    """Each test's figures closed after it (pyplot keeps them open)."""
+    yield
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+
+
 @pytest.fixture(scope="module")
 def stewart_sweep(mechanisms):
     return sweep(mechanisms["stewart"], STEWART_GRID)
