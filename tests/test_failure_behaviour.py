@@ -622,3 +622,12 @@ def test_a_utf16_file_is_named_as_such(capsys, model_text, tmp_path):
 def test_grid_names_say_what_is_wrong(capsys, tmp_path, grid, expected):
     argv = ["sweep", RPS, *[a for g in grid for a in ("--grid", g)], "-o", tmp_path / "g.nc"]
     one_line_error(capsys, argv, "3rps.urdf", expected)
+
+
+def test_pose_file_extra_columns_warn_and_a_header_alone_is_refused(tmp_path, mechanisms, capsys):
+    extra, header = tmp_path / "extra.csv", tmp_path / "header.csv"
+    extra.write_text("label,z,theta,psi\nA,0.6,0.1,0.2\n")
+    header.write_text("z,theta,psi\n")
+    with pytest.warns(UserWarning, match=r"columns \['label'\] are not task coordinates: ignored"):
+        np.testing.assert_array_equal(read_poses(mechanisms["3rps"], str(extra)), [[0.6, 0.1, 0.2]])
+    one_line_error(capsys, ["sweep", RPS, "--poses", header, "-o", tmp_path / "h.nc"], header, "no pose in the file")

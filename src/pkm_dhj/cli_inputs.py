@@ -91,6 +91,11 @@ def read_poses(mech: Mechanism, path: str) -> np.ndarray:
     if twice:
         raise CoordinateError(f"{path}: the header names {' '.join(twice)} more than once")
     columns = [header.index(c) for c in mech.task]
+    ignored = [h for h in header if h not in mech.task]
+    if ignored:
+        import warnings
+
+        warnings.warn(f"{path}: columns {ignored} are not task coordinates: ignored", stacklevel=2)
     out, lines = [], []
     for number, row in enumerate(rows[1:], start=2):
         if not row:
@@ -104,6 +109,8 @@ def read_poses(mech: Mechanism, path: str) -> np.ndarray:
                 f"{path}, line {number}: needs a number for each of {' '.join(mech.task)}, got {shown}"
             ) from None
         lines.append(number)
+    if not out:
+        raise CoordinateError(f"{path}: no pose in the file (a header only)")
     poses = np.array(out, float).reshape(-1, len(mech.task))
     for k, name in enumerate(mech.task):
         kind = coordinate_kind(name)
