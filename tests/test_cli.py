@@ -352,3 +352,12 @@ def test_option_errors_are_one_line_with_the_nearest_option(capsys, argv, expect
     lines = capsys.readouterr().err.splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"pkm-dhj {argv[0]}: error: ") and expected in lines[0], lines
     assert lines[0].endswith(f"(see pkm-dhj {argv[0]} --help)")
+
+
+def test_a_misspelt_command_gets_the_nearest_command(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["kapa", RPS, "--pose", "z=0.6"])
+    assert info.value.code == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1 and "invalid choice: 'kapa'" in lines[0] and "did you mean 'kappa'?" in lines[0]
+    assert "--pose" not in lines[0]  # (the command's options are not the top parser's to judge)

@@ -209,16 +209,16 @@ def test_a_forward_single_pose_is_the_batched_pose(mechanisms, which):
 
 
 def test_messages_name_the_pose(mechanisms):
-    """The pose text of the errors (formatted only when one is raised) is as given, to six digits."""
+    """The pose text of the errors (formatted only when one is raised) is as given, to six digits, SI units named."""
     mech = mechanisms["3rps"]
     named = re.escape(mech.label)  # (every message names the model and its file)
     with pytest.raises(
-        pkm_dhj.JointLimitError, match=rf"^{named}: z=2\.5, theta=0\.1, psi=0\.2 puts joint 'leg1_P' at "
+        pkm_dhj.JointLimitError, match=rf"^{named}: z=2\.5 m, theta=0\.1 rad, psi=0\.2 rad puts joint 'leg1_P' at "
     ):
         pkm_dhj.solve_pose(mech, z=2.5, theta=0.1, psi=0.2)
     with pytest.raises(
         pkm_dhj.UnreachablePoseError,
-        match=rf"^{re.escape(mechanisms['delta'].label)}: cannot reach x=2, y=1e-07, z=-0\.512346: ",
+        match=rf"^{re.escape(mechanisms['delta'].label)}: cannot reach x=2 m, y=1e-07 m, z=-0\.512346 m: ",
     ):
         pkm_dhj.solve_pose(mechanisms["delta"], check_limits=False, x=2.0, y=1e-7, z=-0.5123456789)
     with pytest.raises(pkm_dhj.CoordinateError, match="not task coordinates: foo"):

@@ -8,6 +8,7 @@ involved (not only for the exception type).
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pinocchio as pin
@@ -589,7 +590,8 @@ def test_point_rows_blind_everywhere_are_refused(mechanisms, model_text, write_u
     message = str(info.value)
     assert message.startswith(f"{delta.label}: the point rows $1,20 $2,20 $3,20 (motion type 1T2R, the motion option)")
     assert (
-        "they see 1 of its 3 degrees of freedom" in message and "the systematic rule picks $0,10 $0,20 $0,30" in message
+        "they see at most 1 of its 3 degrees of freedom" in message
+        and "the systematic rule picks $0,10 $0,20 $0,30" in message
     )
     text = model_text("delta")
     start = text.index("<pkm:jacobian")
@@ -748,3 +750,45 @@ def test_solve_forward_refuses_a_dict_as_its_start(model_text):
     mech = pkm_dhj.loads(model_text("3rps"), source="rps.urdf")
     with pytest.raises(TypeError, match="start must be a Configuration, not dict"):
         pkm_dhj.solve_forward(mech, {"leg1_P": 0.1, "leg2_P": 0.1, "leg3_P": 0.1})
+
+
+def test_the_row_check_does_not_depend_on_p(mechanisms):
+    """Blind rows stay refused at any p (the twists' round-off is not scaled by p), seeing rows stay accepted."""
+    for p in (1e-6, 1e-3, 10.0, 1e3):
+        with pytest.raises(OptionError, match="cannot measure every motion"):
+            pkm_dhj.make_spec(mechanisms["delta"], motion="1T2R", p=p)
+        with pytest.raises(OptionError, match="cannot measure every motion"):  # O' of a wrist never moves
+            pkm_dhj.make_spec(mechanisms["spm"], rows=("$0,10", "$0,20", "$0,30"), p=p)
+        assert pkm_dhj.make_spec(mechanisms["delta"], rows=("$0,10", "$0,20", "$0,30"), p=p).p == p
+
+
+def test_an_actuated_branch_that_carries_nothing_is_named_as_such(model_text, write_urdf):
+    """One actuator too many, on a finger of the platform: the finger is named (not a redundant chain)."""
+    finger = (
+        '<link name="finger"/><joint name="finger_j" type="prismatic"><parent link="platform"/>'
+        '<child link="finger"/><origin xyz="0 0 0.05"/><axis xyz="1 0 0"/>'
+        '<limit lower="-0.1" upper="0.1" effort="1" velocity="1"/></joint><pkm:actuated joint="finger_j"/>'
+    )
+    text = model_text("3rps").replace('<pkm:platform link="platform"/>', finger + '<pkm:platform link="platform"/>')
+    path = write_urdf("finger", text)
+    with pytest.warns(UserWarning, match=r"\['finger_j'\] move branches that neither a closure nor the platform"):
+        with pytest.raises(MobilityError, match=r"actuated joints \['finger_j'\] can move while the platform"):
+            pkm_dhj.load(path)
+
+
+def test_an_actuator_value_at_its_limit_written_to_fewer_digits_is_accepted(model_text, write_urdf):
+    """Limits of 1 deg written to 12 digits, the actuator given 1deg: within the limits, as the solved joints
+    are tested (widened by 1e-9 of the range against round-off); 1.001 deg is refused before any solve."""
+    text = model_text("3rrr")
+    limits = re.findall(r'<limit lower="[^"]*" upper="[^"]*"', text)
+    assert limits
+    for old in set(limits):
+        text = text.replace(old, '<limit lower="-0.0174532925199" upper="0.0174532925199"')
+    mech = pkm_dhj.load(write_urdf("one_degree", text))
+    first = mech.actuator_names[0]
+    rest = {n: 0.0 for n in mech.actuator_names[1:]}
+    conf = pkm_dhj.solve_forward(mech, **{first: math.radians(1.0)}, **rest)
+    assert conf.actuators[first] == pytest.approx(math.radians(1.0), abs=1e-15)
+    beyond = f"{math.radians(1.001):.12g}"
+    with pytest.raises(JointLimitError, match=rf"actuator value {first}={beyond} rad is outside"):
+        pkm_dhj.solve_forward(mech, **{first: math.radians(1.001)}, **rest)

@@ -71,3 +71,17 @@ def test_messages_name_elements_without_the_expanded_texts_line_numbers(tmp_path
     assert message.startswith(f"{path}: <pkm:closure name='leg1_S'>: no frame named 'platform_B1'"), message
     assert "(line" not in message
     assert "(line " in pkm_dhj.load("models/3rps.urdf").closures[0].element  # (a URDF's own lines are named)
+
+
+def test_a_workers_reload_of_a_xacro_design_has_no_line_numbers_either(tmp_path):
+    """What a study's worker loads (the expanded text, ``model.reload``) is named as the main process names it."""
+    from pkm_dhj.model import reload
+    from pkm_dhj.xacro_models import expand
+
+    text = open("models/3rps.urdf.xacro").read().replace('frame2="platform_A${i}"/>', 'frame2="platform_B${i}"/>')
+    path = tmp_path / "bad.urdf.xacro"
+    path.write_text(text)
+    with pytest.raises(pkm_dhj.NameNotFound) as info:
+        reload(expand(path, {}), str(path))
+    assert "<pkm:closure name='leg1_S'>: no frame named 'platform_B1'" in str(info.value)
+    assert "(line" not in str(info.value)

@@ -181,3 +181,40 @@ def test_a_store_larger_than_its_disk_is_refused_before_it_is_created(tmp_path, 
     assert main([*ARGV, "-o", str(path)]) == 2
     err = capsys.readouterr().err
     assert "the store would take up to" in err and "GiB are free on its disk" in err and not path.exists()
+
+
+def test_an_interrupt_reports_what_the_store_keeps(tmp_path, capsys, monkeypatch):
+    """Ctrl-C while a resume reads the records (before this run has counted anything), and Ctrl-C before a
+    later run's store is made: each line says what is on disk (the interrupts are raised where they would land:
+    a real SIGINT cannot be timed to those moments)."""
+    from pkm_dhj import stores
+
+    path = tmp_path / "keep.zarr"
+    argv = ["sweep", MODEL, "--grid", "z=536.4mm:736.4mm:3", "--grid", "theta=0:40deg:3", "--grid", "psi=0:360deg:4"]
+    argv += ["--block", "4", "--no-progress", "-o", str(path)]
+    assert main(argv) == 0
+    import zarr
+
+    records = zarr.open_group(str(path), mode="r+")[f"{stores.PROGRESS}/{stores.RECORDS}"]
+    values = np.asarray(records[...])
+    values[0, 0, :] = np.nan
+    records[...] = values
+    capsys.readouterr()
+
+    def interrupt(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(stores.ZarrStore, "done", interrupt)
+    assert main(argv) == 130
+    assert (
+        capsys.readouterr()
+        .err.strip()
+        .endswith(f"{path} keeps 8 of 9 tasks; run the same command again to compute the rest")
+    )
+    monkeypatch.undo()
+    import shutil
+
+    shutil.rmtree(path)
+    monkeypatch.setattr(stores.ZarrStore, "__init__", interrupt)
+    assert main(argv) == 130
+    assert capsys.readouterr().err.strip().endswith(f"{path} was not created")

@@ -295,7 +295,7 @@ def _make_spec(
     return DhjSpec("eq12", tuple(rows), float(p), beta, independent, chosen, units, beta_from)
 
 
-MEASURE_TOL = 1e-9  # rows whose smallest measure of the permitted twists is below this cannot measure them
+MEASURE_TOL = 1e-9  # a measure of the permitted twists below this share of the largest: a motion the rows miss
 
 
 def _twists_in_units_of(mech: Mechanism, p: float) -> np.ndarray:
@@ -309,26 +309,45 @@ def _twists_in_units_of(mech: Mechanism, p: float) -> np.ndarray:
 
 def _check_rows_measure(mech: Mechanism, rows: tuple[str, ...], p: float, beta, where: str) -> None:
     """Refuse point rows (given, or of a motion type) that cannot measure every motion the platform has at the
-    reference configuration: J_pa would be singular at every pose (each one ``singular-points``)."""
-    B = _twists_in_units_of(mech, p)
-    s = rows_measure(B, rows, beta)
-    if s[-1] >= MEASURE_TOL * max(float(s[0]), 1.0):
+    reference configuration and at configurations next to it: J_pa would be singular at every pose (each one
+    ``singular-points``).
+
+    Structural blindness does not depend on p: the rank is read with lengths in units of the model's size L and
+    the points at radii 1/2, 1 and 2 (in L), relative to the largest measure (at least 1: a unit twist moves
+    such points by about 1), so that the round-off of the twists' zero components is not scaled up by p or 1/p;
+    the largest of the three is the rows' rank.
+    """
+    L = mech.length_scale
+
+    def rank_at(twists: np.ndarray) -> int:
+        B = np.concatenate([twists[:3] / L, twists[3:]])
+        ranks = [0]
+        for radius in (0.5, 1.0, 2.0):
+            s = rows_measure(B, rows, beta, radius)
+            ranks.append(int(np.sum(s > MEASURE_TOL * max(float(s[0]), 1.0))))  # (unit twists move points ~1 L)
+        return max(ranks)
+
+    memo = per_object(mech)
+    if "permitted twists" not in memo:
+        memo["permitted twists"] = permitted_twists_at_reference(mech)
+    rank = rank_at(memo["permitted twists"])
+    if rank == mech.f:
         return
     # (blind at the reference only, e.g. O' rows at a symmetric home pose: fine once the platform moves)
     from .graph import N_SAMPLES, _nearby_samples
 
-    for sample in _nearby_samples(mech, mech.structure.sample, N_SAMPLES):
-        B_near = permitted_twists(mech, sample)
-        near = rows_measure(np.concatenate([B_near[:3] / p, B_near[3:]]), rows, beta)
-        if near[-1] >= MEASURE_TOL * max(float(near[0]), 1.0):
-            return
-    rank = int(np.sum(s >= MEASURE_TOL * max(float(s[0]), 1.0)))
-    best, _ = best_rows(B, mech.f, beta)
+    samples = _nearby_samples(mech, mech.structure.sample, N_SAMPLES)
+    if not samples:
+        return  # (no configuration next to the reference to tell: the poses will say)
+    rank = max([rank] + [rank_at(permitted_twists(mech, sample)) for sample in samples])
+    if rank == mech.f:
+        return
+    best, _ = best_rows(_twists_in_units_of(mech, p), mech.f, beta)
     raise OptionError(
         f"{mech.label}: the point rows {' '.join(rows)} ({where}) cannot measure every motion the platform has "
-        f"(they see {rank} of its {mech.f} degrees of freedom at the reference configuration and next to it), so "
-        f"J_pa would be singular at every pose; the systematic rule picks {' '.join(best)} (give no rows and no "
-        "motion type to use it), or choose the rows of the platform's own motion type"
+        f"(they see at most {rank} of its {mech.f} degrees of freedom at the reference configuration and next to "
+        f"it), so J_pa would be singular at every pose; the systematic rule picks {' '.join(best)} (give no rows "
+        "and no motion type to use it), or choose the rows of the platform's own motion type"
     )
 
 

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .errors import CoordinateError, OptionError
+from .errors import CoordinateError, OptionError, nearest
 from .units import coordinate_kind, parse_assignments, parse_kind
 
 if TYPE_CHECKING:
@@ -198,9 +198,16 @@ class OneLineParser(argparse.ArgumentParser):
         return super().parse_known_args(args, namespace)
 
     def error(self, message: str):
-        hints = self._misspelt(self.given)
-        if hints and "unrecognized arguments" not in message:
-            message += f"; unknown options: {'; '.join(hints)}"
+        commands = [a for a in self._actions if isinstance(a, argparse._SubParsersAction)]
+        if commands:  # the top parser: a misspelt command (its options are the command parser's to name)
+            words = [w for w in self.given if not w.startswith("-")]
+            near = nearest(words[0], list(commands[0].choices), cutoff=0.6) if words else None
+            if near and words[0] not in commands[0].choices:
+                message += f"; did you mean '{near}'?"
+        else:
+            hints = self._misspelt(self.given)
+            if hints and "unrecognized arguments" not in message:
+                message += f"; unknown options: {'; '.join(hints)}"
         sys.stderr.write(f"{self.prog}: error: {message} (see {self.prog} --help)\n")
         raise SystemExit(2)
 
@@ -211,14 +218,14 @@ class OneLineParser(argparse.ArgumentParser):
 
     def _misspelt(self, words: list[str]) -> list[str]:
         """``--gird: did you mean --grid?`` for each option among ``words`` that this parser does not take."""
-        from .errors import nearest
-
         options = [s for action in self._actions for s in action.option_strings if s.startswith("--")]
         hints = []
         for word in words:
+            if word == "--":  # (the end of the options: what follows are values)
+                break
             name = word.split("=", 1)[0]
             if name.startswith("--") and name not in options:
-                near = nearest(name, options, cutoff=0.6)
+                near = nearest(name, options, cutoff=0.7)
                 hints.append(f"{name}: did you mean {near}?" if near else name)
         return hints
 

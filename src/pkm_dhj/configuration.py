@@ -162,10 +162,15 @@ class Configuration:
         return Dexterity(batch.J_pa[0], batch.singular_values[0], float(batch.kappa[0]), spec.rows, spec.method, spec)
 
     def _describe(self) -> str:
-        return ", ".join(f"{k}={v:.6g}" for k, v in self.task_coordinates.items())
+        return pose_text(self.task_coordinates)
 
     def __repr__(self) -> str:
         return f"Configuration({self.mechanism.name}: {self._describe()}, residual={self.residual:.2g})"
+
+
+def pose_text(coordinates: dict[str, float]) -> str:
+    """``z=0.6364 m, theta=0.349066 rad``: task coordinates for messages, SI with their units."""
+    return ", ".join(f"{k}={v:.6g} {'m' if coordinate_kind(k) == 'length' else 'rad'}" for k, v in coordinates.items())
 
 
 def pinocchio_configuration(mech: Mechanism, theta, R_world_platform, p_world_Oprime) -> np.ndarray:
@@ -246,7 +251,7 @@ def solve_pose(mech: Mechanism, start: Configuration | None = None, check_limits
     task = checked_task(mech, task, "pose")
 
     def text() -> str:
-        return ", ".join(f"{k}={v:.6g}" for k, v in task.items())
+        return pose_text(task)
 
     # task coordinates only (numbers, as checked_task made them): formatted only for an error message; other
     # names are formatted at once, as a value that is no number fails to format before task_array refuses them
@@ -331,21 +336,24 @@ def solve_forward(
         _check_actuator_limits(mech, values[0])
 
     def text() -> str:  # numbers only (checked above), formatted only for an error message
-        return "actuator values " + ", ".join(f"{k}={v:.6g}" for k, v in actuators.items())
+        units = {n: "m" if k == "prismatic" else "rad" for n, k in zip(mech.actuator_names, mech.actuator_kinds)}
+        return "actuator values " + ", ".join(f"{k}={v:.6g} {units[k]}" for k, v in actuators.items())
 
     return _solve_one(mech, "forward", values, start, text, check_limits)
 
 
 def _check_actuator_limits(mech: Mechanism, values: np.ndarray) -> None:
     """Refuse an actuator value outside its joint's URDF limits (no pose has it; the solver would only fail)."""
-    lower, upper = system(mech, "forward").limits
+    sys = system(mech, "forward")
+    lower, upper = sys.limits
+    low, high = sys.limit_bounds()  # (the limits widened against round-off, as the solved joints are tested)
     for k, name in enumerate(mech.actuator_names):
         d = mech.dof_names.index(name)
-        if not lower[d] <= values[k] <= upper[d]:
+        if not low[d] <= values[k] <= high[d]:
             unit = "m" if mech.kinematics.dof_kind[d] == PRISMATIC else "rad"
             raise JointLimitError(
-                f"{mech.label}: actuator value {name}={values[k]:.6g} {unit} is outside the joint's URDF limits "
-                f"[{lower[d]:.6g}, {upper[d]:.6g}] {unit}",
+                f"{mech.label}: actuator value {name}={values[k]:.12g} {unit} is outside the joint's URDF limits "
+                f"[{lower[d]:.12g}, {upper[d]:.12g}] {unit}",
                 name,
                 float(values[k]),
                 float(lower[d]),

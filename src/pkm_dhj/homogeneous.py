@@ -145,12 +145,13 @@ def check_distinct(rows) -> None:
         raise OptionError(f"candidate row {' '.join(twice)} is given twice: J_pa needs {len(rows)} different rows")
 
 
-def rows_measure(permitted_twists_R0: np.ndarray, rows, beta=DEFAULT_BETA) -> np.ndarray:
-    """Singular values (descending) of the chosen rows applied to an orthonormal basis of the permitted twists
-    (lengths in units of p): how well the rows measure the platform's motions, the systematic rule's score
-    (its smallest value); 0 where a motion the platform has moves none of the chosen point components."""
+def rows_measure(permitted_twists_R0: np.ndarray, rows, beta=DEFAULT_BETA, radius: float = 1.0) -> np.ndarray:
+    """Singular values (descending) of the chosen rows, for points at ``radius``, applied to an orthonormal basis
+    of the permitted twists (lengths in one unit, ``radius`` in the same): how well the rows measure the
+    platform's motions (in units of p, radius 1: the systematic rule's score, its smallest value); 0 where a
+    motion the platform has moves none of the chosen point components."""
     B, _ = np.linalg.qr(permitted_twists_R0)
-    return np.linalg.svd(candidate_wrenches(1.0, beta)[row_indices(rows)] @ B, compute_uv=False)
+    return np.linalg.svd(candidate_wrenches(radius, beta)[row_indices(rows)] @ B, compute_uv=False)
 
 
 def best_rows(permitted_twists_R0: np.ndarray, f: int, beta=DEFAULT_BETA) -> tuple[tuple[str, ...], float]:

@@ -113,9 +113,7 @@ def load(
         text = to_urdf(path)
     else:
         text = read_limited(path, MAX_MODEL_BYTES)
-    overrides = Overrides(
-        platform, reference, names_of(task), orientation, names_of(actuated), joint_values_of(reference_q)
-    )
+    overrides = _overrides(platform, reference, task, orientation, actuated, reference_q)
     return _load_text(text, str(path), overrides, generated)
 
 
@@ -131,10 +129,13 @@ def loads(
     reference_q=None,
 ) -> Mechanism:
     """Load and validate a mechanism from URDF text, or UTF-8 bytes (keyword arguments as for :func:`load`)."""
-    overrides = Overrides(
-        platform, reference, names_of(task), orientation, names_of(actuated), joint_values_of(reference_q)
-    )
+    overrides = _overrides(platform, reference, task, orientation, actuated, reference_q)
     return _load_text(xml, source, overrides, False)
+
+
+def _overrides(platform=None, reference=None, task=None, orientation=None, actuated=None, reference_q=None):
+    """The load options as :class:`Overrides` (names and joint values in their one form)."""
+    return Overrides(platform, reference, names_of(task), orientation, names_of(actuated), joint_values_of(reference_q))
 
 
 def _load_text(xml: str | bytes, source: str, overrides: Overrides, generated: bool) -> Mechanism:
@@ -158,9 +159,10 @@ def _load_text(xml: str | bytes, source: str, overrides: Overrides, generated: b
 def reload(xml: str, source: str, **options) -> Mechanism:
     """:func:`loads` in a worker process: the same mechanism, without repeating the load warnings (the process
     that started the work has shown them)."""
+    generated = is_xacro(source) or is_mjcf(source)  # (the text was made from the file: no line numbers)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return loads(xml, source, **options)
+        return _load_text(xml, source, _overrides(**options), generated)
 
 
 def dangling_joints(mech: Mechanism) -> list[str]:
@@ -621,7 +623,9 @@ class _Builder:
         turned = sorted({j for k in driven for j in joints_moved_by(mech, Z[:, k])})
         f, count = st.mobility, mech.f
         note = near_miss_note(mech, mech.reference)
-        if count > f:
+        # actuators on a branch that carries nothing, or as many too many as move idly: the idle message
+        idle_first = bool(idle) and (set(idle) <= set(dangling) or count - len(idle) == f)
+        if count > f and not idle_first:
             what = f"the loops leave the platform {f} degrees of freedom, but {count} joints are declared actuated"
             arm = (
                 f": with the platform still, the joints keep a self-motion that turns {', '.join(turned)} near the "

@@ -106,7 +106,8 @@ class ZarrStore:
         self.variables, coords, attrs = layout(study)
         want = fingerprint(study, kind)
         self.fresh = not self.path.exists()  # (a new store: no task is done, nothing to read)
-        self.tasks_done = 0  # (as :meth:`done` found them, and counted on as tasks are written)
+        # (as :meth:`done` found them, then counted on as tasks are written; None while not known)
+        self.tasks_done: int | None = 0 if self.fresh else None
         if not self.fresh:
             _check_same(self.path, want)
         else:
@@ -132,10 +133,14 @@ class ZarrStore:
         for name, values in result.arrays.items():
             self.arrays[name][region] = values
         self.records[result.design, result.block] = result.sums
-        self.tasks_done += 1
+        if self.tasks_done is not None:
+            self.tasks_done += 1
 
     def progress(self) -> tuple[int, int]:
-        """Tasks done and tasks in all, as this process knows them (:func:`progress_of` reads the store)."""
+        """Tasks done and tasks in all: as this process counted them, or read from the store (:func:`progress_of`)
+        before :meth:`done` has read them."""
+        if self.tasks_done is None:
+            return progress_of(self.path)
         return self.tasks_done, self.study.n_designs * self.study.n_blocks
 
     def finish(self) -> bool:

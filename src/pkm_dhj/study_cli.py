@@ -120,6 +120,7 @@ def _run_to_store(args, study: Study, kind: str) -> tuple[Any, Any]:
         _OPEN_STORES[str(args.output)] = store
         count = run(study, study.designs(), engine, store, args.progress)
     store.finish()
+    _OPEN_STORES.pop(str(args.output), None)
     return count, store
 
 
@@ -131,7 +132,7 @@ def _interrupted(path: str, status: int, what: str) -> int:
     from .stores import progress_of
 
     try:
-        store = _OPEN_STORES.get(str(path))
+        store = _OPEN_STORES.pop(str(path), None)
         done, total = store.progress() if store is not None else progress_of(path)
         kept = f"{path} keeps {done} of {total} tasks; run the same command again to compute the rest"
     except Exception:
