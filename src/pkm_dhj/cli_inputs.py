@@ -240,6 +240,10 @@ def json_text(value) -> str:
     import json
 
     def strict(x):
+        if isinstance(x, np.ndarray):
+            x = x.tolist()
+        elif isinstance(x, np.generic):
+            x = x.item()
         if isinstance(x, float) and not math.isfinite(x):
             return None
         if isinstance(x, dict):

@@ -221,6 +221,8 @@ def _same_entry(key: str, have: Any, want: Any) -> bool:
         old = have[name]
         if not isinstance(old, list) or len(old) != len(values):
             return False
+        if not all(isinstance(v, (int, float)) for v in old):  # (a damaged or foreign fingerprint)
+            return False
         scale = max((abs(v) for v in values), default=0.0)
         if any(abs(a - b) > ROUNDING * max(scale, 1e-300) for a, b in zip(old, values)):
             return False

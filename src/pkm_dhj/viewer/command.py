@@ -86,7 +86,9 @@ def build_scene(
             raise OptionError("view needs a model file (argument MODEL), or a sweep that names its model (--sweep)")
         model_path = _model_of_sweep(sweep_path, ds)
     mech = load(model_path, **(model_options or {}))
-    conf = solve_pose(mech, start=None, check_limits=check_limits, **parse_pose(mech, pose)) if pose else None
+    conf = None
+    if pose is not None:
+        conf = solve_pose(mech, start=None, check_limits=check_limits, **parse_pose(mech, pose))
     if ds is not None:
         return show_sweep(mech, ds, conf=conf, port=port, **options)
     return show_pose(mech, conf, port=port, **options)
