@@ -136,6 +136,7 @@ def scratch(tmp_path_factory):
     return tmp_path_factory.mktemp("fuzz")
 
 
+@pytest.mark.filterwarnings("ignore:.*are not task coordinates")  # (columns of random names, warned of)
 @fuzz_settings(400)
 @given(
     st.one_of(

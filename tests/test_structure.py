@@ -100,3 +100,88 @@ def test_a_fixed_coordinate_is_one_value(mechanisms):
         progress=False,
     )
     assert ds["kappa"].shape == (3, 1, 1, 1, 1, 2) and (ds["status"].values == 0).all()
+
+
+def test_results_and_shared_specs_are_read_only(mechanisms):
+    """A result's arrays, and the rows of the spec a mechanism's analyses share, cannot be changed in place:
+    kappa after an attempt equals kappa before (the paper's closed form at this pose)."""
+    mech = mechanisms["3rps"]
+    conf = pkm_dhj.solve_pose(mech, z=0.62, theta=0.3, psi=0.7)
+    d = conf.dexterity()
+    for array in (d.spec.J_pa0, d.J_pa, d.singular_values, conf.theta, conf.R_world_platform, conf.p_world_Oprime):
+        with pytest.raises(ValueError, match="read-only"):
+            array[0] *= 2.0
+    for name in ("theta", "R_world_platform", "p_world_Oprime"):
+        with pytest.raises(AttributeError):
+            setattr(conf, name, np.zeros(3))
+    assert isinstance(mech.dof_names, tuple)
+    again = pkm_dhj.solve_pose(mech, z=0.62, theta=0.3, psi=0.7).dexterity()
+    from pkm_dhj import paper
+
+    assert again.kappa == d.kappa == pytest.approx(float(paper.rps_dhj(0.62, 0.3, 0.7)[1][0]), rel=1e-10)
+
+
+def test_a_spec_of_another_mechanism_is_refused(mechanisms):
+    """The Tricept's eq. 14 spec (x y z task) and the Stewart's six rows mean nothing for the 3-RPS."""
+    rps = mechanisms["3rps"]
+    conf = pkm_dhj.solve_pose(rps, z=0.62, theta=0.3, psi=0.7)
+    with pytest.raises(pkm_dhj.OptionError, match="eq. 14 with translation coordinates needs the task coordinates"):
+        conf.dexterity(spec=pkm_dhj.make_spec(mechanisms["tricept"]))
+    with pytest.raises(pkm_dhj.OptionError, match="6 rows given"):
+        pkm_dhj.workspace.sweep(rps, ["z=0.62", "theta=0.3", "psi=0.7"], spec=pkm_dhj.make_spec(mechanisms["stewart"]))
+    with pytest.raises(TypeError, match="spec must be a DhjSpec"):
+        conf.dexterity(spec="eq12")
+    with pytest.raises(TypeError, match="unknown option 'metod'; did you mean 'method'?"):
+        conf.dexterity(metod="eq14")
+
+
+def test_api_misuse_is_refused_by_name(mechanisms, tmp_path):
+    import pkm_dhj.describe
+    import pkm_dhj.plots
+    import pkm_dhj.workspace
+
+    rps, tricept = mechanisms["3rps"], mechanisms["tricept"]
+    for call in (
+        lambda: pkm_dhj.solve_pose("models/3rps.urdf", z=0.6, theta=0, psi=0),
+        lambda: pkm_dhj.make_spec("3rps"),
+        lambda: pkm_dhj.describe.text("models/3rps.urdf"),
+    ):
+        with pytest.raises(TypeError, match="the mechanism must be a Mechanism"):
+            call()
+    with pytest.raises(TypeError, match="start must be a Configuration"):
+        pkm_dhj.solve_pose(rps, start=3, z=0.6, theta=0, psi=0)
+    with pytest.raises(pkm_dhj.CoordinateError, match="start is a configuration of tricept"):
+        pkm_dhj.solve_pose(rps, start=pkm_dhj.solve_pose(tricept, x=0, y=0, z=1.1), z=0.6, theta=0, psi=0)
+    with pytest.raises(pkm_dhj.CoordinateError, match="z=True is not a number"):
+        pkm_dhj.solve_pose(rps, z=True, theta=0, psi=0)
+    with pytest.raises(pkm_dhj.CoordinateError, match="poses must be numbers"):
+        pkm_dhj.workspace.sweep_poses(rps, [["a", 0.1, 0.2]])
+    conf = pkm_dhj.solve_pose(rps, z=0.62, theta=0.3, psi=0.7)
+    with pytest.raises(pkm_dhj.OptionError, match="p .* must be a number or a text with a unit"):
+        conf.dexterity(p=[0.2])
+    # the command line's texts are read as it reads them
+    by_text = conf.dexterity(p="250mm", rows="$1,20 $2,20 $3,20", beta="330deg 210deg 90deg")
+    assert by_text.kappa == pytest.approx(conf.dexterity().kappa, rel=1e-13)
+    ds = pkm_dhj.workspace.sweep(rps, ["z=0.62", "theta=0:0.3:2", "psi=0:1:2"], progress=False)
+    with pytest.raises(pkm_dhj.OptionError, match="unknown format 'xyz'"):
+        pkm_dhj.plots.plot_sweep(ds, tmp_path / "x.xyz")
+    with pytest.raises(pkm_dhj.OptionError, match="does not exist"):
+        pkm_dhj.plots.plot_sweep(ds, tmp_path / "no" / "x.png")
+    with pytest.raises(pkm_dhj.OptionError, match="the sweep has no x y"):
+        pkm_dhj.plots.plot_xy_maps(ds)
+
+
+def test_errors_pickle_with_their_attributes():
+    """A worker's error reaches the process that started the work whole (Dask and process pools pickle it)."""
+    import pickle
+
+    from pkm_dhj.errors import NameNotFound, SingularityError
+
+    for error in (
+        SingularityError("3rps: actuation singularity at z=0 m", "actuation"),
+        JointLimitError("3rps: z=2 m puts joint 'leg1_P' at 1.4 m", "leg1_P", 1.4, -0.4, 0.4),
+        NameNotFound("joint", "leg3_p", ["leg3_P"], "3rps.urdf"),
+        UnreachablePoseError("3rps: cannot reach z=2 m", "leg1_S", 0.3),
+    ):
+        back = pickle.loads(pickle.dumps(error))
+        assert type(back) is type(error) and str(back) == str(error) and back.__dict__ == error.__dict__

@@ -424,10 +424,8 @@ def test_a_locked_redundant_arm_loads_and_its_gripper_mimic_is_ignored():
     from pkm_dhj.model import resolve_package_uri
 
     path = resolve_package_uri(PANDA)
-    text = (
-        open(path)
-        .read()
-        .replace('<joint name="panda_joint3" type="revolute"', '<joint name="panda_joint3" type="fixed"')
+    text = path.read_text().replace(
+        '<joint name="panda_joint3" type="revolute"', '<joint name="panda_joint3" type="fixed"'
     )
     assert "<mimic" in text
     six = tuple(j for j in PANDA_JOINTS if j != "panda_joint3")
@@ -435,3 +433,20 @@ def test_a_locked_redundant_arm_loads_and_its_gripper_mimic_is_ignored():
         mech = pkm_dhj.loads(text, str(path), actuated=six, **PANDA_OPTIONS)
     assert mech.mobility == 6
     _J_a_is_the_inverse_frame_jacobian(mech, six, "panda_hand", seed=5)
+
+
+def test_a_mimic_element_left_on_a_fixed_joint_couples_nothing():
+    """Joint 3 and both fingers made fixed (the fingers' <mimic> left in place): the arm loads, no idle mobility."""
+    import re
+
+    from pkm_dhj.model import resolve_package_uri
+
+    path = resolve_package_uri(PANDA)
+    text = path.read_text().replace(
+        '<joint name="panda_joint3" type="revolute"', '<joint name="panda_joint3" type="fixed"'
+    )
+    text = re.sub(r'(<joint name="panda_finger_joint\d" type=")prismatic"', r'\1fixed"', text)
+    assert text.count('type="fixed"') >= 5 and "<mimic" in text
+    six = tuple(j for j in PANDA_JOINTS if j != "panda_joint3")
+    mech = pkm_dhj.loads(text, str(path), actuated=six, **PANDA_OPTIONS)
+    assert mech.mobility == 6 and mech.idle == 0

@@ -83,8 +83,10 @@ class DhjSpec:
 
     @cached_property
     def J_pa0(self) -> np.ndarray:
-        """The chosen rows in R0, (f, 6)."""
-        return candidate_wrenches(self.p, self.beta)[row_indices(self.rows)]
+        """The chosen rows in R0, (f, 6), read-only (the spec of a mechanism is shared by its analyses)."""
+        rows = candidate_wrenches(self.p, self.beta)[row_indices(self.rows)]
+        rows.setflags(write=False)
+        return rows
 
 
 def reference_solution(mech: Mechanism) -> SolveResult:
@@ -208,12 +210,50 @@ def make_spec(
     Raises:
         OptionError: unknown method, rows or motion type, contradicting choices, p <= 0.
     """
+    from .mechanism import require_mechanism
+
+    require_mechanism(mech, "make_spec")
+    rows, p, beta = _given_forms(rows, p, beta)
     if systematic or any(option is not None for option in (method, rows, motion, p, beta, independent)):
         return _make_spec(mech, method, rows, motion, p, beta, independent, systematic)
     memo = per_object(mech)  # the model's own spec, resolved once per mechanism (the rule solves poses)
     if "default spec" not in memo:
         memo["default spec"] = _make_spec(mech)
     return memo["default spec"]
+
+
+def _given_forms(rows, p, beta):
+    """Rows, p and beta as :func:`make_spec` works with them: the command line's texts read (``"$1,20 $2,20"``,
+    ``"100mm"``, ``"330deg 210deg 90deg"``), other values checked for their type (OptionError otherwise)."""
+    import numbers
+
+    from .units import ANGLE_LIMIT, parse_kind
+
+    def number(value, what: str) -> float:
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
+            raise OptionError(f"{what} must be a number or a text with a unit, not {value!r:.60}")
+        return float(value)
+
+    try:
+        if isinstance(rows, str):
+            rows = tuple(rows.replace(";", " ").split())
+        elif rows is not None:
+            rows = tuple(str(r) for r in rows)
+        if isinstance(p, str):
+            p = parse_kind(p, "length", "p")
+        elif p is not None:
+            p = number(p, "p (the size of the point set, m)")
+        if isinstance(beta, str):
+            beta = tuple(parse_kind(t, "angle", "beta") for t in beta.replace(",", " ").split())
+        elif beta is not None:
+            if not hasattr(beta, "__len__"):
+                raise OptionError(f"beta must be three angles [rad], not {beta!r:.60}")
+            beta = tuple(number(b, "an angle of beta (rad)") for b in beta)
+    except ValueError as exc:
+        raise OptionError(str(exc)) from None
+    if beta is not None and not all(abs(b) <= ANGLE_LIMIT for b in beta):
+        raise OptionError(f"beta {beta} has an angle beyond 100 turns")
+    return rows, p, beta
 
 
 def _make_spec(
@@ -293,6 +333,34 @@ def _make_spec(
     if chosen != "systematic rule":
         _check_rows_measure(mech, tuple(rows), float(p), beta, where)
     return DhjSpec("eq12", tuple(rows), float(p), beta, independent, chosen, units, beta_from)
+
+
+def spec_for(mech: Mechanism, spec: DhjSpec | None, options: dict) -> DhjSpec:
+    """The spec an analysis of ``mech`` uses: ``spec`` (checked as :func:`make_spec` checks its options, since it
+    may have been made for another mechanism), or ``make_spec(mech, **options)``; not both."""
+    known = ("method", "rows", "motion", "p", "beta", "independent", "systematic")
+    for name in options:
+        if name not in known:
+            from .errors import nearest
+
+            near = nearest(name, known, cutoff=0.6)
+            guess = f"did you mean '{near}'? " if near else ""
+            raise TypeError(f"unknown option '{name}'; {guess}the options of J_pa are {', '.join(known)}")
+    if spec is None:
+        return make_spec(mech, **options)
+    if options:
+        raise OptionError(f"give either spec or make_spec's options ({', '.join(sorted(options))}), not both")
+    if not isinstance(spec, DhjSpec):
+        raise TypeError(f"spec must be a DhjSpec (pkm_dhj.make_spec(mech, ...)), not {type(spec).__name__}")
+    memo = per_object(mech).setdefault("specs checked", set())
+    key = (spec.method, spec.rows, spec.p, tuple(spec.beta), spec.independent)
+    if key not in memo:
+        if spec.method == "eq14":
+            make_spec(mech, method="eq14", p=spec.p, beta=spec.beta, independent=spec.independent)
+        else:
+            make_spec(mech, rows=spec.rows, p=spec.p, beta=spec.beta)
+        memo.add(key)
+    return spec
 
 
 MEASURE_TOL = 1e-9  # a measure of the permitted twists below this share of the largest: a motion the rows miss

@@ -13,9 +13,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
-from .analysis import STATUS, DhjSpec, evaluate, make_spec, reference_mode
+from .analysis import STATUS, DhjSpec, evaluate, make_spec, reference_mode, spec_for
 from .errors import CoordinateError, JointLimitError, ModeChangeError, SingularityError, UnreachablePoseError
 from .kinematics import PRISMATIC
+from .mechanism import require_mechanism
 from .memo import per_object
 from .options import Derivation, Method, Mode
 from .solve import POSE_EQUATION, PoseState, SolveResult, system, task_array
@@ -46,6 +47,10 @@ class Dexterity:
     method: Method
     spec: DhjSpec
 
+    def __post_init__(self):
+        for array in (self.J_pa, self.singular_values):  # (read-only, as the result is)
+            array.setflags(write=False)
+
     @property
     def dimensionless(self) -> bool:
         return self.spec.units.dimensionless
@@ -64,11 +69,25 @@ class Configuration:
         self._result = result
         self._index = index
         state = result.state
-        self.theta = state.theta[index].copy()
-        self.theta.flags.writeable = False
-        self.R_world_platform = state.R[index].copy()
-        self.p_world_Oprime = state.p[index].copy()
+        self._theta, self._R, self._p = (a[index].copy() for a in (state.theta, state.R, state.p))
+        for array in (self._theta, self._R, self._p):
+            array.flags.writeable = False
         self.residual = float(result.residual[index])
+
+    @property
+    def theta(self) -> np.ndarray:
+        """Every one-DOF joint value (ndof,) [rad or m], displacement from q = 0 (read-only)."""
+        return self._theta
+
+    @property
+    def R_world_platform(self) -> np.ndarray:
+        """The platform frame's orientation in the base frame (3, 3) (read-only)."""
+        return self._R
+
+    @property
+    def p_world_Oprime(self) -> np.ndarray:
+        """O' in the base frame (3,) [m] (read-only)."""
+        return self._p
 
     @property
     def coordinates(self) -> dict[str, float]:
@@ -141,7 +160,7 @@ class Configuration:
                 defaults = memo[key] = spec, reference_mode(mech, spec, derivation) if self.from_reference else None
             spec, mode = defaults
         else:
-            spec = spec or make_spec(mech, **options)
+            spec = spec_for(mech, spec, options)
             mode = reference_mode(mech, spec, derivation) if self.from_reference else None
         # the one-pose result itself: evaluate only reads the solved poses, and what it returns is new arrays
         result = self._result
@@ -248,6 +267,7 @@ def solve_pose(mech: Mechanism, start: Configuration | None = None, check_limits
         UnreachablePoseError: no configuration closes the loops (names the closure).
         JointLimitError: one does, but a joint leaves its URDF limits.
     """
+    require_mechanism(mech, "solve_pose")
     task = checked_task(mech, task, "pose")
 
     def text() -> str:
@@ -260,6 +280,8 @@ def solve_pose(mech: Mechanism, start: Configuration | None = None, check_limits
 
 
 def _number(mech: Mechanism, name: str, value, what: str) -> float:
+    if isinstance(value, (bool, np.bool_)):  # (True is 1 to float(): no coordinate means that)
+        raise CoordinateError(f"{mech.source}: {what} {name}={value!r} is not a number")
     try:
         return float(value)
     except (TypeError, ValueError):
@@ -315,6 +337,7 @@ def solve_forward(
 
     Actuator values are displacements from q = 0, keyed by joint name.
     """
+    require_mechanism(mech, "solve_forward")
     if start is not None and not isinstance(start, Configuration):
         raise TypeError(
             f"solve_forward: start must be a Configuration, not {type(start).__name__}; give the actuator values as "
@@ -365,6 +388,14 @@ def _solve_one(
     mech: Mechanism, mode: Mode, values: np.ndarray, start, what: str | Callable[[], str], check_limits: bool
 ) -> Configuration:
     """Solve one pose from ``start`` (Newton) or from q = 0 (continuation), or raise."""
+    if start is not None and not isinstance(start, Configuration):
+        raise TypeError(f"start must be a Configuration (a solved pose), not {type(start).__name__}")
+    if start is not None and start.mechanism is not mech and start.mechanism.digest != mech.digest:
+        raise CoordinateError(
+            f"{mech.label}: start is a configuration of {start.mechanism.label}; start from a pose of this mechanism"
+        )
+    if not isinstance(check_limits, (bool, np.bool_)):
+        raise TypeError(f"check_limits must be True or False, not {check_limits!r:.40}")
     sys = system(mech, mode)
     if start is None:
         result = sys.solve_from_reference(values)

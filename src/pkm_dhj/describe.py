@@ -19,6 +19,9 @@ def report(mech: Mechanism) -> dict[str, Any]:
     """The mechanism as plain data: structure, closures (with the convention they came from), actuators, task,
     the loop structure (mobility, idle mobilities), the reference configuration and the default J_pa settings."""
     from .analysis import make_spec
+    from .mechanism import require_mechanism
+
+    require_mechanism(mech, "describe")
     from .errors import PkmError
 
     kin = mech.kinematics

@@ -8,7 +8,22 @@ from __future__ import annotations
 
 
 class PkmError(Exception):
-    """Base class of every error raised by pkm_dhj."""
+    """Base class of every error raised by pkm_dhj.
+
+    Errors pickle with their message and attributes whatever their constructor takes (a worker process's error
+    reaches the process that started the work as it was raised).
+    """
+
+    def __reduce__(self):
+        return _rebuilt, (type(self), self.args, self.__dict__)
+
+
+def _rebuilt(cls, args, state):
+    """An error of class ``cls`` with its ``args`` and attributes, its constructor not called (unpickling)."""
+    error = cls.__new__(cls)
+    error.args = args
+    error.__dict__.update(state)
+    return error
 
 
 class ModelError(PkmError):

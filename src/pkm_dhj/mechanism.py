@@ -145,8 +145,9 @@ class Mechanism:
         return tuple(c for c in self.pose_coordinates if c not in self.task)
 
     @property
-    def dof_names(self) -> list[str]:
-        return self.kinematics.dof_names
+    def dof_names(self) -> tuple[str, ...]:
+        """The one-DOF joints' names, in the order of ``theta`` (a tuple: the mechanism is immutable)."""
+        return tuple(self.kinematics.dof_names)
 
     @property
     def actuator_names(self) -> list[str]:
@@ -176,3 +177,12 @@ class Mechanism:
 
 
 __all__ = ["Mechanism", "JacobianSettings", "POSITION_NAMES"]
+
+
+def require_mechanism(mech, what: str) -> None:
+    """Refuse, as a TypeError naming ``what``, a first argument that is not a loaded :class:`Mechanism`."""
+    if not isinstance(mech, Mechanism):
+        raise TypeError(
+            f"{what}: the mechanism must be a Mechanism (mech = pkm_dhj.load('model.urdf')), not "
+            f"{type(mech).__name__} {mech!r:.60}"
+        )

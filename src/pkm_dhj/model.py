@@ -560,7 +560,8 @@ class _Builder:
         """Refuse a ``<mimic>`` joint on a branch that carries the platform or a closure: its coupling would be
         ignored. On a branch that carries nothing (a gripper's fingers) the coupling cannot change J_pa."""
         for joint in self.root.findall("joint"):
-            if joint.find("mimic") is not None and joint.get("name") not in dangling:
+            moves = joint.get("type") not in ("fixed", None)  # (a fixed joint's mimic couples nothing)
+            if moves and joint.find("mimic") is not None and joint.get("name") not in dangling:
                 raise ModelError(
                     f"joint '{joint.get('name')}' has a <mimic> element and its branch carries the platform or a "
                     "closure: mimic joints are not supported there (their coupling would be ignored); model the "

@@ -253,6 +253,14 @@ class _Panels:
 
     def __init__(self, ds, axes: tuple[str, str], panels: int):
         dims = list(ds["kappa"].dims)
+        absent = [a for a in axes if a not in dims]
+        if absent:
+            from .errors import OptionError
+
+            raise OptionError(
+                f"this figure draws {' and '.join(axes)}; the sweep has no {' '.join(absent)} (its coordinates: "
+                f"{' '.join(dims)}); plot_sweep picks the figure from the coordinates that vary"
+            )
         self.rest = [d for d in dims if d not in axes]
         d = ds.transpose(*self.rest, *axes, ...)
         n_a, n_b = (ds.sizes[a] for a in axes)
@@ -333,9 +341,15 @@ def _titled(fig, ds, path, note: str | None):
 
 
 def save_figure(fig, path) -> None:
-    """Write a figure atomically (the format from the file's suffix): an old image is replaced only whole."""
-    from .files import atomic_output
+    """Write a figure atomically (the format from the file's suffix): an old image is replaced only whole.
 
+    Raises:
+        OptionError: a folder that does not exist, or a format matplotlib does not write (naming the path).
+    """
+    from .cli_inputs import _image_formats
+    from .files import atomic_output, check_output
+
+    check_output(path, _image_formats())
     with atomic_output(path) as temporary:
         fig.savefig(temporary, dpi=DPI, format=Path(path).suffix.lstrip(".").lower() or None)
 

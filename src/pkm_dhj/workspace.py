@@ -34,7 +34,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .analysis import STATUS, DhjSpec, evaluate, make_spec, reference_mode
+from .analysis import STATUS, DhjSpec, evaluate, reference_mode, spec_for
 from .errors import CoordinateError
 from .files import signals_held
 from .grid import Axis, check_axes, parse_axis
@@ -298,12 +298,11 @@ def batch_size(chunk_size: int | None, compiled: bool) -> int:
 
 
 def _spec_of(mech: Mechanism, spec: DhjSpec | None, options: dict) -> DhjSpec:
-    """``spec``, or the spec of ``make_spec(mech, **options)``; not both."""
-    if spec is not None and options:
-        from .errors import OptionError
+    """``spec`` (checked for ``mech``), or the spec of ``make_spec(mech, **options)``; not both."""
+    from .mechanism import require_mechanism
 
-        raise OptionError(f"give either spec or make_spec's options ({', '.join(sorted(options))}), not both")
-    return spec if spec is not None else make_spec(mech, **options)
+    require_mechanism(mech, "sweep")
+    return spec_for(mech, spec, options)
 
 
 def sweep_arrays(mech: Mechanism, spec: DhjSpec, axes: list[Axis], chunk_size: int | None = None):
@@ -468,7 +467,10 @@ def sweep_poses(
     ``sample``, with the task coordinates as coordinates along it.  ``options``: as for :func:`sweep`.
     """
     spec = _spec_of(mech, spec, options)
-    poses = np.atleast_2d(np.asarray(poses, float))
+    try:
+        poses = np.atleast_2d(np.asarray(poses, float))
+    except (TypeError, ValueError):
+        raise CoordinateError(f"{mech.label}: poses must be numbers, (P, {mech.f}) [m, rad]") from None
     if poses.size == 0 or not np.all(np.isfinite(poses)):
         raise CoordinateError(f"{mech.label}: give at least one pose, with finite values")
     if poses.shape[1] != mech.f:

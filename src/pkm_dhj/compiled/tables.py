@@ -147,7 +147,9 @@ LimbTables = namedtuple(
 
 
 def _f(a) -> np.ndarray:
-    return np.ascontiguousarray(np.asarray(a, dtype=np.float64))
+    """``a`` as a table: C-contiguous, writeable float64 (a read-only array would be another type to numba)."""
+    a = np.ascontiguousarray(np.asarray(a, dtype=np.float64))
+    return a if a.flags.writeable else a.copy()
 
 
 def _i(a) -> np.ndarray:

@@ -350,6 +350,12 @@ def _describe_pose(conf: Configuration) -> str:
 
 
 def _check_conf(mech: Mechanism, conf) -> None:
+    from ..configuration import Configuration
+    from ..mechanism import require_mechanism
+
+    require_mechanism(mech, "the viewer")
+    if conf is not None and not isinstance(conf, Configuration):
+        raise TypeError(f"conf must be a Configuration (pkm_dhj.solve_pose(...)), not {type(conf).__name__}")
     if conf is not None and conf.mechanism is not mech:
         from ..errors import CoordinateError
 
