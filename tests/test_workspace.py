@@ -283,3 +283,22 @@ def test_a_sweep_takes_make_specs_options(rps):
     )
     with pytest.raises(OptionError, match="either spec or make_spec's options"):
         sweep(rps, grid, spec=make_spec(rps), p=0.3)
+
+
+@pytest.mark.parametrize("compiled_path", [True, False], ids=["compiled", "numpy"])
+def test_grid_angles_beyond_a_turn_are_the_orientation_less_whole_turns(compiled_path):
+    """yaw = +-400 deg is the orientation of +-40 deg: the same status and kappa (as solve_pose, which reduces it),
+    the grid keeping its values as labels."""
+    from pkm_dhj import compiled
+
+    mech = pkm_dhj.load(MODELS / "3rrr.urdf")
+    with contextlib.nullcontext() if compiled_path else compiled.disabled():
+        ds = sweep(mech, ["x=-0.1:0.1:5", "y=-0.1:0.1:5", "yaw=-400deg,-40deg,40deg,400deg"], progress=False)
+        for a, b in ((0, 1), (3, 2)):  # -400 with -40, 400 with 40
+            np.testing.assert_array_equal(ds["status"].values[..., a], ds["status"].values[..., b])
+            np.testing.assert_allclose(ds["kappa"].values[..., a], ds["kappa"].values[..., b], rtol=1e-9)
+        assert (ds["status"].values == 0).any()
+        np.testing.assert_allclose(np.degrees(ds["yaw"].values), [-400.0, -40.0, 40.0, 400.0])
+        for i, j in ((0, 0), (2, 3), (4, 1)):
+            cell = {"x": float(ds["x"][i]), "y": float(ds["y"][j]), "yaw": np.radians(-400.0)}
+            assert STATUS[ds["status"].values[i, j, 0]] == _cold_status(mech, cell), cell

@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 import re
 
+import numpy as np
+
 _FACTORS = {"": 1.0, "m": 1.0, "mm": 1e-3, "cm": 1e-2, "rad": 1.0, "deg": math.pi / 180.0}
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-z]*)\s*$")
 
@@ -105,6 +107,14 @@ def reduce_angle(value: float) -> float:
     """An angle beyond a full turn, reduced modulo a turn to [-180 deg, 180 deg] (370 deg -> 10 deg, 710 deg -> -10
     deg); an angle within a turn is left as it is (200 deg stays 200 deg)."""
     return math.remainder(value, TURN) if abs(value) > TURN else value
+
+
+def reduce_angles(values: np.ndarray) -> np.ndarray:
+    """:func:`reduce_angle` of an array (a copy): the angles beyond a full turn reduced modulo a turn."""
+    out = np.array(values, dtype=float)
+    beyond = np.abs(out) > TURN
+    out[beyond] = np.remainder(out[beyond] + math.pi, TURN) - math.pi
+    return out
 
 
 def parse_pose(items) -> dict[str, float]:

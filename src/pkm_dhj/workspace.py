@@ -41,6 +41,7 @@ from .grid import Axis, check_axes, parse_axis
 from .results import coordinate_attrs, figures_of_merit, make_dataset, open_sweep, save, spec_of
 from .rotations import rodrigues, vee_antisym
 from .solve import PoseState, SolveResult, system
+from .units import coordinate_kind, reduce_angles
 
 if TYPE_CHECKING:
     from .mechanism import Mechanism
@@ -75,6 +76,11 @@ class _Sweeper:
         self.progress = progress
         shape = tuple(len(a.values) for a in axes)
         self.shape = shape
+        # the values solved: an angle beyond a full turn less whole turns, as a single pose solves it (the grid's
+        # values, which label the axes, are kept)
+        self._solved_values = [
+            reduce_angles(a.values) if coordinate_kind(a.name) == "angle" else a.values for a in axes
+        ]
         n = int(np.prod(shape))
         f, ndof = mech.f, mech.kinematics.ndof
         self.kappa = np.full(n, np.nan)
@@ -94,8 +100,8 @@ class _Sweeper:
             return self.poses[flat_index]
         multi = np.unravel_index(flat_index, self.shape)
         values = np.empty((len(flat_index), self.mech.f))
-        for axis, idx in zip(self.axes, multi):
-            values[:, self.mech.task.index(axis.name)] = axis.values[idx]
+        for axis_values, name, idx in zip(self._solved_values, (a.name for a in self.axes), multi):
+            values[:, self.mech.task.index(name)] = axis_values[idx]
         return values
 
     def solve_cells(self, cells: np.ndarray, start: PoseState | None, cold: np.ndarray | None = None, line: int = 1):
@@ -436,7 +442,7 @@ def _progress_bar(total: int, progress: bool | None, desc: str):
 def _checked_poses(mech: Mechanism, poses: np.ndarray) -> np.ndarray:
     """The poses to solve: values far outside the model's scale refused by column and row, angles beyond a turn
     reduced modulo a turn (the dataset keeps the values as given)."""
-    from .units import ANGLE_LIMIT, LENGTH_LIMIT, TURN, coordinate_kind, value_problem
+    from .units import ANGLE_LIMIT, LENGTH_LIMIT, coordinate_kind, reduce_angles, value_problem
 
     solved = poses.copy()
     for k, name in enumerate(mech.task):
@@ -447,8 +453,7 @@ def _checked_poses(mech: Mechanism, poses: np.ndarray) -> np.ndarray:
             problem = value_problem(float(poses[bad[0], k]), kind, mech.length_scale)
             raise CoordinateError(f"{mech.source}: pose {bad[0]}, {name}: {problem}")
         if kind == "angle":
-            beyond = np.abs(poses[:, k]) > TURN
-            solved[beyond, k] = np.remainder(poses[beyond, k] + np.pi, TURN) - np.pi  # as units.reduce_angle
+            solved[:, k] = reduce_angles(poses[:, k])
     return solved
 
 
