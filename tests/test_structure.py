@@ -131,6 +131,14 @@ def test_a_spec_of_another_mechanism_is_refused(mechanisms):
         pkm_dhj.workspace.sweep(rps, ["z=0.62", "theta=0.3", "psi=0.7"], spec=pkm_dhj.make_spec(mechanisms["stewart"]))
     with pytest.raises(TypeError, match="spec must be a DhjSpec"):
         conf.dexterity(spec="eq12")
+    # a spec that fits is taken with this mechanism's units verdict (the Delta's actuators are revolute: 1/m)
+    rows = ("$0,10", "$0,20", "$0,30")
+    prismatic = pkm_dhj.make_spec(mechanisms["tricept"], rows=rows, p=0.1)
+    delta = pkm_dhj.solve_pose(mechanisms["delta"], x=0.05, y=0.0, z=-0.48).dexterity(spec=prismatic)
+    assert prismatic.units.unit == "1" and delta.spec.units.unit == "1/m" and not delta.dimensionless
+    assert delta.kappa == pytest.approx(
+        pkm_dhj.solve_pose(mechanisms["delta"], x=0.05, y=0.0, z=-0.48).dexterity(rows=rows, p=0.1).kappa, rel=1e-14
+    )
     with pytest.raises(TypeError, match="unknown option 'metod'; did you mean 'method'?"):
         conf.dexterity(metod="eq14")
 

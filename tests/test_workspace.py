@@ -302,3 +302,19 @@ def test_grid_angles_beyond_a_turn_are_the_orientation_less_whole_turns(compiled
         for i, j in ((0, 0), (2, 3), (4, 1)):
             cell = {"x": float(ds["x"][i]), "y": float(ds["y"][j]), "yaw": np.radians(-400.0)}
             assert STATUS[ds["status"].values[i, j, 0]] == _cold_status(mech, cell), cell
+
+
+def test_the_stored_pose_angles_are_those_of_a_single_pose():
+    """psi = 420 deg is solved as 60 deg; its parasitic phi is stored as the single pose gives it (not a turn off,
+    as the warm start from the psi = 300 deg cells would carry it)."""
+    mech = pkm_dhj.load(MODELS / "3rps.urdf")
+    ds = sweep(mech, ["psi=300deg:420deg:3", "z=0.55:0.65:3", "theta=0.1:0.4:3"], progress=False)
+    ok = ds["status"].values == 0
+    assert ok.all()
+    pose = ds["pose"].values
+    assert np.abs(pose[..., 3:]).max() <= 2 * np.pi  # (within a turn: as given)
+    for j in range(3):
+        for k in range(3):
+            cell = {"psi": np.radians(420.0), "z": float(ds["z"][j]), "theta": float(ds["theta"][k])}
+            single = pkm_dhj.solve_pose(mech, **cell).coordinates
+            np.testing.assert_allclose(pose[2, j, k, 3:], [single[n] for n in mech.pose_coordinates[3:]], atol=1e-9)

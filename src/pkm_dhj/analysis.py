@@ -9,6 +9,7 @@ for each pose.  No number is reported for a pose whose status is not ``ok``.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -223,13 +224,18 @@ def make_spec(
 
 
 def _given_forms(rows, p, beta):
-    """Rows, p and beta as :func:`make_spec` works with them: the command line's texts read (``"$1,20 $2,20"``,
-    ``"100mm"``, ``"330deg 210deg 90deg"``), other values checked for their type (OptionError otherwise)."""
+    """Rows, p and beta as :func:`make_spec` works with them: texts read as ``<pkm:jacobian>`` writes them
+    (``"$1,20 $2,20"``, ``"100mm"``, ``"330deg 210deg 90deg"``, or each angle a text), other values checked for
+    their type (OptionError otherwise)."""
     import numbers
 
     from .units import ANGLE_LIMIT, parse_kind
 
-    def number(value, what: str) -> float:
+    def number(value, what: str, kind: str) -> float:
+        if isinstance(value, str):
+            return parse_kind(value, kind, what)
+        if isinstance(value, np.ndarray) and value.ndim == 0:
+            value = value.item()
         if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
             raise OptionError(f"{what} must be a number or a text with a unit, not {value!r:.60}")
         return float(value)
@@ -238,19 +244,21 @@ def _given_forms(rows, p, beta):
         if isinstance(rows, str):
             rows = tuple(rows.replace(";", " ").split())
         elif rows is not None:
-            rows = tuple(str(r) for r in rows)
-        if isinstance(p, str):
-            p = parse_kind(p, "length", "p")
-        elif p is not None:
-            p = number(p, "p (the size of the point set, m)")
+            if isinstance(rows, bytes) or not all(isinstance(r, str) for r in rows):
+                raise OptionError(
+                    f"rows must be row names ('$1,20 $2,20 $3,20' or a sequence of them), not {rows!r:.60}"
+                )
+            rows = tuple(rows)
+        if p is not None:
+            p = number(p, "p (the size of the point set, m)", "length")
         if isinstance(beta, str):
             beta = tuple(parse_kind(t, "angle", "beta") for t in beta.replace(",", " ").split())
         elif beta is not None:
-            if not hasattr(beta, "__len__"):
-                raise OptionError(f"beta must be three angles [rad], not {beta!r:.60}")
-            beta = tuple(number(b, "an angle of beta (rad)") for b in beta)
-    except ValueError as exc:
-        raise OptionError(str(exc)) from None
+            beta = tuple(number(b, "an angle of beta (rad)", "angle") for b in beta)
+    except (TypeError, ValueError) as exc:
+        raise OptionError(f"rows, p or beta: {exc}") from None
+    if beta is not None and not all(np.isfinite(b) for b in beta):
+        raise OptionError(f"beta needs three finite angles, got {beta}")
     if beta is not None and not all(abs(b) <= ANGLE_LIMIT for b in beta):
         raise OptionError(f"beta {beta} has an angle beyond 100 turns")
     return rows, p, beta
@@ -352,15 +360,16 @@ def spec_for(mech: Mechanism, spec: DhjSpec | None, options: dict) -> DhjSpec:
         raise OptionError(f"give either spec or make_spec's options ({', '.join(sorted(options))}), not both")
     if not isinstance(spec, DhjSpec):
         raise TypeError(f"spec must be a DhjSpec (pkm_dhj.make_spec(mech, ...)), not {type(spec).__name__}")
-    memo = per_object(mech).setdefault("specs checked", set())
-    key = (spec.method, spec.rows, spec.p, tuple(spec.beta), spec.independent)
+    memo = per_object(mech).setdefault("specs checked", {})
+    key = (spec.method, tuple(spec.rows), spec.p, tuple(spec.beta), spec.independent)
     if key not in memo:
         if spec.method == "eq14":
-            make_spec(mech, method="eq14", p=spec.p, beta=spec.beta, independent=spec.independent)
+            checked = make_spec(mech, method="eq14", p=spec.p, beta=spec.beta, independent=spec.independent)
         else:
-            make_spec(mech, rows=spec.rows, p=spec.p, beta=spec.beta)
-        memo.add(key)
-    return spec
+            checked = make_spec(mech, rows=tuple(spec.rows), p=spec.p, beta=spec.beta)
+        # (this mechanism's units verdict, with the given spec's account of its choices)
+        memo[key] = dataclasses.replace(checked, chosen_by=spec.chosen_by, beta_from=spec.beta_from)
+    return memo[key]
 
 
 MEASURE_TOL = 1e-9  # a measure of the permitted twists below this share of the largest: a motion the rows miss

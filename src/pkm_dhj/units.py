@@ -112,8 +112,9 @@ def reduce_angle(value: float) -> float:
 def reduce_angles(values: np.ndarray) -> np.ndarray:
     """:func:`reduce_angle` of an array (a copy): the angles beyond a full turn reduced modulo a turn."""
     out = np.array(values, dtype=float)
-    beyond = np.abs(out) > TURN
-    out[beyond] = np.remainder(out[beyond] + math.pi, TURN) - math.pi
+    beyond = np.flatnonzero(np.abs(out) > TURN)
+    flat = out.reshape(-1)
+    flat[beyond] = [math.remainder(float(v), TURN) for v in flat[beyond]]  # (reduce_angle's own rounding)
     return out
 
 

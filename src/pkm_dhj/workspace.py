@@ -196,6 +196,9 @@ class _Sweeper:
         order = sorted(range(len(self.shape)), key=lambda k: self.shape[k])
         cells = np.arange(int(np.prod(self.shape))).reshape(self.shape).transpose(order)
         self._sweep(cells, None, None, collect=False)
+        # the angles of the poses stored, task and parasitic, within a turn as a single pose's (a warm start may
+        # carry a parasitic angle a whole turn on where its task angle was reduced)
+        self.pose[:, 3:] = reduce_angles(self.pose[:, 3:])
 
     def _sweep(self, cells: np.ndarray, start: PoseState | None, cold: np.ndarray | None, collect: bool = True):
         """Sweep an N-d block of cells along its first axis, each slice predicted from the previous ones.
