@@ -623,7 +623,6 @@ class _Builder:
         driven = [k for k in range(Z.shape[1]) if np.abs(SZ[:, k]).max(initial=0.0) > 1e-6]
         turned = sorted({j for k in driven for j in joints_moved_by(mech, Z[:, k])})
         f, count = st.mobility, mech.f
-        note = near_miss_note(mech, mech.reference)
         # actuators on a branch that carries nothing, or as many too many as move idly: the idle message
         idle_first = bool(idle) and (set(idle) <= set(dangling) or count - len(idle) == f)
         if count > f and not idle_first:
@@ -636,7 +635,7 @@ class _Builder:
             )
             raise MobilityError(
                 f"{what} ({', '.join(names)}); declare {f}; {count - f} would be redundant actuation, which the method "
-                f"does not treat{arm}{note}",
+                f"does not treat{arm}{near_miss_note(mech, mech.reference)}",
                 self.source,
             )
         if idle:
@@ -655,6 +654,7 @@ class _Builder:
                 if len(mech.task) == count
                 else ""
             )
+            note = near_miss_note(mech, mech.reference)
             raise MobilityError(f"{what} ({', '.join(names)}); declare {f}{loose}{note}", self.source)
         if st.actuator_rank < st.platform_actuator_rank:
             raise MobilityError(
