@@ -109,10 +109,11 @@ def reduce_angle(value: float) -> float:
     return math.remainder(value, TURN) if abs(value) > TURN else value
 
 
-def reduce_angles(values: np.ndarray) -> np.ndarray:
-    """:func:`reduce_angle` of an array (a copy): the angles beyond a full turn reduced modulo a turn."""
+def reduce_angles(values: np.ndarray, beyond_turns: float = 1.0) -> np.ndarray:
+    """:func:`reduce_angle` of an array (a copy): the angles beyond ``beyond_turns`` turns (a full one) reduced
+    modulo a turn."""
     out = np.array(values, dtype=float)
-    beyond = np.flatnonzero(np.abs(out) > TURN)
+    beyond = np.flatnonzero(np.abs(out) > beyond_turns * TURN)
     flat = out.reshape(-1)
     flat[beyond] = [math.remainder(float(v), TURN) for v in flat[beyond]]  # (reduce_angle's own rounding)
     return out

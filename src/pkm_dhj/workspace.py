@@ -51,6 +51,7 @@ if TYPE_CHECKING:
 AGAIN_CODES = tuple(k for k, name in enumerate(STATUS) if name.startswith("singular-") or name == "mode-change")
 CHUNK_SIZE = 1024  # poses solved in one batch (numpy is fastest on batches of ~1000 small matrices)
 COMPILED_CHUNK_SIZE = 4096  # ... on the compiled path (a batch's Python costs ~0.1 ms whatever its size)
+POSE_TURN_MARGIN = 1e-9  # stored pose angles beyond a turn by more than this share of it are reduced
 JUMP_LIMIT = 1.0  # a warm start that moves a joint by more than one Newton step limit is redone by continuation
 SWEEP_TOL = 1e-12  # closure residual accepted in sweeps [m or rad], times max(1, model size): that of single poses
 
@@ -197,8 +198,9 @@ class _Sweeper:
         cells = np.arange(int(np.prod(self.shape))).reshape(self.shape).transpose(order)
         self._sweep(cells, None, None, collect=False)
         # the angles of the poses stored, task and parasitic, within a turn as a single pose's (a warm start may
-        # carry a parasitic angle a whole turn on where its task angle was reduced)
-        self.pose[:, 3:] = reduce_angles(self.pose[:, 3:])
+        # carry a parasitic angle a whole turn on where its task angle was reduced); not those at a turn to
+        # rounding (phi = -psi at psi = 360 deg), which either path may give a last digit above or below it
+        self.pose[:, 3:] = reduce_angles(self.pose[:, 3:], 1.0 + POSE_TURN_MARGIN)
 
     def _sweep(self, cells: np.ndarray, start: PoseState | None, cold: np.ndarray | None, collect: bool = True):
         """Sweep an N-d block of cells along its first axis, each slice predicted from the previous ones.
