@@ -106,8 +106,6 @@ class ZarrStore:
         self.variables, coords, attrs = layout(study)
         want = fingerprint(study, kind)
         self.fresh = not self.path.exists()  # (a new store: no task is done, nothing to read)
-        # (as :meth:`done` found them, then counted on as tasks are written; None while not known)
-        self.tasks_done: int | None = 0 if self.fresh else None
         if not self.fresh:
             _check_same(self.path, want)
         else:
@@ -123,9 +121,7 @@ class ZarrStore:
         """Which tasks have their record, (n_designs, n_blocks) booleans (read once: a resume reads every
         record, a new store none)."""
         shape = (self.study.n_designs, self.study.n_blocks)
-        found = np.zeros(shape, bool) if self.fresh else ~np.isnan(np.asarray(self.records[...])[..., -1])
-        self.tasks_done = int(found.sum())
-        return found
+        return np.zeros(shape, bool) if self.fresh else ~np.isnan(np.asarray(self.records[...])[..., -1])
 
     def write(self, result: BlockResult) -> None:
         """The task's maps, then its record (which marks it done)."""
@@ -133,15 +129,6 @@ class ZarrStore:
         for name, values in result.arrays.items():
             self.arrays[name][region] = values
         self.records[result.design, result.block] = result.sums
-        if self.tasks_done is not None:
-            self.tasks_done += 1
-
-    def progress(self) -> tuple[int, int]:
-        """Tasks done and tasks in all: as this process counted them, or read from the store (:func:`progress_of`)
-        before :meth:`done` has read them."""
-        if self.tasks_done is None:
-            return progress_of(self.path)
-        return self.tasks_done, self.study.n_designs * self.study.n_blocks
 
     def finish(self) -> bool:
         """Write the figures of merit and consolidate the metadata once every task is done; whether it is."""

@@ -117,27 +117,28 @@ def _run_to_store(args, study: Study, kind: str) -> tuple[Any, Any]:
 
     with open_engine(args.workers, args.scheduler) as engine:  # (first: a scheduler not reached leaves no store)
         store = ZarrStore(args.output, study, kind)
-        _OPEN_STORES[str(args.output)] = store
         count = run(study, study.designs(), engine, store, args.progress)
     store.finish()
-    _OPEN_STORES.pop(str(args.output), None)
     return count, store
 
 
-_OPEN_STORES: dict[str, Any] = {}  # the stores this process writes, by path: their progress without a read
-
-
 def _interrupted(path: str, status: int, what: str) -> int:
-    """The one line of an interrupted study (what the store keeps), and the exit status."""
+    """The one line of an interrupted study (what the store keeps, read back from it: a task written as the signal
+    came may land after it, the Zarr library writing from a thread of its own), and the exit status."""
     from .stores import progress_of
 
     try:
-        store = _OPEN_STORES.pop(str(path), None)
-        done, total = store.progress() if store is not None else progress_of(path)
+        done, total = progress_of(path)
         kept = f"{path} keeps {done} of {total} tasks; run the same command again to compute the rest"
     except Exception:
         kept = f"{path} was not created"
     print(f"pkm-dhj: {what}; {kept}", file=sys.stderr)
+    # the store's writes are whole (signals are held while a task is written), but the Zarr library's event loop
+    # may still hold tasks of its own when the process ends: asyncio's "Task was destroyed" lines would follow
+    # the one line above
+    import logging
+
+    logging.getLogger("asyncio").setLevel(logging.CRITICAL)
     return status
 
 
