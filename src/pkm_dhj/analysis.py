@@ -349,10 +349,9 @@ def spec_for(mech: Mechanism, spec: DhjSpec | None, options: dict) -> DhjSpec:
     known = ("method", "rows", "motion", "p", "beta", "independent", "systematic")
     for name in options:
         if name not in known:
-            from .errors import nearest
+            from .errors import did_you_mean
 
-            near = nearest(name, known, cutoff=0.6)
-            guess = f"did you mean '{near}'? " if near else ""
+            guess = did_you_mean(name, known, cutoff=0.6)
             raise TypeError(f"unknown option '{name}'; {guess}the options of J_pa are {', '.join(known)}")
     if spec is None:
         return make_spec(mech, **options)
@@ -375,12 +374,17 @@ def spec_for(mech: Mechanism, spec: DhjSpec | None, options: dict) -> DhjSpec:
 MEASURE_TOL = 1e-9  # a measure of the permitted twists below this share of the largest: a motion the rows miss
 
 
-def _twists_in_units_of(mech: Mechanism, p: float) -> np.ndarray:
-    """:func:`permitted_twists_at_reference` (found once per mechanism) with its lengths in units of p."""
+def _reference_twists(mech: Mechanism) -> np.ndarray:
+    """:func:`permitted_twists_at_reference`, found once per mechanism."""
     memo = per_object(mech)
     if "permitted twists" not in memo:
         memo["permitted twists"] = permitted_twists_at_reference(mech)
-    B = memo["permitted twists"]
+    return memo["permitted twists"]
+
+
+def _twists_in_units_of(mech: Mechanism, p: float) -> np.ndarray:
+    """:func:`_reference_twists` with its lengths in units of p."""
+    B = _reference_twists(mech)
     return np.concatenate([B[:3] / p, B[3:]])
 
 
@@ -404,10 +408,7 @@ def _check_rows_measure(mech: Mechanism, rows: tuple[str, ...], p: float, beta, 
             ranks.append(int(np.sum(s > MEASURE_TOL * max(float(s[0]), 1.0))))  # (unit twists move points ~1 L)
         return max(ranks)
 
-    memo = per_object(mech)
-    if "permitted twists" not in memo:
-        memo["permitted twists"] = permitted_twists_at_reference(mech)
-    rank = rank_at(memo["permitted twists"])
+    rank = rank_at(_reference_twists(mech))
     if rank == mech.f:
         return
     # (blind at the reference only, e.g. O' rows at a symmetric home pose: fine once the platform moves)

@@ -60,6 +60,12 @@ class NameNotFound(ModelError):
         super().__init__(f"no {kind} named '{name}'{why}; {listing}{shown}{more}", source, element)
 
 
+def did_you_mean(name: str, available, cutoff: float = 0.75) -> str:
+    """``"did you mean 'z'? "`` for the :func:`nearest` name, or ``""`` where none is near."""
+    near = nearest(name, available, cutoff)
+    return f"did you mean '{near}'? " if near else ""
+
+
 def nearest(name: str, available, cutoff: float = 0.75) -> str | None:
     """The available name closest to ``name`` (case aside), where one is close enough to be a typo (difflib's
     similarity ratio at least ``cutoff``)."""

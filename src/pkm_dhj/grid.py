@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .errors import CoordinateError, nearest
+from .errors import CoordinateError, did_you_mean
 from .units import coordinate_kind, parse_kind, parse_quantity, unit_of, value_problem
 
 if TYPE_CHECKING:
@@ -37,8 +37,7 @@ def parse_axis(text: str) -> Axis:
     name = name.strip()
     known = coordinate_names()
     if name not in known:
-        near = nearest(name, known, cutoff=0.5)
-        guess = f"did you mean '{near}'? " if near else ""
+        guess = did_you_mean(name, known, cutoff=0.5)
         what = f"unknown coordinate '{name}'" if name else "no coordinate name"
         raise CoordinateError(f"grid '{text}': {what}; {guess}task coordinates are among {' '.join(known)}")
     try:

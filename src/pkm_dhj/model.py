@@ -34,7 +34,7 @@ from lxml import etree
 from .assembly import assemble
 from .closure import CLOSURE_TYPES, Closure, FrameRef, perpendiculars
 from .conventions import adopt as adopt_conventions
-from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError, nearest
+from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError, did_you_mean
 from .graph import INEXACT_RANK_TOL, WELL_CONDITIONED, analyse_structure, joints_moved_by, null_of_platform_map
 from .jacobian import limb_mode_bases
 from .kinematics import PRISMATIC, REVOLUTE, TreeKinematics
@@ -387,8 +387,7 @@ class _Builder:
         name = self.attr(el, "name")
         kind = self.attr(el, "type")
         if kind not in CLOSURE_TYPES:
-            near = nearest(str(kind), CLOSURE_TYPES)
-            guess = f"did you mean '{near}'? " if near else ""
+            guess = did_you_mean(str(kind), CLOSURE_TYPES)
             raise self.error(
                 ClosureError, f"unknown closure type '{kind}'; {guess}expected one of {sorted(CLOSURE_TYPES)}", el
             )

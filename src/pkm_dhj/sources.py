@@ -38,11 +38,10 @@ def check_vocabulary(root, source: str) -> None:
     import warnings
 
     from .closure import CLOSURE_TYPES
-    from .errors import nearest as nearest_name
+    from .errors import did_you_mean
 
     def nearest(word: str, known) -> str:
-        close = nearest_name(word, known, cutoff=0.6)
-        return f"did you mean '{close}'? " if close else ""
+        return did_you_mean(word, known, cutoff=0.6)
 
     for el in root.iter(f"{{{NAMESPACE}}}*"):
         name = etree.QName(el).localname
