@@ -427,3 +427,35 @@ def test_lu_solve_with_a_subnormal_pivot():
         A = rng.standard_normal((7, 7))
         b = rng.standard_normal(7)
         assert np.allclose(solve(A.copy(), b.copy()), np.linalg.solve(A, b), rtol=1e-10, atol=1e-12)
+
+
+def test_small_inverses_equal_numpy_and_refuse_exactly_singular_blocks():
+    """The block Newton's inverses of 1 x 1 to 3 x 3 blocks (adjugate over determinant): numpy's inverse to a few
+    eps kappa, False (the block unchanged) where the determinant is exactly zero or NaN, and a subnormal
+    determinant divided by rather than inverted (its reciprocal would overflow)."""
+    from numba import njit
+
+    from pkm_dhj.compiled.linalg import small_inverse
+
+    @njit(cache=False)
+    def inverse(A):
+        B = A.copy()
+        return small_inverse(B, A.shape[0]), B
+
+    rng = np.random.default_rng(8)
+    for _ in range(300):
+        n = int(rng.integers(1, 4))
+        A = rng.standard_normal((n, n)) * 10.0 ** rng.integers(-3, 4)
+        regular, B = inverse(A)
+        assert regular
+        kappa = np.linalg.cond(A)
+        assert np.abs(B - np.linalg.inv(A)).max() <= 1e-14 * kappa * np.abs(np.linalg.inv(A)).max(), (A, B)
+    for A in (np.zeros((1, 1)), np.array([[1.0, 2.0], [2.0, 4.0]]), np.array([[1.0, 0, 0], [0, 0, 0], [0, 0, 1.0]])):
+        regular, B = inverse(A)
+        assert not regular and np.array_equal(B, A)
+    regular, B = inverse(np.array([[np.nan, 0.0], [0.0, 1.0]]))
+    assert not regular
+    for tiny in (np.diag([1e-155, 1e-155]), np.diag([1e-155, 1e-155, 1.0])):  # det 1e-310, subnormal
+        regular, B = inverse(tiny)
+        assert regular and np.isfinite(B).all()
+        np.testing.assert_allclose(np.diag(B), 1.0 / np.diag(tiny), rtol=1e-10)  # (1e-310 keeps 13 digits)

@@ -337,6 +337,31 @@ def test_near_concurrent_axes_beyond_the_tolerance_are_named():
     assert "the CAD tolerance is" in message
 
 
+def test_rounded_axis_directions_that_leave_the_closures_exact_are_cad_round_off(capsys, tmp_path):
+    """Axis directions written to six digits leave every joint centre, and so every closure at q = 0, exact,
+    while the loop equations gain relative singular values of 1e-8 to 1e-6 (the SPM's closure axis, a 3-RRR
+    axis tilted by 1e-6 rad): taken as the CAD round-off they are, as a model with gaps would be, not as lost
+    mobility (which refused both, wrongly asking for two actuators)."""
+    spm = edit(SPM, 'axis="0.816496580928 -0.288675134595 0.5"', 'axis="0.816497 -0.288675 0.5"')
+    rrr = edit(RRR, '<axis xyz="0 0 1"/>', '<axis xyz="1e-6 0 1"/>')  # (the first axis: leg 1's actuator)
+    cases = [(spm, "spm.urdf", SPM_POSES), (rrr, "3rrr.urdf", [dict(x=0.02, y=-0.03, yaw=0.2), dict(x=0, y=0, yaw=0)])]
+    for text, clean_name, poses in cases:
+        with pytest.warns(UserWarning, match=r"rounded: the closures hold at q = 0, but .*taken as CAD round-off"):
+            mech = pkm_dhj.loads(text, source="rounded")
+        clean = pkm_dhj.load(MODELS / clean_name)
+        assert mech.mobility == clean.mobility == 3 and mech.topology == "graph"
+        assert 0 < mech.misfit < 1e-6 * mech.length_scale and mech.assembly.residual < 1e-12  # (exact: 1e-12 m)
+        for pose in poses:
+            assert kappa(mech, pose) == pytest.approx(kappa(clean, pose), rel=1e-5)
+    path = tmp_path / "rounded_spm.urdf"
+    path.write_text(spm)
+    assert main(["describe", str(path)]) == 0
+    assert "miss concurrency by" in capsys.readouterr().out
+    # a tilt far beyond round-off is still the design's: the mobility it leaves is refused, naming the near-miss
+    with pytest.raises(MobilityError, match="2 degrees of freedom, but 3 joints are declared actuated"):
+        pkm_dhj.loads(edit(RRR, '<axis xyz="0 0 1"/>', '<axis xyz="0.05 0 1"/>'), source="tilted")
+
+
 def test_exact_models_are_not_affected_by_the_cad_tolerance():
     for name in ("3rps", "spm", "delta", "stewart"):
         mech = pkm_dhj.load(MODELS / f"{name}.urdf")

@@ -34,14 +34,14 @@ from lxml import etree
 from .assembly import assemble
 from .closure import CLOSURE_TYPES, Closure, FrameRef, perpendiculars
 from .conventions import adopt as adopt_conventions
-from .errors import ClosureError, MobilityError, ModelError, NameNotFound, TopologyError, did_you_mean
+from .errors import ClosureError, MobilityError, ModelError, NameNotFound, PkmError, TopologyError, did_you_mean
 from .graph import INEXACT_RANK_TOL, WELL_CONDITIONED, analyse_structure, joints_moved_by, null_of_platform_map
 from .jacobian import limb_mode_bases
 from .kinematics import PRISMATIC, REVOLUTE, TreeKinematics
 from .limbs import Limb, NotSerial, serial_limbs
 from .mechanism import POSITION_NAMES, JacobianSettings, Mechanism
 from .mjcf import is_mjcf, to_urdf
-from .near_misses import near_miss_note
+from .near_misses import near_miss_note, near_misses
 from .options import Orientation, Topology
 from .rotations import ORIENTATIONS
 from .sources import (
@@ -352,6 +352,21 @@ class _Builder:
             )
             warnings.warn(f"{self.source}: {note}; `pkm-dhj describe` shows the near-misses", stacklevel=4)
             mech = replace(mech, misfit=assembly.residual, topology="graph", limbs=[], topology_note=note)
+        try:
+            return self.structured(mech, state)
+        except (MobilityError, TopologyError, ClosureError) as exc:
+            rounded = self.with_rounded_axes(mech, state)
+            if rounded is None:
+                raise
+            try:
+                mech = self.structured(rounded, state)
+            except PkmError:
+                raise exc from None
+        warnings.warn(f"{self.source}: {mech.topology_note}; `pkm-dhj describe` shows the near-misses", stacklevel=4)
+        return mech
+
+    def structured(self, mech: Mechanism, state) -> Mechanism:
+        """``mech`` with its reference solved and its loop structure found and checked (:meth:`check_structure`)."""
         velocity = mech.system("velocity")
         reference = velocity.solve(state)
         structure = analyse_structure(mech, reference)
@@ -368,6 +383,30 @@ class _Builder:
             mech = replace(mech, topology="graph", limbs=[], topology_note=note)
         self.check_structure(mech)
         return mech
+
+    def with_rounded_axes(self, mech: Mechanism, state) -> Mechanism | None:
+        """A model that closes exactly at q = 0 but whose axes miss (meeting or being parallel) by CAD round-off,
+        as an inexact one (the closures' misfit taken as the near-miss, so that its rank tolerance leaves those
+        directions out, as a model with gaps); None where it has no such near-misses (or closes inexactly).
+
+        Axis directions written to six digits leave the joint centres, and so the closures at q = 0, exact,
+        while the loop equations gain a relative singular value of about 1e-6: a mobility the design does not
+        have would be counted lost.
+        """
+        if mech.misfit > 0:
+            return None
+        reference = mech.system("velocity").solve(state)
+        misses = near_misses(mech, reference, band=INEXACT_RANK_TOL)
+        if misses is None:
+            return None
+        note = (
+            f"the closures hold at q = 0, but {misses.describe()}: taken as CAD round-off (below the rank "
+            f"tolerance {INEXACT_RANK_TOL:g} of inexact models) and derived from the loop equations"
+        )
+        misfit = max(misses.relative) * mech.length_scale  # (the closure residual a unit motion along them leaves)
+        return replace(
+            mech, misfit=misfit, topology="graph", limbs=[], topology_note=note, _structure=None, _reference=None
+        )
 
     def check_platform_joint(self, platform: FrameRef, element) -> None:
         kin = self.kin

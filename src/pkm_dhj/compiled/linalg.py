@@ -200,6 +200,54 @@ def lu_factor(A, n, piv) -> bool:
     return True
 
 
+@njit(**INLINE)
+def over(c, inv, det) -> float:
+    """``c / det`` as ``c * inv`` (inv = 1 / det), or by the division where ``inv`` is 0 (a subnormal
+    determinant, whose reciprocal overflows)."""
+    return c * inv if inv else c / det
+
+
+@njit(**INLINE)
+def small_inverse(A, n) -> bool:
+    """``A[:n, :n]`` (n <= 3) replaced by its inverse, the adjugate over the determinant; False (A unchanged)
+    where the determinant is exactly zero or NaN.
+
+    No pivoting and no loops: a tenth of :func:`lu_factor` and :func:`lu_solve`'s branches for the 3 x 3
+    blocks of a block Newton step, whose accuracy (eps kappa, as the LU's) is all a Newton step needs.
+    """
+    if n == 1:
+        det = A[0, 0]
+    elif n == 2:
+        det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+    else:
+        det = (
+            A[0, 0] * (A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1])
+            + A[0, 1] * (A[1, 2] * A[2, 0] - A[1, 0] * A[2, 2])
+            + A[0, 2] * (A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0])
+        )
+    if not (det != 0.0 and det == det):
+        return False
+    inv = 1.0 / det if abs(det) >= SMALLEST_NORMAL else 0.0
+    if n == 1:
+        A[0, 0] = over(1.0, inv, det)
+        return True
+    if n == 2:
+        a, b, c, d = A[0, 0], A[0, 1], A[1, 0], A[1, 1]
+        A[0, 0], A[0, 1], A[1, 0], A[1, 1] = over(d, inv, det), over(-b, inv, det), over(-c, inv, det), over(a, inv, det)
+        return True
+    a00, a01, a02 = A[0, 0], A[0, 1], A[0, 2]
+    a10, a11, a12 = A[1, 0], A[1, 1], A[1, 2]
+    a20, a21, a22 = A[2, 0], A[2, 1], A[2, 2]
+    for i in range(3):  # (entry (i, j) of the inverse: the cofactor of (j, i) over det, cyclic indices)
+        i1, i2 = (i + 1) % 3, (i + 2) % 3
+        for j in range(3):
+            j1, j2 = (j + 1) % 3, (j + 2) % 3
+            # rows j1, j2 and columns i1, i2 of the original (read from the locals: A is being overwritten)
+            m = ((a00, a01, a02), (a10, a11, a12), (a20, a21, a22))
+            A[i, j] = over(m[j1][i1] * m[j2][i2] - m[j1][i2] * m[j2][i1], inv, det)
+    return True
+
+
 @njit(**JIT)
 def cholesky(A, n) -> bool:
     """Cholesky factor L (lower, ``A = L L^T``) of the symmetric ``A[:n, :n]`` into its lower triangle, in place

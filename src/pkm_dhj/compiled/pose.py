@@ -30,6 +30,7 @@ from .linalg import (
     matmul3,
     matvec3,
     rodrigues,
+    small_inverse,
     tmatvec3,
     unowned,
 )
@@ -616,9 +617,15 @@ def newton_step(kind, J, A, piv, r, clamp, step, y) -> None:
 def limited_step(step, clamp) -> None:
     """``step = -step``, scaled down where an entry exceeds its step limit (``PoseSystem._step``)."""
     n = step.shape[0]
-    ratio = 0.0
+    within = True
     for i in range(n):
         step[i] = -step[i]
+        if not abs(step[i]) <= clamp[i]:  # (NaN too)
+            within = False
+    if within:  # every |step_i| / clamp_i <= 1 (a correctly rounded quotient of numbers a <= b is <= 1): unscaled
+        return
+    ratio = 0.0
+    for i in range(n):
         x = abs(step[i]) / clamp[i]
         if x > ratio or x != x:
             ratio = x
@@ -629,7 +636,8 @@ def limited_step(step, clamp) -> None:
 
 @njit(**JIT)
 def block_factor(b_ptr, b_rows, b_cols, J, Ab, pivb) -> bool:
-    """LU of each diagonal block ``J[rows_b][:, cols_b]`` into ``Ab[b]``; False on an exactly singular block.
+    """Factor each diagonal block ``J[rows_b][:, cols_b]`` into ``Ab[b]``: its inverse where it has at most
+    three rows (:func:`~pkm_dhj.compiled.linalg.small_inverse`), else its LU; False on an exactly singular block.
 
     The blocks (:func:`pkm_dhj.compiled.tables._blocks`) are the equations that
     share unknowns: J is block diagonal up to a permutation, and the Newton
@@ -643,7 +651,7 @@ def block_factor(b_ptr, b_rows, b_cols, J, Ab, pivb) -> bool:
             row = b_rows[lo + i]
             for j in range(nb):
                 A[i, j] = J[row, b_cols[lo + j]]
-        if not lu_factor(A, nb, pivb[b]):
+        if not (small_inverse(A, nb) if nb <= 3 else lu_factor(A, nb, pivb[b])):
             return False
     return True
 
@@ -654,9 +662,17 @@ def block_step(b_ptr, b_rows, b_cols, Ab, pivb, r, clamp, step, y) -> None:
     for b in range(b_ptr.shape[0] - 1):
         lo, hi = b_ptr[b], b_ptr[b + 1]
         nb = hi - lo
+        A = Ab[b]
+        if nb <= 3:  # (the inverse)
+            for i in range(nb):
+                s = 0.0
+                for j in range(nb):
+                    s += A[i, j] * r[b_rows[lo + j]]
+                step[b_cols[lo + i]] = s
+            continue
         for i in range(nb):
             y[i] = r[b_rows[lo + i]]
-        lu_solve(Ab[b], nb, pivb[b], y)
+        lu_solve(A, nb, pivb[b], y)
         for i in range(nb):
             step[b_cols[lo + i]] = y[i]
     limited_step(step, clamp)
