@@ -343,6 +343,11 @@ def test_view_of_a_pose_past_the_limits_with_no_limits(capsys, tmp_path):
         (["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--metod", "eq14"], "--metod: did you mean --method?"),
         (["sweep", RPS, "--gird", "z=0.6", "-o", "x.nc"], "unknown options: --gird: did you mean --grid?"),
         (["design", RPS, "--workers", "two"], "argument --workers: must be a positive integer, got 'two'"),
+        (
+            ["sweep", RPS, "--grid", "z=0.6", "--no-limits", "-o", "x.nc"],
+            "unrecognized arguments: --no-limits; --no-limits is an option of pkm-dhj solve, pkm-dhj kappa, "
+            "pkm-dhj view, not of pkm-dhj sweep (see",
+        ),
     ],
 )
 def test_option_errors_are_one_line_with_the_nearest_option(capsys, argv, expected):
@@ -350,7 +355,7 @@ def test_option_errors_are_one_line_with_the_nearest_option(capsys, argv, expect
         main(argv)
     assert info.value.code == 2
     lines = capsys.readouterr().err.splitlines()
-    assert len(lines) == 1 and lines[0].startswith(f"pkm-dhj {argv[0]}: error: ") and expected in lines[0], lines
+    assert len(lines) == 1 and lines[0].startswith("pkm-dhj: error: ") and expected in lines[0], lines
     assert lines[0].endswith(f"(see pkm-dhj {argv[0]} --help)")
 
 
@@ -361,3 +366,58 @@ def test_a_misspelt_command_gets_the_nearest_command(capsys):
     lines = capsys.readouterr().err.splitlines()
     assert len(lines) == 1 and "invalid choice: 'kapa'" in lines[0] and "did you mean 'kappa'?" in lines[0]
     assert "--pose" not in lines[0]  # (the command's options are not the top parser's to judge)
+
+
+def test_joint_names_with_spaces_in_actuated_and_reference_q(capsys, tmp_path):
+    """Commas alone separate the joints of --actuated and --reference-q: a joint's name may hold spaces."""
+    text = (ROOT / "models" / "3rrr.urdf").read_text()
+    path = tmp_path / "spaced.urdf"
+    path.write_text(text.replace("leg1_R1", "leg 1 R1").replace("leg2_R1", "leg 2 R1").replace("leg3_R1", "leg 3 R1"))
+    argv = ["describe", str(path), "--actuated", "leg 3 R1, leg 1 R1,leg 2 R1", "--json"]
+    report = run_json(capsys, [*argv, "--reference-q", "leg 1 R1=5deg, leg 2 R1=-3deg"])
+    assert [a["joint"] for a in report["actuators"]] == ["leg 3 R1", "leg 1 R1", "leg 2 R1"]
+    assert report["assembly"]["start"] == pytest.approx({"leg 1 R1": np.radians(5), "leg 2 R1": np.radians(-3)})
+    assert main([*argv, "--reference-q", "leg 1 R1=5deg,leg 1 R1"]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "pkm-dhj: error: --reference-q 'leg 1 R1' must look like JOINT=VALUE, e.g. leg1_R=10deg"
+    )
+    assert main([*argv, "--reference-q", "leg 1 R1=5deg,leg 1 R1=6deg"]) == 2
+    assert "--reference-q leg 1 R1 is given twice (leg 1 R1=5deg and leg 1 R1=6deg)" in capsys.readouterr().err
+
+
+def test_version(capsys):
+    from importlib.metadata import version
+
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"pkm-dhj {version('pkm_dhj')}"
+
+
+@pytest.mark.parametrize(
+    "argv, expected",
+    [
+        (["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--p", "-1mm"], "must be a positive length, got"),
+        (["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--p", "-1.5e-3m"], "must be a positive length"),
+        (["kappa", RPS, "--pose", "z=0.6", "theta=0", "psi=0", "--p", "-20deg"], "p=-20deg: p is a length"),
+        (["plot", "unused.nc", "-o", "unused.png", "--radius", "-5mm"], "--radius: the radius the x-y maps are"),
+        (["plot", "unused.nc", "-o", "unused.png", "--rad", "-5mm"], "must be a positive length, got -5mm"),
+    ],
+)
+def test_a_negative_value_after_its_option_reaches_its_check(capsys, argv, expected):
+    """``--p -1mm`` is the value -1mm of --p (argparse would take -1mm for an option, and --p as given no value)."""
+    assert main(argv) == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("pkm-dhj: error: ") and expected in lines[0], lines
+
+
+def test_a_pose_file_row_with_more_fields_than_the_header_is_refused(capsys, tmp_path):
+    poses = tmp_path / "poses.csv"
+    poses.write_text("z,theta,psi\n0.6364,0.1,0.2\n\n0.6364,0.1,0.2,9\n")
+    assert main(["sweep", RPS, "--poses", str(poses), "-o", str(tmp_path / "p.nc")]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"pkm-dhj: error: {poses}, line 4: 4 fields, more than the 3 columns the header names (z,theta,psi); "
+        "got 0.6364,0.1,0.2,9"
+    )
+    poses.write_text("z,theta,psi\n0.6364,0.1,0.2,\n")  # (an empty field after the last column: no value lost)
+    assert main(["sweep", RPS, "--poses", str(poses), "-o", str(tmp_path / "p.nc"), "--no-progress"]) == 0

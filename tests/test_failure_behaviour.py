@@ -631,3 +631,39 @@ def test_pose_file_extra_columns_warn_and_a_header_alone_is_refused(tmp_path, me
     with pytest.warns(UserWarning, match=r"columns \['label'\] are not task coordinates: ignored"):
         np.testing.assert_array_equal(read_poses(mechanisms["3rps"], str(extra)), [[0.6, 0.1, 0.2]])
     one_line_error(capsys, ["sweep", RPS, "--poses", header, "-o", tmp_path / "h.nc"], header, "no pose in the file")
+
+
+def test_a_name_looked_for_among_no_names_says_there_are_none(capsys, model_text, write_urdf):
+    """Every joint fixed (the platform's floating joint aside): no empty list after "the model has:"."""
+    text = model_text("3rps").replace('type="revolute"', 'type="fixed"').replace('type="prismatic"', 'type="fixed"')
+    path = write_urdf("all_fixed", text)
+    line = one_line_error(capsys, ["describe", path], path, "no one-DOF joint named 'leg1_P'")
+    assert line.endswith("the model has no one-DOF joints"), line
+    from pkm_dhj.errors import NameNotFound
+
+    assert str(NameNotFound("body", "b1", [], "m.xml")) == "m.xml: no body named 'b1'; the model has no bodies"
+    assert str(NameNotFound("link", "b", ["a"])).endswith("the model has: a")
+
+
+@pytest.mark.parametrize(
+    "old, new, expected",
+    [
+        ('xmlns:pkm="urn:pkm-dhj:1"', 'xmlns:pkm="urn:pkm-dhj:2"', "<pkm:closure name='leg1_S'>"),
+        ('xmlns:pkm="urn:pkm-dhj:1"', 'xmlns:pkm="urn:pkm_dhj:1"', "<pkm:closure name='leg1_S'>"),
+        ('<joint name="leg1_R"', '<joint xmlns:p="urn:pkm-dhj" p:note="x" name="leg1_R"', "attribute 'p:note'"),
+    ],
+)
+def test_a_namespace_mistaken_for_the_pkm_one_is_refused(capsys, model_text, write_urdf, old, new, expected):
+    """A typo in the namespace URI would drop every pkm: element (then "missing <pkm:platform>"): refused, naming the
+    URI found and the one expected."""
+    found = re.search(r'"(urn:[^"]*)"', new).group(1)
+    path = write_urdf("namespace", edit(model_text("3rps"), old, new))
+    line = one_line_error(capsys, ["describe", path], path, expected, f"'{found}'", "'urn:pkm-dhj:1'")
+    assert "missing <pkm:platform>" not in line
+
+
+def test_other_namespaces_are_left_alone(model_text):
+    """Elements of other tools' namespaces (here Gazebo's) are no mistyped pkm: elements."""
+    text = edit(model_text("3rps"), '<robot name="3rps"', '<robot xmlns:gz="http://gazebosim.org/schema" name="3rps"')
+    text = edit(text, "</robot>", '<gz:plugin name="x" gz:filename="libx.so"/></robot>')
+    assert pkm_dhj.loads(text).dof_names == pkm_dhj.load(RPS).dof_names

@@ -172,3 +172,16 @@ def test_free_joints_and_several_top_level_bodies_are_refused(tmp_path):
 def test_unsupported_equality_is_refused(tmp_path):
     path = variant(tmp_path, "</equality>", '<joint joint1="leg1_R" joint2="leg2_R"/></equality>')
     assert "<joint> equality constraints are not supported" in error_of(path)
+
+
+def test_a_value_outside_a_joints_range_is_named_in_the_words_of_the_mjcf_file(rps):
+    """An MJCF joint's limits are its ``range``, not URDF limits (an actuator value, and a solved pose)."""
+    with pytest.raises(pkm_dhj.JointLimitError) as info:
+        pkm_dhj.solve_forward(rps, leg1_P=0.5, leg2_P=0.0, leg3_P=0.0)
+    assert "leg1_P=0.5 m is outside the joint's range in the MJCF file [-0.4, 0.4] m" in str(info.value)
+    with pytest.raises(pkm_dhj.JointLimitError) as info:
+        pkm_dhj.solve_pose(rps, z=1.2, theta=0.0, psi=0.0)
+    assert "outside its range in the MJCF file" in str(info.value) and "URDF" not in str(info.value)
+    urdf = pkm_dhj.load(MODELS / "3rps.urdf")
+    with pytest.raises(pkm_dhj.JointLimitError, match="outside the joint's URDF limits"):
+        pkm_dhj.solve_forward(urdf, leg1_P=0.5, leg2_P=0.0, leg3_P=0.0)

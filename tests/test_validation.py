@@ -223,6 +223,19 @@ def test_closure_frames_apart_at_q0_are_assembled_with_a_warning(model_text, wri
     assert mech.reference.residual[0] < 1e-12 and mech.assembly.needed
 
 
+def test_an_assembly_that_turns_the_platform_says_so(model_text, write_urdf):
+    """The 3-RRR's floating platform written turned 30 deg about z at q = 0: the assembly nearest q = 0 turns
+    it back, which the warning says (a turn that puts the reference in another mode than the one meant shows
+    nowhere else); a pose whose mode then differs names the assembly and --reference-q."""
+    text = edit(model_text("3rrr"), '<origin xyz="0 0 0.05" rpy="0 0 0"/>', '<origin xyz="0 0 0.05" rpy="0 0 0.5236"/>')
+    path = write_urdf("turned", text)
+    with pytest.warns(UserWarning, match=r"the platform turned 30 deg") as record:
+        mech = pkm_dhj.load(path)
+    assert "moved" not in str(record[0].message).split("; the platform")[-1]  # (O' stays where it was)
+    assert mech.assembly.platform_turn == pytest.approx(0.5236, abs=1e-9) and mech.assembly.platform_shift < 1e-9
+    assert "the platform turned 30 deg" in mech.assembly.summary()
+
+
 def test_unknown_closure_type(model_text, write_urdf):
     text = edit(model_text("3rps"), 'type="spherical" frame1="leg2_tip"', 'type="ball" frame1="leg2_tip"')
     _, message = load_broken(write_urdf, "closure_type", text, ClosureError)
@@ -401,6 +414,25 @@ def test_task_coordinate_count(model_text, write_urdf, coordinates, count):
     assert not isinstance(exc, MobilityError | TopologyError | ClosureError)
     assert f"<pkm:task> names {count} coordinates ({coordinates})" in message
     assert "3 degrees of freedom" in message
+
+
+@pytest.mark.parametrize(
+    ("model", "old", "coordinates", "still", "suggested"),
+    [
+        ("delta", 'coordinates="x y z"', "x y yaw", "yaw never changes", "e.g. x y z"),  # a translational platform
+        ("3rrr", 'coordinates="x y yaw"', "x y z", "z never changes", "e.g. x y yaw"),  # a planar one
+    ],
+)
+def test_task_coordinates_that_do_not_locate_the_platform(
+    model_text, write_urdf, model, old, coordinates, still, suggested
+):
+    """Task coordinates of the right number whose rates over the motions the loops permit have rank < f (at the
+    reference configuration and next to it): a pose would leave a free coordinate to the solver (z of the
+    Delta given x y yaw) or name one the platform cannot change; refused with the coordinates that do change."""
+    text = edit(model_text(model), old, f'coordinates="{coordinates}"')
+    _, message = load_broken(write_urdf, f"task_{model}", text, ModelError)
+    assert f"the task coordinates {coordinates} do not locate the platform" in message
+    assert still in message and suggested in message
 
 
 def test_task_coordinate_unknown_name(model_text, write_urdf):
@@ -741,7 +773,8 @@ def test_an_export_assembled_by_placing_the_platform_says_so(model_text):
     text = edit(
         model_text("3rps"), '<origin xyz="0 0 0.6364" rpy="0 0 0"/>', '<origin xyz="0 0 0.6564" rpy="0.1 0 0"/>'
     )
-    with pytest.warns(UserWarning, match=r"tilt.urdf: .* apart\); assembled nearest it by placing the platform$"):
+    ending = r"assembled nearest it by placing the platform \(the platform moved 20 mm and turned 5.73 deg\)$"
+    with pytest.warns(UserWarning, match=rf"tilt.urdf: .* apart\); {ending}"):
         mech = pkm_dhj.loads(text, source="tilt.urdf")
     assert mech.reference.residual[0] < 1e-12
 

@@ -21,6 +21,7 @@ import signal
 import socket
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 from urllib.parse import urlparse
 
@@ -392,6 +393,85 @@ def test_view_of_a_model_without_visuals_frames_the_joints(tmp_path, capsys):
         positions, _, _ = points_of(scene, f"{viewer.PKM}/sweep/points")
         assert positions.shape[0] == ok_cells(ds).sum() > 0
         assert scene.animation_cells.size == ok_cells(ds).sum()
+
+
+TETRAHEDRON_STL = """solid part
+facet normal 0 0 -1
+outer loop
+vertex 0 0 0
+vertex 0.05 0 0
+vertex 0 0.05 0
+endloop
+endfacet
+facet normal 0 -1 0
+outer loop
+vertex 0 0 0
+vertex 0 0 0.05
+vertex 0.05 0 0
+endloop
+endfacet
+facet normal -1 0 0
+outer loop
+vertex 0 0 0
+vertex 0 0.05 0
+vertex 0 0 0.05
+endloop
+endfacet
+facet normal 0.577 0.577 0.577
+outer loop
+vertex 0.05 0 0
+vertex 0 0 0.05
+vertex 0 0.05 0
+endloop
+endfacet
+endsolid part
+"""
+
+
+def test_view_draws_links_whose_mesh_is_missing_without_it(tmp_path, capsys):
+    """``pkm-dhj view`` on a URDF one of whose meshes does not exist (it crashed in pin.buildGeomFromUrdfString,
+    as for every CAD export whose package:// meshes are not installed): the page is written, one warning names
+    the file, the links and the missing meshes, and the mesh that exists (relative to the URDF) is drawn."""
+    from pkm_dhj.cli import main
+
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "part.stl").write_text(TETRAHEDRON_STL)
+    mesh = '<link name="{}"><visual><geometry><mesh filename="{}"/></geometry></visual></link>'
+    text = (MODELS / "3rps.urdf").read_text()
+    for link, filename in [
+        ("platform_A1", "meshes/nothere.stl"),
+        ("platform_A2", "meshes/part.stl"),
+        ("platform_A3", "package://rps_description/meshes/platform_A3.STL"),
+    ]:
+        assert f'<link name="{link}"/>' in text
+        text = text.replace(f'<link name="{link}"/>', mesh.format(link, filename))
+    urdf = tmp_path / "3rps_meshes.urdf"
+    urdf.write_text(text)
+    html = tmp_path / "meshes.html"
+    assert main(["view", str(urdf), "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--html", str(html)]) == 0
+    captured = capsys.readouterr()
+    assert html.exists() and f"wrote {html}" in captured.out
+    warned = [line for line in captured.err.splitlines() if "mesh" in line]
+    assert len(warned) == 1 and warned[0].startswith(f"pkm-dhj: warning: {urdf}: 2 visual meshes not found"), warned
+    for name in ("'meshes/nothere.stl' of link 'platform_A1'", "'package://rps_description/meshes/platform_A3.STL'"):
+        assert name in warned[0]
+    assert "part.stl" not in warned[0]
+
+    mech = pkm_dhj.load(urdf)
+    conf = pkm_dhj.solve_pose(mech, z=0.6364, theta=0.349, psi=0.524)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        scene = viewer.show_pose(mech, conf)
+    with scene:
+        assert [str(w.message).count("not found") for w in caught] == [1], [str(w.message) for w in caught]
+        geometry = {g.name: g for g in scene.robot.visual_model.geometryObjects}
+        assert Path(geometry["platform_A2_0"].meshPath) == (tmp_path / "meshes" / "part.stl").resolve()
+        assert not any(name.startswith(("platform_A1", "platform_A3")) for name in geometry)
+        objects = scene.objects(viewer.VISUALS)
+        assert objects.get(f"{viewer.VISUALS}/platform_A2_0") == "Mesh"
+        assert set(objects) == {f"{viewer.VISUALS}/{name}" for name in geometry}
+        assert len(objects) == len(viewer.geometry_model(pkm_dhj.load(MODELS / "3rps.urdf")).geometryObjects) + 1
+        assert "2 mesh files not found: their links are drawn without" in scene.legend_lines
 
 
 def test_sweep_of_another_model_is_refused(mechanisms, sweeps, tmp_path):

@@ -85,3 +85,53 @@ def test_a_workers_reload_of_a_xacro_design_has_no_line_numbers_either(tmp_path)
         reload(expand(path, {}), str(path))
     assert "<pkm:closure name='leg1_S'>: no frame named 'platform_B1'" in str(info.value)
     assert "(line" not in str(info.value)
+
+
+def test_an_error_in_an_included_file_names_that_file_and_the_files_including_it(tmp_path):
+    """xacro's line numbers are those of the file being read: the message names it, then its includers."""
+    (tmp_path / "parts").mkdir()
+    inner = tmp_path / "parts" / "leg.xacro"
+    inner.write_text(
+        '<?xml version="1.0"?>\n<robot xmlns:xacro="http://www.ros.org/wiki/xacro">\n  <pkm:x/>\n</robot>\n'
+    )
+    middle = tmp_path / "parts" / "legs.xacro"
+    middle.write_text(
+        '<robot xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:include filename="leg.xacro"/></robot>'
+    )
+    main = tmp_path / "main.urdf.xacro"
+    main.write_text(
+        '<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">\n'
+        '  <xacro:include filename="parts/legs.xacro"/>\n</robot>\n'
+    )
+    with pytest.raises(pkm_dhj.ModelError) as info:
+        pkm_dhj.load(main)
+    message = str(info.value)
+    assert message.startswith(f"{inner}: xacro could not expand the file"), message
+    assert f"(included from {middle}, included from {main})" in message, message
+    assert "line 3" in message and "\n" not in message, message
+
+
+def test_find_resolves_a_package_as_package_uris_are_resolved(tmp_path, monkeypatch):
+    """``$(find NAME)`` is the folder NAME of ROS_PACKAGE_PATH (or of this environment's share folders); a package
+    found nowhere is named with the folders searched."""
+    from pkm_dhj.xacro_models import expand
+
+    rod = '<material name="rod"><color rgba="0.9 0.6 0.2 1"/></material>'
+    text = open("models/3rps.urdf.xacro").read()
+    assert rod in text
+    folder = tmp_path / "pkgs" / "rps_parts" / "urdf"
+    folder.mkdir(parents=True)
+    (folder / "rod.xacro").write_text(f'<robot xmlns:xacro="http://www.ros.org/wiki/xacro">{rod}</robot>')
+    main = tmp_path / "main.urdf.xacro"
+    main.write_text(text.replace(rod, '<xacro:include filename="$(find rps_parts)/urdf/rod.xacro"/>'))
+    monkeypatch.setenv("ROS_PACKAGE_PATH", str(tmp_path / "pkgs"))
+    assert '<material name="rod">' in expand(main)
+    assert pkm_dhj.load(main).dof_names == pkm_dhj.load("models/3rps.urdf.xacro").dof_names
+
+    main.write_text(text.replace(rod, '<xacro:include filename="$(find no_such_pkg)/urdf/rod.xacro"/>'))
+    with pytest.raises(pkm_dhj.ModelError) as info:
+        pkm_dhj.load(main)
+    message = str(info.value)
+    assert message.startswith(f"{main}: "), message
+    assert "$(find no_such_pkg): package 'no_such_pkg' not found" in message, message
+    assert str(tmp_path / "pkgs") in message and "ament_index_python" not in message and "\n" not in message

@@ -218,3 +218,29 @@ def test_an_interrupt_reports_what_the_store_keeps(tmp_path, capsys, monkeypatch
     monkeypatch.setattr(stores.ZarrStore, "__init__", interrupt)
     assert main(argv) == 130
     assert capsys.readouterr().err.strip().endswith(f"{path} was not created")
+
+
+def test_a_store_resumes_with_its_batch_size_when_no_chunk_is_given(tmp_path, capsys, monkeypatch):
+    """The default batch size is the solver path's (1024 on numpy's, 4096 compiled): a store written on one path
+    resumes on the other when --chunk is not given (the defaults are changed here, as another path would have
+    them); a --chunk given that differs is refused naming both."""
+    from pkm_dhj import workspace
+
+    path = tmp_path / "batch.zarr"
+    argv = ["sweep", MODEL, "--grid", "z=536.4mm:736.4mm:3", "--grid", "theta=0:40deg:3", "--grid", "psi=0:360deg:4"]
+    argv += ["--block", "4", "--no-progress", "-o", str(path)]
+    monkeypatch.setattr(workspace, "CHUNK_SIZE", 5)
+    monkeypatch.setattr(workspace, "COMPILED_CHUNK_SIZE", 5)
+    assert main(argv) == 0
+    monkeypatch.undo()
+    capsys.readouterr()
+    assert main([*argv, "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert (summary["computed"], summary["skipped"], summary["tasks"]) == (0, 9, 9)
+    assert main([*argv, "--chunk", "4096"]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"pkm-dhj: error: {path}: holds another study (the batch size differs: recorded --chunk 5, given 4096: "
+        "give --chunk 5 to resume); remove it or write to another store to start a new one"
+    )
+    assert main([*argv, "--chunk", "5", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["skipped"] == 9

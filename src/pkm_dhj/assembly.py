@@ -72,6 +72,8 @@ class Assembly:
     residual: float = 0.0  # largest closure residual at the reference [m or rad]
     tolerance: float = 0.0  # closure gap accepted as assembled [m]
     prismatic: frozenset[str] = frozenset()  # joints whose values are lengths (for the report's units)
+    platform_shift: float = 0.0  # how far the assembly moved O' from its place at the start [m]
+    platform_turn: float = 0.0  # and turned the platform [rad]
 
     @property
     def largest_gap(self) -> ClosureGap | None:
@@ -97,11 +99,22 @@ class Assembly:
             t = max(turned, key=lambda g: g.turn)
             apart += f", '{t.closure}' turned {math.degrees(t.turn):.4g} deg"
         moves = [kv for kv in sorted(self.moved.items(), key=lambda kv: -abs(kv[1])) if abs(kv[1]) > 0]
+        platform = self.platform_move()
+        head = f"the closures do not hold at {start} ({apart}); assembled nearest it"
         if not moves:  # (only the floating platform moved)
-            return f"the closures do not hold at {start} ({apart}); assembled nearest it by placing the platform"
+            return f"{head} by placing the platform" + (f" ({platform})" if platform else "")
         shown = ", ".join(self.shown(name, value) for name, value in moves[:4])
         more = f" and {len(moves) - 4} more ({', '.join(name for name, _ in moves[4:])})" if len(moves) > 4 else ""
-        return f"the closures do not hold at {start} ({apart}); assembled nearest it, joints moved: {shown}{more}"
+        return f"{head}, joints moved: {shown}{more}" + (f"; {platform}" if platform else "")
+
+    def platform_move(self) -> str:
+        """``the platform moved 3.2 mm and turned 87.3 deg``, or "" where it stayed (to the tolerance)."""
+        parts = []
+        if self.platform_shift > self.tolerance:
+            parts.append(f"moved {self.platform_shift * 1e3:.4g} mm")
+        if self.platform_turn > CAD_TOLERANCE:
+            parts.append(f"turned {math.degrees(self.platform_turn):.4g} deg")
+        return f"the platform {' and '.join(parts)}" if parts else ""
 
     def shown(self, joint: str, value: float) -> str:
         """A joint's move with its unit (mm or deg)."""
@@ -336,6 +349,7 @@ def assemble(mech: Mechanism, start: dict[str, float] | None = None) -> tuple[Po
         for d in range(len(names))
         if abs(theta[d] - theta_start[d]) > 1e-10 * (mech.length_scale if names[d] in lengths else 1.0)
     }
+    turn = result.state.R[0] @ state.R[0].T  # (the platform's rotation from its place at the start)
     report = Assembly(
         start=dict(start or {}),
         gaps=gaps,
@@ -344,6 +358,8 @@ def assemble(mech: Mechanism, start: dict[str, float] | None = None) -> tuple[Po
         residual=float(result.residual[0]),
         tolerance=tolerance,
         prismatic=frozenset(lengths),
+        platform_shift=float(np.linalg.norm(result.state.p[0] - state.p[0])),
+        platform_turn=float(np.linalg.norm(pin.log3(turn))),
     )
     return result.state, report
 

@@ -41,6 +41,7 @@ def get_argument_parser() -> argparse.ArgumentParser:
         prog="pkm-dhj",
         description="Dimensionally homogeneous Jacobians of parallel manipulators (Liu, Huang, Chetwynd 2011).",
     )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {package_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     def model_arg(p):
@@ -151,7 +152,22 @@ def get_argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-limits", action="store_true", help="ignore the URDF joint limits (of --pose)")
     study_cli.add_parsers(sub, model_arg, dhj_args)
     sub.add_parser("compile", help="compile the numba kernels now (once per installation), or load them from the cache")
+    options = {name: command.long_options() for name, command in sub.choices.items()}
+    for command in sub.choices.values():
+        command.command_options = options  # (to name the commands an option of another belongs to)
     return parser
+
+
+def package_version() -> str:
+    """The version of the installed distribution (the package's own where it is not installed)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("pkm_dhj")
+    except PackageNotFoundError:
+        from . import __version__
+
+        return __version__
 
 
 # ----- helpers --------------------------------------------------------------
@@ -170,11 +186,12 @@ def model_options(args) -> dict:
     for name in ("platform", "reference", "orientation"):
         if getattr(args, name, None):
             out[name] = getattr(args, name)
-    for name in ("task", "actuated"):
-        if getattr(args, name, None):
-            out[name] = tuple(t for t in args.__dict__[name].replace(",", " ").split())
+    if getattr(args, "task", None):  # (coordinate names hold no spaces: "x y" is read as x,y too)
+        out["task"] = tuple(args.task.replace(",", " ").split())
+    if getattr(args, "actuated", None):  # (joint names may hold spaces: commas only separate them)
+        out["actuated"] = tuple(t.strip() for t in args.actuated.split(",") if t.strip())
     if getattr(args, "reference_q", None):
-        out["reference_q"] = args.reference_q
+        out["reference_q"] = _joint_values(args.reference_q, "--reference-q")
     if getattr(args, "arg", None):
         design: dict[str, str] = {}
         for item in args.arg:
@@ -185,6 +202,26 @@ def model_options(args) -> dict:
                 raise OptionError(f"--arg {name.strip()} is given twice")
             design[name.strip()] = value.strip()
         out["args"] = design
+    return out
+
+
+def _joint_values(text: str, option: str) -> dict[str, str]:
+    """``"leg1_R=10deg, motor 2=5deg"`` -> ``{"leg1_R": "10deg", "motor 2": "5deg"}`` (commas separate the
+    items: a joint's name may hold spaces).
+
+    Raises:
+        OptionError: naming the option, for an item that is not JOINT=VALUE or a joint given twice.
+    """
+    out: dict[str, str] = {}
+    for item in (t.strip() for t in text.split(",")):
+        if not item:
+            continue
+        name, sep, value = (t.strip() for t in item.partition("="))
+        if not sep or not name or not value:
+            raise OptionError(f"{option} '{item}' must look like JOINT=VALUE, e.g. leg1_R=10deg")
+        if name in out:
+            raise OptionError(f"{option} {name} is given twice ({name}={out[name]} and {name}={value})")
+        out[name] = value
     return out
 
 
@@ -424,16 +461,29 @@ def held_at(ds, items: list[str] | None):
     return ds.isel(chosen)
 
 
+def plot_radius(text: str | None) -> float | None:
+    """``--radius`` of ``plot`` in m (None where it is not given).
+
+    Raises:
+        OptionError: unreadable, an angle, or not a positive length.
+    """
+    radius = parse_length(text, "--radius")
+    if radius is not None and not (math.isfinite(radius) and radius > 0):
+        raise OptionError(f"--radius: the radius the x-y maps are clipped to must be a positive length, got {text}")
+    return radius
+
+
 def cmd_plot(args) -> int:
     from .plots import plot_sweep
     from .results import open_sweep
 
+    radius = plot_radius(args.radius)  # (before any file is read)
     if str(args.sweep).lower().rstrip("/").endswith(".zarr"):
         return study_cli.plot_store(args)
     check_output(args.output, _image_formats(), inputs=(args.sweep,))
     ds = open_sweep(args.sweep)
     ds = held_at(ds, args.at)
-    plot_sweep(ds, args.output, panels=args.panels, radius=parse_length(args.radius, "radius"))
+    plot_sweep(ds, args.output, panels=args.panels, radius=radius)
     print(f"wrote {args.output}")
     return 0
 

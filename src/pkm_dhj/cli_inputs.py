@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 from typing import TYPE_CHECKING
 
@@ -100,13 +101,17 @@ def read_poses(mech: Mechanism, path: str) -> np.ndarray:
     for number, row in enumerate(rows[1:], start=2):
         if not row:
             continue
+        if len(row) > len(header) and any(field.strip() for field in row[len(header) :]):
+            # (a value without a column would be dropped; empty fields after the last column are none)
+            raise CoordinateError(
+                f"{path}, line {number}: {len(row)} fields, more than the {len(header)} columns the header names "
+                f"({_shown(header)}); got {_shown(row)}"
+            )
         try:
             out.append([float(row[k]) for k in columns])
         except (ValueError, IndexError):
-            shown = ",".join(row)
-            shown = shown if len(shown) <= 200 else shown[:200] + " ..."
             raise CoordinateError(
-                f"{path}, line {number}: needs a number for each of {' '.join(mech.task)}, got {shown}"
+                f"{path}, line {number}: needs a number for each of {' '.join(mech.task)}, got {_shown(row)}"
             ) from None
         lines.append(number)
     if not out:
@@ -134,6 +139,12 @@ def read_poses(mech: Mechanism, path: str) -> np.ndarray:
                 )
                 poses[:, k] = [reduce_angle(float(v)) for v in poses[:, k]]
     return poses
+
+
+def _shown(row: list[str]) -> str:
+    """A CSV row as its text, cut after 200 characters."""
+    text = ",".join(row)
+    return text if len(text) <= 200 else text[:200] + " ..."
 
 
 def _image_formats() -> set[str]:
@@ -187,15 +198,47 @@ def positive_int(text: str) -> int:
     return value
 
 
+NEGATIVE_VALUE = re.compile(
+    r"-(?:(?:\d+\.?\d*|\.\d+)(?:e[-+]?\d+)?|inf|infinity|nan)\s*[a-z]*", re.IGNORECASE
+)  # a negative number, its unit after it (-5mm, -1.5e-3 m, -20deg), as a value given after its option
+
+
 class OneLineParser(argparse.ArgumentParser):
     """argparse whose errors are one line on stderr (as every error of the command line), naming the nearest
     option of a misspelt one, and where to read the usage."""
 
     given: list[str] = []
+    command_options: dict[str, list[str]] = {}  # every command's long options (set on each command's parser)
 
     def parse_known_args(self, args=None, namespace=None):
-        self.given = list(sys.argv[1:] if args is None else args)  # (a subcommand's parser gets its own part)
-        return super().parse_known_args(args, namespace)
+        # (a subcommand's parser gets its own part)
+        self.given = self.joined_negatives(list(sys.argv[1:] if args is None else args))
+        return super().parse_known_args(self.given, namespace)
+
+    def joined_negatives(self, words: list[str]) -> list[str]:
+        """``--p -1mm`` as ``--p=-1mm``: a negative number (with or without a unit) after an option that takes one
+        value is that value (argparse would read it as an option and refuse the option as given no value), so it
+        reaches the option's own check.  An abbreviated option is written out; ``--`` ends the options."""
+        options = self.long_options()
+        single = {
+            s for action in self._actions if action.nargs is None for s in action.option_strings if s.startswith("--")
+        }
+        out: list[str] = []
+        k = 0
+        while k < len(words):
+            word = words[k]
+            if word == "--":
+                out += words[k:]
+                break
+            if word.startswith("--") and k + 1 < len(words) and NEGATIVE_VALUE.fullmatch(words[k + 1]):
+                named = [word] if word in options else [o for o in options if o.startswith(word)]
+                if len(named) == 1 and named[0] in single:
+                    out.append(f"{named[0]}={words[k + 1]}")
+                    k += 2
+                    continue
+            out.append(word)
+            k += 1
+        return out
 
     def error(self, message: str):
         commands = [a for a in self._actions if isinstance(a, argparse._SubParsersAction)]
@@ -208,25 +251,40 @@ class OneLineParser(argparse.ArgumentParser):
             hints = self._misspelt(self.given)
             if hints and "unrecognized arguments" not in message:
                 message += f"; unknown options: {'; '.join(hints)}"
-        sys.stderr.write(f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        # (the program's name alone before 'error', as every error of the command line; the command's help after)
+        sys.stderr.write(f"{self.prog.split()[0]}: error: {message} (see {self.prog} --help)\n")
         raise SystemExit(2)
 
+    def long_options(self) -> list[str]:
+        return [s for action in self._actions for s in action.option_strings if s.startswith("--")]
+
     def refuse_unknown(self, extra: list[str]) -> None:
-        """Refuse arguments the command does not take, suggesting the nearest option of each misspelt one."""
-        hints = self._misspelt(extra)
+        """Refuse arguments the command does not take, suggesting the nearest option of each misspelt one, or
+        naming the commands that take it."""
+        hints = [hint for hint in self._misspelt(extra, named_only=True)]
         self.error(f"unrecognized arguments: {' '.join(extra)}" + (f"; {'; '.join(hints)}" if hints else ""))
 
-    def _misspelt(self, words: list[str]) -> list[str]:
-        """``--gird: did you mean --grid?`` for each option among ``words`` that this parser does not take."""
-        options = [s for action in self._actions for s in action.option_strings if s.startswith("--")]
+    def _misspelt(self, words: list[str], named_only: bool = False) -> list[str]:
+        """``--gird: did you mean --grid?`` for each option among ``words`` that this parser does not take, or
+        ``--no-limits: an option of pkm-dhj kappa, ...`` where other commands take it (``named_only``: no hint
+        for an option that is neither)."""
+        options = self.long_options()
+        command = self.prog.split()[-1]
         hints = []
         for word in words:
             if word == "--":  # (the end of the options: what follows are values)
                 break
             name = word.split("=", 1)[0]
             if name.startswith("--") and name not in options:
+                owners = [c for c, taken in self.command_options.items() if c != command and name in taken]
                 near = nearest(name, options, cutoff=0.7)
-                hints.append(f"{name}: did you mean {near}?" if near else name)
+                if owners:
+                    taken_by = ", ".join(f"pkm-dhj {c}" for c in owners)
+                    hints.append(f"{name} is an option of {taken_by}, not of pkm-dhj {command}")
+                elif near:
+                    hints.append(f"{name}: did you mean {near}?")
+                elif not named_only:
+                    hints.append(name)
         return hints
 
 

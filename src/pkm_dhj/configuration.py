@@ -175,6 +175,12 @@ class Configuration:
                     "configuration next to it: give a reference in the mode wanted (reference_q=..., --reference-q) "
                     "or solve from a start configuration"
                 )
+            elif mech.assembly is not None and mech.assembly.needed and not mech.assembly.start:
+                hint = (
+                    "; the reference mode is that of the configuration assembled nearest the file's q = 0 (the "
+                    "load warning says how far it moved): if that is not the configuration meant, give it "
+                    "(reference_q=..., --reference-q)"
+                )
             raise ModeChangeError(f"{mech.label}: at {self._describe()} the pose is {batch.reasons[0]}{hint}")
         if status != "ok":
             raise SingularityError(f"{mech.label}: {batch.reasons[0]} at {self._describe()}", status.split("-")[-1])
@@ -229,7 +235,7 @@ def _raise_unreachable(
         name, value = mech.dof_names[d], float(result.state.theta[0, d])
         unit = "m" if mech.kinematics.dof_kind[d] == PRISMATIC else "rad"
         raise JointLimitError(
-            f"{mech.label}: {what} puts joint '{name}' at {value:.6g} {unit}, outside its URDF limits "
+            f"{mech.label}: {what} puts joint '{name}' at {value:.6g} {unit}, outside its {_limits_named(mech)} "
             f"[{lower[d]:.6g}, {upper[d]:.6g}] {unit}",
             name,
             value,
@@ -365,8 +371,19 @@ def solve_forward(
     return _solve_one(mech, "forward", values, start, text, check_limits)
 
 
+def _limits_named(mech: Mechanism) -> str:
+    """What messages call a joint's limits, in the words of the model's file: ``URDF limits``, or ``range in the
+    MJCF file`` for a MuJoCo model (read from the file once per mechanism)."""
+    memo = per_object(mech)
+    if "limits named" not in memo:
+        from .mjcf import is_mjcf
+
+        memo["limits named"] = "range in the MJCF file" if is_mjcf(mech.source) else "URDF limits"
+    return memo["limits named"]
+
+
 def _check_actuator_limits(mech: Mechanism, values: np.ndarray) -> None:
-    """Refuse an actuator value outside its joint's URDF limits (no pose has it; the solver would only fail)."""
+    """Refuse an actuator value outside its joint's limits (no pose has it; the solver would only fail)."""
     sys = system(mech, "forward")
     lower, upper = sys.limits
     low, high = sys.limit_bounds()  # (the limits widened against round-off, as the solved joints are tested)
@@ -375,7 +392,8 @@ def _check_actuator_limits(mech: Mechanism, values: np.ndarray) -> None:
         if not low[d] <= values[k] <= high[d]:
             unit = "m" if mech.kinematics.dof_kind[d] == PRISMATIC else "rad"
             raise JointLimitError(
-                f"{mech.label}: actuator value {name}={values[k]:.12g} {unit} is outside the joint's URDF limits "
+                f"{mech.label}: actuator value {name}={values[k]:.12g} {unit} is outside the joint's "
+                f"{_limits_named(mech)} "
                 f"[{lower[d]:.12g}, {upper[d]:.12g}] {unit}",
                 name,
                 float(values[k]),

@@ -56,8 +56,22 @@ class NameNotFound(ModelError):
         more = " ..." if len(self.available) > 40 else ""
         near = None if note else nearest(name, self.available)  # (a note says what the name is)
         why = f" ({note})" if note else ""
-        listing = f"did you mean '{near}'? The model has: " if near else "the model has: "
-        super().__init__(f"no {kind} named '{name}'{why}; {listing}{shown}{more}", source, element)
+        if not self.available:  # (nothing to list, nor to suggest)
+            listing = f"the model has no {plural(kind)}"
+        else:
+            listing = (f"did you mean '{near}'? The model has: " if near else "the model has: ") + shown + more
+        super().__init__(f"no {kind} named '{name}'{why}; {listing}", source, element)
+
+
+def plural(noun: str) -> str:
+    """``joint`` -> ``joints``, ``body`` -> ``bodies``, ``axis`` -> ``axes`` (the last word of ``noun``)."""
+    if noun.endswith("is"):
+        return noun[:-2] + "es"
+    if noun.endswith("y") and noun[-2:-1] not in tuple("aeiou"):
+        return noun[:-1] + "ies"
+    if noun.endswith(("s", "x", "ch", "sh")):
+        return noun + "es"
+    return noun + "s"
 
 
 def did_you_mean(name: str, available, cutoff: float = 0.75) -> str:
@@ -111,7 +125,7 @@ class UnreachablePoseError(PkmError):
 
 
 class JointLimitError(UnreachablePoseError):
-    """The closures hold, but a joint is outside its URDF position limits.
+    """The closures hold, but a joint is outside its position limits (URDF ``<limit>``, MJCF ``range``).
 
     Attributes:
         joint: the joint's name; value, lower, upper [rad or m].

@@ -172,6 +172,22 @@ def feasible_motions(K: np.ndarray, n_feasible: int) -> tuple[np.ndarray, np.nda
     return np.swapaxes(Vt[:, n - n_feasible :, :], 1, 2), s
 
 
+def pose_rates(mech: Mechanism, solved: SolveResult) -> np.ndarray | None:
+    """Unit-free rates (6, n_feasible) of the six pose coordinates (x, y, z of O' over L, then the three angles)
+    along the feasible motions at one solved configuration; None where the angles are at a gimbal lock (their
+    rates are not defined by the angular velocity there)."""
+    from .rotations import angular_axes
+
+    st = mech.structure
+    eq = loop_equations(mech, solved.state, solved.placements)
+    N, _ = feasible_motions(eq.K, st.n_feasible)
+    twists = (eq.T @ N)[0]  # unit-free: v / L and w of O', world axes
+    A = angular_axes(mech.orientation, solved.state.angles)[0]  # w = A^T (angle rates)
+    if np.linalg.svd(A, compute_uv=False)[-1] < 1e-6:
+        return None
+    return np.concatenate([twists[:3], np.linalg.solve(A.T, twists[3:])])
+
+
 def _relative(s: np.ndarray, k: int, scale: float = 0.0) -> np.ndarray:
     """``s[:, k] / max(s[:, 0], scale)`` (0 where there is no k-th value or s vanishes).
 

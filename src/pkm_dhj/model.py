@@ -706,6 +706,44 @@ class _Builder:
                 f"{f} degrees of freedom",
                 self.source,
             )
+        self.check_task_locates(mech)
+
+    def check_task_locates(self, mech: Mechanism) -> None:
+        """Refuse task coordinates that do not locate the platform: over the motions the loops permit, their
+        rates have rank below f at the reference configuration and at every configuration next to it (x y yaw
+        of a translational platform: yaw never changes, and z would be left for the solver to pick)."""
+        from .graph import N_SAMPLES, _nearby_samples, pose_rates
+
+        names, f = mech.pose_coordinates, mech.f
+        rows = [names.index(c) for c in mech.task]
+
+        def rank(P: np.ndarray, which: list[int]) -> int:
+            s = np.linalg.svd(P[which], compute_uv=False)
+            return int((s > 1e-8 * max(float(s[0]) if s.size else 0.0, 1.0)).sum())
+
+        rates = [P for P in [pose_rates(mech, mech.structure.sample)] if P is not None]
+        if rates and rank(rates[0], rows) == f:
+            return
+        samples = _nearby_samples(mech, mech.structure.sample, N_SAMPLES)
+        rates += [P for P in (pose_rates(mech, sample) for sample in samples) if P is not None]
+        if not rates or max(rank(P, rows) for P in rates) == f:
+            return  # (no configuration where the angles have rates to tell: the poses will say)
+        P = max(rates, key=lambda P: rank(P, list(range(6))))
+        moving = [k for k in range(6) if rank(P, [k]) == 1]
+        still = [names[k] for k in rows if k not in moving]
+        chosen: list[int] = []
+        for k in rows + [k for k in moving if k not in rows]:  # (the task's own coordinates first)
+            if k in moving and len(chosen) < f and rank(P, chosen + [k]) == len(chosen) + 1:
+                chosen.append(k)
+        why = f"{', '.join(still)} never change{'s' if len(still) == 1 else ''}" if still else "they are dependent"
+        hint = f"; e.g. {' '.join(names[k] for k in sorted(chosen))}" if len(chosen) == f else ""
+        raise ModelError(
+            f"the task coordinates {' '.join(mech.task)} do not locate the platform: over the motions the loops "
+            f"permit (at the reference configuration and next to it) {why}, so a pose would leave the others to "
+            f"the solver; name {f} coordinates that change independently among {' '.join(names[k] for k in moving)}"
+            + hint,
+            self.source,
+        )
 
 
 __all__ = [

@@ -154,30 +154,54 @@ class Overrides:
                 etree.SubElement(root, tag("reference"), joint=name, value=value).set("from", "the reference-q option")
 
 
-def resolve_package_uri(path: str | Path) -> Path:
-    """A file path, or a ROS-style ``package://NAME/relative/path`` resolved to an installed package's file.
-
-    Packages are looked for in the ``share/NAME`` folders of this Python
-    environment (where ``example-robot-data`` installs its robots) and in the
-    folders of ``ROS_PACKAGE_PATH``.
-    """
-    text = str(path)
-    if not text.startswith("package://"):
-        return Path(path)
+def package_roots() -> list[Path]:
+    """The folders a package ``NAME`` is looked for in (as ``ROOT/NAME``), in order: the ``share`` folders of this
+    Python environment (where ``example-robot-data`` installs its robots), then those of ``ROS_PACKAGE_PATH``."""
     import os
     import site
     import sys
 
-    name, _, relative = text[len("package://") :].partition("/")
     roots = [Path(sys.prefix) / "share"]
     for folder in site.getsitepackages() + [site.getusersitepackages()]:
         roots += [Path(folder) / "cmeel.prefix" / "share"]
     roots += [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+    return roots
+
+
+def resolve_package_uri(path: str | Path) -> Path:
+    """A file path, or a ROS-style ``package://NAME/relative/path`` resolved to an installed package's file.
+
+    Packages are looked for in the folders of :func:`package_roots`.
+    """
+    text = str(path)
+    if not text.startswith("package://"):
+        return Path(path)
+    name, _, relative = text[len("package://") :].partition("/")
+    roots = package_roots()
     for root in roots:
         candidate = root / name / relative
         if candidate.is_file():
             return candidate
     raise ModelError(f"package '{name}' has no file '{relative}' in {', '.join(str(r) for r in roots)}", text)
+
+
+def find_package(name: str) -> Path:
+    """The folder of the package ``NAME`` (xacro's ``$(find NAME)``): the first ``ROOT/NAME`` folder of
+    :func:`package_roots`, as ``package://NAME/...`` is resolved.
+
+    Raises:
+        ModelError: naming the package and the folders searched (and no file: the caller names it).
+    """
+    if not name or name in (".", "..") or any(c in name for c in "/\\"):
+        raise ModelError(f"'{name}' is not a package name (a folder name, without '/')")
+    roots = package_roots()
+    for root in roots:
+        if (root / name).is_dir():
+            return root / name
+    raise ModelError(
+        f"package '{name}' not found: no folder '{name}' in {', '.join(str(r) for r in roots)} "
+        "(add the folder that holds it to ROS_PACKAGE_PATH)"
+    )
 
 
 def not_utf8(data: bytes, exc: UnicodeDecodeError) -> str:
@@ -231,4 +255,14 @@ def names_of(value) -> tuple[str, ...] | None:
     return tuple(str(v) for v in value)
 
 
-__all__ = ["NAMESPACE", "describe", "Overrides", "resolve_package_uri", "names_of", "not_utf8", "read_limited"]
+__all__ = [
+    "NAMESPACE",
+    "describe",
+    "Overrides",
+    "package_roots",
+    "resolve_package_uri",
+    "find_package",
+    "names_of",
+    "not_utf8",
+    "read_limited",
+]

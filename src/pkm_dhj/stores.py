@@ -90,6 +90,21 @@ def fingerprint(study: Study, kind: str) -> dict[str, Any]:
     )
 
 
+def recorded_chunk(path: str | os.PathLike) -> int | None:
+    """The batch size an existing store of pkm-dhj records (None: no such store, or no batch size in it).
+
+    A rerun that gives no batch size resumes with this one: the default batch size depends on the solver path
+    (compiled or numpy), which may not be the one the store was written on.
+    """
+    if not Path(path).is_dir():
+        return None
+    try:
+        value = read_fingerprint(path).get("chunk_size")
+    except SweepFileError:  # (refused, naming the store, when it is opened for writing)
+        return None
+    return value if type(value) is int and value >= 1 else None
+
+
 def _json(value):
     """``value`` as JSON would give it back (tuples as lists, floats as they round-trip)."""
     return json.loads(json.dumps(value))
@@ -186,6 +201,11 @@ def _check_same(path: Path, want: dict) -> None:
         "block": "the block size differs",
         "chunk_size": "the batch size (--chunk) differs",
     }
+    if "chunk_size" in differs:  # (what to give to resume: the batch size the store was written with)
+        words["chunk_size"] = (
+            f"the batch size differs: recorded --chunk {have.get('chunk_size')}, given {want['chunk_size']}: "
+            f"give --chunk {have.get('chunk_size')} to resume"
+        )
     what = "; ".join(words.get(k, k) for k in differs)
     raise SweepFileError(
         f"holds another study ({what}); remove it or write to another store to start a new one", str(path)

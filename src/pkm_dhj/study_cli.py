@@ -80,15 +80,18 @@ def add_parsers(sub, model_arg: Callable, dhj_args: Callable) -> None:
 # ----- building a study from the command line ----------------------------------------------
 
 
-def _study(args, params, maps: str) -> Study:
-    """The study of a command: the model with its options, the design axes, the grid, the J_pa options."""
+def _study(args, params, maps: str, store: str | None = None) -> Study:
+    """The study of a command: the model with its options, the design axes, the grid, the J_pa options; without
+    ``--chunk``, the batch size an existing ``store`` records (so that it resumes on either solver path)."""
     from .cli import _in_file, _spec_options, model_options
     from .cli_inputs import warn_unitless
     from .engine import check_options
     from .grid import parse_axis
+    from .stores import recorded_chunk
     from .study import make_study
 
     check_options(args.workers, args.scheduler)
+    chunk = args.chunk if args.chunk is not None or store is None else recorded_chunk(store)
     axes = [_in_file(args.model, parse_axis, text) for text in args.grid]
     warn_unitless(args.grid, "grid")
     options = model_options(args)
@@ -105,7 +108,7 @@ def _study(args, params, maps: str) -> Study:
         spec_options,
         maps=maps,
         block_poses=args.block or BLOCK_POSES,
-        chunk_size=args.chunk,
+        chunk_size=chunk,
     )
 
 
@@ -164,7 +167,7 @@ def cmd_design(args) -> int:
 
     check_store_path(args.output, inputs=(args.model,))
     params = [parse_param(text) for text in args.param]
-    study = _study(args, params, "none" if args.merits_only else "kappa")
+    study = _study(args, params, "none" if args.merits_only else "kappa", store=args.output)
     return _guarded(args.output, lambda: _design(args, study))
 
 
@@ -239,7 +242,7 @@ def sweep_to_zarr(args) -> int:
     if args.poses:
         raise OptionError(f"{args.output}: a Zarr store holds grid sweeps (--grid); write a pose list to .nc")
     check_store_path(args.output, inputs=(args.model,))
-    study = _study(args, [], "all")
+    study = _study(args, [], "all", store=args.output)
     return _guarded(args.output, lambda: _sweep(args, study))
 
 
@@ -284,7 +287,7 @@ def _sweep(args, study: Study) -> int:
 
 def plot_store(args) -> int:
     """``pkm-dhj plot X.zarr``: a study's merits over its design grid, or a streamed sweep's maps."""
-    from .cli import held_at, parse_length
+    from .cli import held_at, plot_radius
     from .cli_inputs import _image_formats
     from .files import check_output
     from .plots import plot_study, plot_sweep
@@ -297,7 +300,7 @@ def plot_store(args) -> int:
         ds = ds.load()
         check_sweep(ds, args.sweep)
         ds = held_at(ds, getattr(args, "at", None))
-        plot_sweep(ds, args.output, panels=args.panels, radius=parse_length(args.radius, "radius"))
+        plot_sweep(ds, args.output, panels=args.panels, radius=plot_radius(args.radius))
     else:
         if getattr(args, "at", None):
             from .errors import OptionError

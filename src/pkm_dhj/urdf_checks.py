@@ -17,7 +17,7 @@ import pinocchio as pin
 from lxml import etree
 
 from .errors import ModelError, NameNotFound, TopologyError
-from .sources import describe, not_utf8
+from .sources import NAMESPACE, describe, not_utf8
 
 MAX_MODEL_BYTES = 64 * 2**20  # a model file larger than this is refused
 MAX_TREE_DEPTH = 500  # joints from the base link to the farthest link (Pinocchio's parser recurses, and crashes
@@ -117,8 +117,52 @@ def _parser_messages(text: str) -> tuple[str, str]:
     return "; ".join(errors)[:1000], "; ".join(others)[:1000]
 
 
+def _looks_like_pkm(namespace: str, prefix: str | None) -> bool:
+    """Whether a namespace other than the ``pkm:`` one was meant to be it: bound to the prefix ``pkm``, starting
+    with ``urn:pkm``, or one or two characters off it."""
+    import difflib
+
+    text = namespace.strip().lower()
+    return (
+        prefix == "pkm" or text.startswith("urn:pkm") or difflib.SequenceMatcher(None, text, NAMESPACE).ratio() >= 0.85
+    )
+
+
+def _check_namespaces(root, source: str) -> None:
+    """Refuse elements and attributes in a namespace that looks like the ``pkm:`` one but is not (``urn:pkm-dhj:2``,
+    a typo): the loader would ignore every one of them and complain of a missing ``<pkm:platform>`` instead."""
+
+    def spaces(el) -> set[str]:  # the namespaces of an element and of its attributes
+        names = [el.tag, *(a for a in el.attrib if a.startswith("{"))]
+        return {etree.QName(n).namespace for n in names if n.startswith("{")}
+
+    for el in root.iter():
+        if not isinstance(el.tag, str) or not (el.tag.startswith("{") or any(a[0] == "{" for a in el.attrib)):
+            continue  # (a processing instruction, or nothing qualified: the common case, checked fast)
+        prefixes = {uri: prefix for prefix, uri in el.nsmap.items()}
+        names = [el.tag, *(a for a in el.attrib if a.startswith("{"))]
+        for name in names:
+            namespace, local = etree.QName(name).namespace, etree.QName(name).localname
+            prefix = el.prefix if name is el.tag else prefixes.get(namespace)
+            if namespace is None or namespace == NAMESPACE or not _looks_like_pkm(namespace, prefix):
+                continue
+            count = sum(1 for e in root.iter() if isinstance(e.tag, str) and namespace in spaces(e))
+            written = f"{prefix}:{local}" if prefix else f"{{{namespace}}}{local}"
+            what = "the element is" if name is el.tag else f"attribute '{written}' is"
+            others = f", and {count - 1} more elements," if count > 1 else ""
+            where = describe(el).replace("<", f"<{prefix}:", 1) if name is el.tag and prefix else describe(el)
+            raise ModelError(
+                f"{what} in the namespace '{namespace}', not the pkm: namespace '{NAMESPACE}': it{others} would be "
+                f'ignored; declare xmlns:{prefix or "pkm"}="{NAMESPACE}"',
+                source,
+                where,
+            )
+
+
 def _check_tree(root, source: str) -> None:
-    """Names exist, every link has at most one parent, one tree of bounded depth (Pinocchio does not check)."""
+    """Names exist, every link has at most one parent, one tree of bounded depth (Pinocchio does not check);
+    no element in a namespace mistaken for the ``pkm:`` one (:func:`_check_namespaces`)."""
+    _check_namespaces(root, source)
     for el in root.findall("link"):
         if not (el.get("name") or "").strip():
             raise ModelError("a <link> has no name (attribute name=...)", source, describe(el))

@@ -4,15 +4,19 @@
 declares its arguments with ``<xacro:arg name="a" default="0.25"/>``; they are
 given as numbers [SI] or as texts with a unit (``"250mm"``, ``"30deg"``).
 Arguments the file does not declare are refused by name, so a typing error
-never silently leaves a default in place.
+never silently leaves a default in place.  ``$(find NAME)`` is resolved as
+``package://NAME/...`` paths are (:func:`pkm_dhj.sources.find_package`), and an
+error in an included file names that file and the files that include it.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import contextlib
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 
 from .errors import ModelError
+from .sources import find_package
 
 XACRO_NS = "http://www.ros.org/wiki/xacro"
 
@@ -66,10 +70,78 @@ def expand(path: str | Path, args: Mapping[str, float | str] | None = None) -> s
         raise ModelError("reading .xacro models needs the 'xacro' package (pip install xacro)", str(path)) from exc
     mappings = {k: argument_text(k, v) for k, v in args.items()}
     try:
-        doc = xacro.process_file(str(path), mappings=mappings)
+        with _packages_found_as_package_uris():
+            doc = xacro.process_file(str(path), mappings=mappings)
     except Exception as exc:  # xacro raises XacroException, NameError, ValueError... with its own text
-        raise ModelError(f"xacro could not expand the file: {exc}", str(path)) from None
+        raise _expansion_error(exc, path) from None
     return doc.toprettyxml(indent="  ")
+
+
+@contextlib.contextmanager
+def _packages_found_as_package_uris() -> Iterator[None]:
+    """xacro's ``$(find NAME)`` (and ``find()`` in ``$(eval ...)``) resolved by :func:`find_package` during the
+    block; a package found nowhere there is looked up with xacro's own lookup (ROS 2's ament index), when that is
+    installed.  (xacro's module state is global anyway: it expands one file at a time.)"""
+    from xacro import substitution_args
+
+    own = getattr(substitution_args, "_eval_find", None)
+    table = getattr(substitution_args, "_eval_dict", None)
+    if own is None or not isinstance(table, dict):  # another xacro: its own lookup
+        yield
+        return
+
+    def find(name: str) -> str:
+        try:
+            return str(find_package(str(name)))
+        except ModelError as missing:
+            try:
+                return own(name)
+            except Exception:  # ament_index_python missing, or the package unknown to it too
+                raise ModelError(f"$(find {name}): {missing}") from None
+
+    saved = table.get("find")
+    substitution_args._eval_find = find
+    table["find"] = find
+    try:
+        yield
+    finally:
+        substitution_args._eval_find = own
+        table["find"] = saved
+
+
+def _expansion_error(exc: BaseException, path: str | Path) -> ModelError:
+    """The error of a failed expansion of ``path``, against the file being read when it failed (an included one:
+    its line numbers are that file's), with the files that include it and the macro being instantiated."""
+    import xacro
+
+    files = [str(f) for f in (getattr(xacro, "filestack", None) or []) if f]
+    where = files[-1] if files else str(path)
+    context = [f"included from {f}" for f in reversed(files[:-1])]
+    macros = getattr(xacro, "macrostack", None) or []
+    if macros:
+        macro = macros[-1]
+        try:
+            name = macro.body.getAttribute("name")
+            defined = macro.history[-1][-1]
+        except (AttributeError, IndexError):
+            name, defined = "?", None
+        context.insert(0, f"in macro '{name}'" + (f" defined in {defined}" if defined and defined != where else ""))
+    within = f" ({', '.join(context)})" if context else ""
+    missing = _cause(exc, ModelError)  # a package $(find) could not find
+    problem = str(missing) if missing is not None else (str(exc) or type(exc).__name__)
+    problem = " ".join(problem.split())  # (one line)
+    return ModelError(f"xacro could not expand the file{within}: {problem}", where)
+
+
+def _cause(exc: BaseException | None, kind: type[ModelError]) -> ModelError | None:
+    """The ``kind`` error that ``exc`` wraps (xacro's ``exc`` attribute, or Python's cause or context), if any."""
+    seen: set[int] = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, kind):
+            return exc
+        seen.add(id(exc))
+        exc = getattr(exc, "exc", None) or exc.__cause__ or exc.__context__
+    return None
 
 
 __all__ = ["is_xacro", "declared_arguments", "expand", "argument_text"]

@@ -233,7 +233,12 @@ def small_inverse(A, n) -> bool:
         return True
     if n == 2:
         a, b, c, d = A[0, 0], A[0, 1], A[1, 0], A[1, 1]
-        A[0, 0], A[0, 1], A[1, 0], A[1, 1] = over(d, inv, det), over(-b, inv, det), over(-c, inv, det), over(a, inv, det)
+        A[0, 0], A[0, 1], A[1, 0], A[1, 1] = (
+            over(d, inv, det),
+            over(-b, inv, det),
+            over(-c, inv, det),
+            over(a, inv, det),
+        )
         return True
     a00, a01, a02 = A[0, 0], A[0, 1], A[0, 2]
     a10, a11, a12 = A[1, 0], A[1, 1], A[1, 2]

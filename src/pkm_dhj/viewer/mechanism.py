@@ -2,12 +2,17 @@
 
 The visuals are placed by Pinocchio's ``MeshcatVisualizer``; a URDF without
 ``<visual>`` elements shows the platform frame only, and the camera is then
-framed on the joint placements.
+framed on the joint placements.  A visual whose mesh file cannot be found (a CAD export's
+``package://..._description/meshes``, not installed) is left out, with one warning: its link is drawn
+without it.
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
+import warnings
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -24,15 +29,115 @@ if TYPE_CHECKING:
 VISUALS = f"{ROOT}/pinocchio/visuals"
 AXIS_RGB = ((0.85, 0.1, 0.1), (0.1, 0.7, 0.1), (0.1, 0.2, 0.9))  # platform frame x, y, z
 FLOOR_RGB = (0.55, 0.57, 0.6)
+MAX_LISTED = 5  # missing meshes named in the warning; the others are counted
 
 
 def geometry_model(mech: Mechanism, kind=None):
-    """Pinocchio visual (or collision) geometry of the mechanism's URDF, meshes found beside the file."""
+    """Pinocchio visual (or collision) geometry of the mechanism's URDF, meshes found beside the file.
+
+    A mesh that cannot be found (see :func:`find_mesh`) is left out, with one warning naming them: its link is
+    drawn without it, as a link without visuals.
+    """
+    return _geometry(mech, kind)[0]
+
+
+def _geometry(mech: Mechanism, kind=None) -> tuple[Any, list[tuple[str, str]]]:
+    """:func:`geometry_model` and the (link, mesh file name) of the meshes left out."""
     import pinocchio as pin
 
     kind = pin.GeometryType.VISUAL if kind is None else kind
+    tag = "collision" if kind == pin.GeometryType.COLLISION else "visual"
+    dirs = mesh_dirs(mech)
+    xml, missing = found_meshes_only(mech.xml, mech.source, tag, dirs)
+    if missing:
+        warnings.warn(f"{mech.source}: {missing_text(missing, tag)}", stacklevel=2)
+    return pin.buildGeomFromUrdfString(mech.model, xml, kind, package_dirs=dirs), missing
+
+
+def missing_text(missing: list[tuple[str, str]], tag: str = "visual") -> str:
+    """``2 visual meshes not found, their links are drawn without them: 'meshes/a.stl' of link 'a', ...`` (the
+    first :data:`MAX_LISTED` named, the others counted)."""
+    listed = ", ".join(f"{name!r} of link {link!r}" for link, name in missing[:MAX_LISTED])
+    more = f" and {len(missing) - MAX_LISTED} more" if len(missing) > MAX_LISTED else ""
+    if len(missing) == 1:
+        what = f"{tag} mesh not found, its link is drawn without it"
+    else:
+        what = f"{len(missing)} {tag} meshes not found, their links are drawn without them"
+    return (
+        f"{what}: {listed}{more} (meshes are looked for relative to the URDF file and in ROS_PACKAGE_PATH; "
+        "package://NAME/... also in this environment's share/NAME folders)"
+    )
+
+
+def mesh_dirs(mech: Mechanism) -> list[str]:
+    """The folders meshes are looked for in: the URDF file's, then those of ``ROS_PACKAGE_PATH`` and of
+    ``AMENT_PREFIX_PATH`` (``share``), as Pinocchio does."""
     dirs = [str(Path(mech.source).resolve().parent)] if Path(mech.source).exists() else []
-    return pin.buildGeomFromUrdfString(mech.model, mech.xml, kind, package_dirs=dirs)
+    dirs += [p for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+    dirs += [str(Path(p) / "share") for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    return dirs
+
+
+def find_mesh(filename: str, dirs: list[str]) -> Path | None:
+    """The file a URDF ``<mesh filename=...>`` names, or None when there is none.
+
+    As Pinocchio resolves it: ``package://`` and ``model://`` paths, and relative paths, below one of ``dirs``;
+    ``file://`` and absolute paths as they are; ``package://NAME/...`` also as :func:`pkm_dhj.model.resolve_package_uri`
+    finds it (an installed package's ``share/NAME`` folder).
+    """
+    from ..errors import ModelError
+    from ..sources import resolve_package_uri
+
+    scheme, separator, rest = filename.partition("://")
+    if not separator:
+        candidates = [Path(filename)] if Path(filename).is_absolute() else [Path(d) / filename for d in dirs]
+    elif scheme in ("package", "model"):
+        candidates = [Path(d) / rest for d in dirs]
+    elif scheme == "file":
+        candidates = [Path(rest)]
+    else:
+        return None  # (a scheme Pinocchio does not handle)
+    found = next((c for c in candidates if c.is_file()), None)
+    if found is None and scheme == "package":
+        with contextlib.suppress(ModelError, OSError):
+            found = resolve_package_uri(filename)
+    return found.resolve() if found is not None and found.is_file() else None
+
+
+def found_meshes_only(xml: str, source: str, tag: str, dirs: list[str]) -> tuple[str, list[tuple[str, str]]]:
+    """The URDF text without the ``<visual>`` (or ``<collision>``: ``tag``) elements whose mesh file cannot be
+    found, the others naming the file found (absolute path); and the (link, mesh file name) left out.
+
+    The text is returned unchanged when it names no mesh.
+    """
+    from ..urdf_checks import _parse_xml
+
+    root = _parse_xml(xml, source)
+    missing: list[tuple[str, str]] = []
+    changed = False
+    for link in _children(root, "link"):
+        for element in _children(link, tag):
+            mesh = next((m for g in _children(element, "geometry") for m in _children(g, "mesh")), None)
+            if mesh is None:
+                continue
+            name = mesh.get("filename", "")
+            found = find_mesh(name, dirs) if name.strip() else None
+            if found is None:
+                link.remove(element)
+                missing.append((link.get("name", ""), name))
+            else:
+                mesh.set("filename", str(found))
+            changed = True
+    if not changed:
+        return xml, missing
+    from lxml import etree
+
+    return etree.tostring(root, encoding="unicode"), missing
+
+
+def _children(element, name: str) -> list:
+    """The child elements named ``name`` (any namespace: the URDF parser ignores them)."""
+    return [c for c in element if isinstance(c.tag, str) and c.tag.rpartition("}")[2] == name]
 
 
 def pinocchio_q(mech: Mechanism, theta, R_world_platform, p_world_Oprime) -> np.ndarray:
@@ -52,10 +157,11 @@ def load_visuals(scene: Scene, mech: Mechanism, clear: tuple[str, ...]) -> Any:
     for path in clear:
         if any(p == path or p.startswith(path + "/") for p in scene.record):
             scene.delete(path)
-    robot = MeshcatVisualizer(mech.model, None, geometry_model(mech))
+    geometry, missing = _geometry(mech)
+    robot = MeshcatVisualizer(mech.model, None, geometry)
     robot.initViewer(viewer=scene.vis, open=False, loadModel=False)
     robot.loadViewerModel(rootNodeName="pinocchio")
-    scene.robot, scene.mechanism = robot, mech
+    scene.robot, scene.mechanism, scene.missing_meshes = robot, mech, tuple(missing)
     return robot
 
 

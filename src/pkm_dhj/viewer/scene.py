@@ -133,6 +133,7 @@ class Scene:
         self.url: str = self._server.web_url
         self.robot: Any = None
         self.mechanism: Mechanism | None = None
+        self.missing_meshes: tuple[tuple[str, str], ...] = ()  # (link, mesh file) not found, not drawn
         self.legend_lines: tuple[str, ...] = ()
         self.kappa: float | None = None
         self.colour_scale: ColourScale | None = None
