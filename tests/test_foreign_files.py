@@ -357,9 +357,11 @@ def test_rounded_axis_directions_that_leave_the_closures_exact_are_cad_round_off
     path.write_text(spm)
     assert main(["describe", str(path)]) == 0
     assert "miss concurrency by" in capsys.readouterr().out
-    # a tilt far beyond round-off is still the design's: the mobility it leaves is refused, naming the near-miss
-    with pytest.raises(MobilityError, match="2 degrees of freedom, but 3 joints are declared actuated"):
-        pkm_dhj.loads(edit(RRR, '<axis xyz="0 0 1"/>', '<axis xyz="0.05 0 1"/>'), source="tilted")
+    # a tilt beyond round-off is the design's: the mobility it leaves is refused, naming the near-miss (1e-4 rad
+    # taken as round-off would leave most of the workspace unreachable: residuals beyond the CAD tolerance)
+    for tilt in ("1e-4", "0.05"):
+        with pytest.raises(MobilityError, match="2 degrees of freedom, but 3 joints are declared actuated"):
+            pkm_dhj.loads(edit(RRR, '<axis xyz="0 0 1"/>', f'<axis xyz="{tilt} 0 1"/>'), source="tilted")
 
 
 def test_exact_models_are_not_affected_by_the_cad_tolerance():

@@ -9,6 +9,8 @@ solve must succeed); cells reached only in another mode are flagged
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -115,3 +117,57 @@ def _mirror_shift(mech, conf) -> float:
     a, b, c = fk.p[0, j1], fk.p[0, j2], p_tip[0]
     line, crank = c - a, b - a
     return float(-2 * np.arctan2(np.cross(line, crank)[2], line @ crank))
+
+
+FIVE_BAR = Path(__file__).resolve().parent / "data" / "spherical_five_bar.urdf"  # 2-DOF, roll pitch
+
+
+def _walked(mech, roll: float, pitch: float, step: float = np.radians(1.0)):
+    """The pose reached from q = 0 in steps of 1 deg, roll first, then pitch, each from the one before (start=):
+    an independent path that stays in the reference mode (kappa at most 13 along it)."""
+    conf = pkm_dhj.solve_pose(mech, roll=0.0, pitch=0.0)
+    for r in np.linspace(0.0, roll, int(abs(roll) / step) + 2)[1:]:
+        conf = pkm_dhj.solve_pose(mech, start=conf, roll=r, pitch=0.0)
+    for p in np.linspace(0.0, pitch, int(abs(pitch) / step) + 2)[1:]:
+        conf = pkm_dhj.solve_pose(mech, start=conf, roll=roll, pitch=p)
+    return conf
+
+
+def test_a_pose_the_straight_path_reaches_in_another_mode_is_reached_along_the_coordinates():
+    """The spherical five-bar at roll 20 deg, pitch -20 deg: the straight continuation from q = 0 goes round
+    the other side of a singular curve and ends with leg 2 on its other branch (another mode); moving roll
+    first, then pitch, reaches the pose in the reference mode, as the 1-deg walk does.  A single pose and a
+    sweep (both paths, compiled and numpy) find that solution, and a sweep's statuses are the single poses'."""
+    from pkm_dhj import compiled
+    from pkm_dhj.solve import system
+
+    mech = pkm_dhj.load(FIVE_BAR)
+    roll, pitch = np.radians(20.0), np.radians(-20.0)
+    straight = system(mech, "inverse").solve_from_reference(np.array([[roll, pitch]]))
+    walked = _walked(mech, roll, pitch)
+    leg2 = mech.dof_names.index("leg2_A")
+    assert abs(straight.state.theta[0, leg2] - walked.theta[leg2]) > 1.0  # (the other branch: 1.017 vs -0.770)
+    conf = pkm_dhj.solve_pose(mech, roll=roll, pitch=pitch)
+    np.testing.assert_allclose(conf.theta, walked.theta, atol=1e-10)
+    assert conf.dexterity().kappa == pytest.approx(walked.dexterity().kappa, rel=1e-10)
+    grid = ["roll=-30deg:30deg:13", "pitch=-30deg:30deg:13"]
+    ds = sweep(mech, grid, progress=False)
+    with compiled.disabled():
+        slow = sweep(mech, grid, progress=False)
+    np.testing.assert_array_equal(ds["status"].values, slow["status"].values)
+    np.testing.assert_allclose(ds["kappa"].values, slow["kappa"].values, rtol=1e-10, equal_nan=True)
+    cell = ds["kappa"].sel(roll=roll, pitch=pitch, method="nearest")
+    assert float(cell) == pytest.approx(conf.dexterity().kappa, rel=1e-10)
+    for i, j in np.ndindex(ds["status"].shape):  # every cell's status is the single pose's there
+        r, p = float(ds["roll"][i]), float(ds["pitch"][j])
+        try:
+            pkm_dhj.solve_pose(mech, roll=r, pitch=p).dexterity()
+            single = "ok"
+        except pkm_dhj.ModeChangeError:
+            single = "mode-change"
+        except pkm_dhj.JointLimitError:
+            single = "joint-limit"
+        except pkm_dhj.UnreachablePoseError:
+            single = "unreachable"
+        assert STATUS[int(ds["status"][i, j])] == single, (np.degrees([r, p]), single)
+    assert int((ds["status"].values == 0).sum()) == 47  # (42 by the straight paths alone)

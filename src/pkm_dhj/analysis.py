@@ -564,9 +564,10 @@ def evaluate(
         names = mech.dof_names
         outside = np.flatnonzero((solved.limit_violation >= 0) & (code == 0))
         if outside.size:
-            flag(
-                outside, "joint-limit", lambda k: f"joint '{names[solved.limit_violation[k]]}' outside its URDF limits"
-            )
+            from .configuration import limits_named
+
+            limits = limits_named(mech)
+            flag(outside, "joint-limit", lambda k: f"joint '{names[solved.limit_violation[k]]}' outside its {limits}")
     if not keep_jacobian:  # the compiled path, where it covers the mechanism (pkm_dhj.compiled)
         from . import compiled
 
@@ -640,8 +641,9 @@ ACTUATION_LOST = "actuation singularity: J loses rank while J_c keeps full rank"
 POINTS_SINGULAR = "the chosen point rows cannot measure the platform motion here"
 EQ14_SINGULAR = "J_ww (or J_vv) is singular: the chosen coordinates are not independent here"
 MODE_CHANGE = (
-    "reached only in another working or assembly mode than the reference configuration's "
-    "(det J_pa has the other sign: the path crosses a singularity)"
+    "reached from the reference configuration only in another working or assembly mode than its own (along "
+    "the straight path in task space and those moving one coordinate at a time, each crossing a singularity: "
+    "det J_pa or a limb's branch has the other sign)"
 )
 
 

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
-from .analysis import STATUS, DhjSpec, evaluate, make_spec, reference_mode, spec_for
+from .analysis import STATUS, DhjBatch, DhjSpec, evaluate, make_spec, reference_mode, spec_for
 from .errors import CoordinateError, JointLimitError, ModeChangeError, SingularityError, UnreachablePoseError
 from .kinematics import PRISMATIC
 from .mechanism import require_mechanism
@@ -68,6 +68,7 @@ class Configuration:
         self.from_reference = from_reference  # reached by continuation from q = 0 (its mode is checked)
         self._result = result
         self._index = index
+        self._default_batch: DhjBatch | None = None  # the model's own spec's J_pa, where solving found it already
         state = result.state
         self._theta, self._R, self._p = (a[index].copy() for a in (state.theta, state.R, state.p))
         for array in (self._theta, self._R, self._p):
@@ -150,22 +151,19 @@ class Configuration:
             ModeChangeError: the pose was reached only in another mode than the reference's.
         """
         mech = self.mechanism
+        own = spec is None and not options and derivation is None  # (the model's own spec and J: as solved)
         if spec is None and not options and (derivation is None or type(derivation) is str):
-            # the model's own spec and its reference mode, looked up once per mechanism
-            memo = per_object(mech)
-            key = ("dexterity defaults", derivation, self.from_reference)
-            defaults = memo.get(key)
-            if defaults is None:
-                spec = make_spec(mech)
-                defaults = memo[key] = spec, reference_mode(mech, spec, derivation) if self.from_reference else None
-            spec, mode = defaults
+            spec, mode = _default_spec_and_mode(mech, derivation, self.from_reference)
         else:
             spec = spec_for(mech, spec, options)
             mode = reference_mode(mech, spec, derivation) if self.from_reference else None
         # the one-pose result itself: evaluate only reads the solved poses, and what it returns is new arrays
         result = self._result
         solved = result if self._index == 0 and result.state.theta.shape[0] == 1 else self._one()
-        batch = evaluate(mech, spec, solved, check_limits=False, derivation=derivation, reference_mode=mode)
+        if own and self._default_batch is not None:
+            batch = self._default_batch
+        else:
+            batch = evaluate(mech, spec, solved, check_limits=False, derivation=derivation, reference_mode=mode)
         status = STATUS[batch.code[0]]
         if status == "mode-change":
             hint = ""
@@ -191,6 +189,18 @@ class Configuration:
 
     def __repr__(self) -> str:
         return f"Configuration({self.mechanism.name}: {self._describe()}, residual={self.residual:.2g})"
+
+
+def _default_spec_and_mode(mech: Mechanism, derivation, from_reference: bool) -> tuple[DhjSpec, int | None]:
+    """The model's own spec and (for a pose reached from q = 0) its reference mode, looked up once per
+    mechanism."""
+    memo = per_object(mech)
+    key = ("dexterity defaults", derivation, from_reference)
+    defaults = memo.get(key)
+    if defaults is None:
+        spec = make_spec(mech)
+        defaults = memo[key] = spec, reference_mode(mech, spec, derivation) if from_reference else None
+    return defaults
 
 
 def pose_text(coordinates: dict[str, float]) -> str:
@@ -235,7 +245,7 @@ def _raise_unreachable(
         name, value = mech.dof_names[d], float(result.state.theta[0, d])
         unit = "m" if mech.kinematics.dof_kind[d] == PRISMATIC else "rad"
         raise JointLimitError(
-            f"{mech.label}: {what} puts joint '{name}' at {value:.6g} {unit}, outside its {_limits_named(mech)} "
+            f"{mech.label}: {what} puts joint '{name}' at {value:.6g} {unit}, outside its {limits_named(mech)} "
             f"[{lower[d]:.6g}, {upper[d]:.6g}] {unit}",
             name,
             value,
@@ -267,7 +277,9 @@ def solve_pose(mech: Mechanism, start: Configuration | None = None, check_limits
     Example: ``solve_pose(mech, z=0.6364, theta=0.349, psi=0.524)``.
 
     Without ``start``, the pose is reached by continuation from q = 0 and so
-    lies in the reference configuration's assembly mode.
+    lies in the reference configuration's assembly mode: along the straight path in task
+    space, or where that ends in another working mode, along a path moving one task
+    coordinate at a time that ends in the reference one (:mod:`pkm_dhj.paths`).
 
     Raises:
         UnreachablePoseError: no configuration closes the loops (names the closure).
@@ -371,7 +383,7 @@ def solve_forward(
     return _solve_one(mech, "forward", values, start, text, check_limits)
 
 
-def _limits_named(mech: Mechanism) -> str:
+def limits_named(mech: Mechanism) -> str:
     """What messages call a joint's limits, in the words of the model's file: ``URDF limits``, or ``range in the
     MJCF file`` for a MuJoCo model (read from the file once per mechanism)."""
     memo = per_object(mech)
@@ -393,7 +405,7 @@ def _check_actuator_limits(mech: Mechanism, values: np.ndarray) -> None:
             unit = "m" if mech.kinematics.dof_kind[d] == PRISMATIC else "rad"
             raise JointLimitError(
                 f"{mech.label}: actuator value {name}={values[k]:.12g} {unit} is outside the joint's "
-                f"{_limits_named(mech)} "
+                f"{limits_named(mech)} "
                 f"[{lower[d]:.12g}, {upper[d]:.12g}] {unit}",
                 name,
                 float(values[k]),
@@ -415,15 +427,43 @@ def _solve_one(
     if not isinstance(check_limits, (bool, np.bool_)):
         raise TypeError(f"check_limits must be True or False, not {check_limits!r:.40}")
     sys = system(mech, mode)
+    batch = None
     if start is None:
         result = sys.solve_from_reference(values)
+        if mode == "inverse" and bool(result.converged[0]):
+            result, batch = _in_reference_mode(mech, values, result, bool(check_limits))
     else:
         state = _state_of(start)
         sys.set_targets(state, values)
         result = sys.solve(state)
     _raise_unreachable(mech, result, what, check_limits)
     # the working mode is checked for cold inverse solves; forward ones are pinned by the given actuator values
-    return Configuration(mech, result, from_reference=start is None and mode == "inverse")
+    conf = Configuration(mech, result, from_reference=start is None and mode == "inverse")
+    conf._default_batch = batch  # (J_pa under the model's own spec, found with the mode: .dexterity()'s)
+    return conf
+
+
+def _in_reference_mode(
+    mech: Mechanism, values: np.ndarray, result: SolveResult, check_limits: bool
+) -> tuple[SolveResult, DhjBatch | None]:
+    """A pose continuation from q = 0 reached only in another working mode (under the model's own spec), solved
+    along the paths that move one task coordinate at a time where one reaches it in the reference mode
+    (:mod:`pkm_dhj.paths`); else ``result`` as it is (``.dexterity()`` then says so).  Returns the solution and
+    its J_pa batch under the model's own spec (as ``.dexterity()`` finds it), or None where the pose was
+    solved again."""
+    from .errors import PkmError
+    from .paths import MODE_CHANGE, retry_mode_changes
+
+    try:
+        spec, mode = _default_spec_and_mode(mech, None, True)
+    except PkmError:  # (no spec of its own, e.g. no default p: .dexterity(p=...) says so, and checks the mode)
+        return result, None
+    batch = evaluate(mech, spec, result, check_limits=False, reference_mode=mode)
+    if mode is None or mode < 0 or batch.code[0] != MODE_CHANGE:
+        return result, batch
+    tol = system(mech, "inverse").tol
+    retried = retry_mode_changes(mech, spec, lambda k: values[k], tol, mode, batch.code, check_limits)
+    return (result, batch) if retried is None else (retried[1], None)
 
 
 def _state_of(conf: Configuration) -> PoseState:

@@ -177,6 +177,13 @@ def dangling_joints(mech: Mechanism) -> list[str]:
     return out
 
 
+# the largest relative singular value of the loop equations taken as axes rounded while the closures hold at
+# q = 0 (six digits leave 1e-8 to 1e-6): its misfit, that value times the model size, is the closure residual of a
+# unit motion, and over a workspace's motions the residual grows to a few times it, within the CAD tolerance 1e-5
+# for values up to about 1e-6 (a tilt of 3e-5 rad would leave most of a 3-RRR's workspace unreachable)
+ROUNDED_AXES_MAX = 1e-6
+
+
 class _Builder:
     """Reads the ``pkm:`` elements and assembles a Mechanism."""
 
@@ -397,11 +404,11 @@ class _Builder:
             return None
         reference = mech.system("velocity").solve(state)
         misses = near_misses(mech, reference, band=INEXACT_RANK_TOL)
-        if misses is None:
+        if misses is None or max(misses.relative) > ROUNDED_AXES_MAX:
             return None
         note = (
-            f"the closures hold at q = 0, but {misses.describe()}: taken as CAD round-off (below the rank "
-            f"tolerance {INEXACT_RANK_TOL:g} of inexact models) and derived from the loop equations"
+            f"the closures hold at q = 0, but {misses.describe()}: taken as CAD round-off (relative singular "
+            f"values up to {ROUNDED_AXES_MAX:g}) and derived from the loop equations"
         )
         misfit = max(misses.relative) * mech.length_scale  # (the closure residual a unit motion along them leaves)
         return replace(

@@ -213,7 +213,9 @@ def small_inverse(A, n) -> bool:
     where the determinant is exactly zero or NaN.
 
     No pivoting and no loops: a tenth of :func:`lu_factor` and :func:`lu_solve`'s branches for the 3 x 3
-    blocks of a block Newton step, whose accuracy (eps kappa, as the LU's) is all a Newton step needs.
+    blocks of a block Newton step, whose accuracy (eps kappa, as the LU's) is all a Newton step needs.  The
+    determinant, a product of three entries, underflows for entries below about 1e-100 and overflows above
+    1e100, where the LU would not: a block Newton step's entries are lengths and unit vectors (1e-6 to 1e3).
     """
     if n == 1:
         det = A[0, 0]

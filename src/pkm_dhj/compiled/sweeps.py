@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
+from ..paths import retry_mode_changes
 from ..poses import PoseState
 from ..solve import REFINE
 from ..workspace import AGAIN_CODES
@@ -173,6 +174,12 @@ class WarmBatches:
             self._put(other, arrays, fk, residual, done, violation, again)
             batch = evaluate(mech, spec, again, want_J_pa=False, reference_mode=ref)
             kappa[other], sv[other], code[other] = batch.kappa, batch.singular_values, batch.code
+        # still in another mode: the paths moving one coordinate at a time (workspace._Sweeper._evaluate's)
+        retried = retry_mode_changes(mech, spec, lambda k: values[k], tol, ref, code)
+        if retried is not None:
+            idx, solved, batch = retried
+            self._put(idx, arrays, fk, residual, done, violation, solved)
+            kappa[idx], sv[idx], code[idx] = batch.kappa, batch.singular_values, batch.code
         _write_back(guess, arrays)
         batch_values = (kappa, sv, code, residual, done, theta, p, angles)
         store_cells(cells, batch_values, (sw.kappa, sw.sv, sw.status, sw.residual, sw.joints, sw.pose))
