@@ -179,7 +179,9 @@ def single_poses(mech, repeat_poses: int = 200):
     confs = [pkm_dhj.solve_pose(mech, **task) for task in tasks]
     nearby = [(conf, {k: v + 1e-3 for k, v in task.items()}) for conf, task in zip(confs, tasks)]
     t_warm, _ = median_time(lambda item: pkm_dhj.solve_pose(mech, start=item[0], **item[1]).dexterity(), nearby)
-    t_dex, _ = median_time(lambda conf: conf.dexterity(), confs)
+    # (on warm-solved poses: a cold solve checks the pose's working mode, and its dexterity() reuses that J_pa)
+    warm = [pkm_dhj.solve_pose(mech, start=conf, **task) for conf, task in nearby]
+    t_dex, _ = median_time(lambda conf: conf.dexterity(), warm)
     closed_form_scalar(*poses[0])
     t_scalar, scalar = median_time(lambda p: closed_form_scalar(*p), poses)
     with compiled.disabled():
