@@ -13,6 +13,7 @@ import pytest
 import xarray as xr
 
 import pkm_dhj
+from pkm_dhj.analysis import STATUS
 from pkm_dhj.cli import main
 from pkm_dhj.engine import local_cluster
 from pkm_dhj.study import MemorySink, design_study, layout, make_study, run, to_dataset
@@ -206,14 +207,53 @@ def test_another_study_in_the_store_is_refused(tmp_path, capsys):
     base = ["design", XACRO, "--param", "a=0.2,0.3", "-o", str(path), "--merits-only"]
     assert _run([*base, *GRID_ARGS], capsys)[0] == 0
     other_grid = ["--grid", "z=536.4mm:736.4mm:2", *GRID_ARGS[2:]]
+    two = tmp_path / "two.zarr"
+    pair = ["--param", "b=0.12,0.13", "--param", "a=0.2,0.3"]
+    assert _run(["design", XACRO, *pair, "-o", str(two), "--merits-only", *GRID_ARGS], capsys)[0] == 0
     for argv, what in [
         ([*base, *other_grid], "the grid differs"),
+        # the same names in another order lay the maps out otherwise: refused, with both orders
+        (
+            [
+                "design",
+                XACRO,
+                "--param",
+                "a=0.2,0.3",
+                "--param",
+                "b=0.12,0.13",
+                "-o",
+                str(two),
+                "--merits-only",
+                *GRID_ARGS,
+            ],
+            "the design arguments are in another order (recorded b a, given a b)",
+        ),
+        ([*base, *GRID_ARGS[2:4], *GRID_ARGS[:2], *GRID_ARGS[4:]], "the grid's axes are in another order"),
         ([*base, *GRID_ARGS, "--arg", "b=0.13"], "the model differs; the --arg values differ"),
         ([*base[:-1], *GRID_ARGS], "what is kept differs (--merits-only)"),
     ]:
         status, _, err = _run(argv, capsys)
         assert status == 2, err
-        assert f"{path}: holds another study ({what}); remove it or write to another store" in err
+        where = two if str(two) in argv else path
+        assert f"{where}: holds another study ({what}" in err and "remove it or write to another store" in err
+
+
+def test_a_design_that_does_not_load_inside_the_grid_is_warned_of_and_unreachable(tmp_path, capsys):
+    """a = 0 among the designs (the platform joints meet at O'): the study goes on with one warning naming the
+    design in the units it was given (mm), every cell of that design is unreachable with NaN merits, the others'
+    merits are those of their own sweeps, and the store is finished (it plots)."""
+    path = tmp_path / "bad.zarr"
+    argv = ["design", XACRO, "--param", "a=250mm,0,200mm", "-o", str(path), *GRID_ARGS, "--json"]
+    status, out, err = _run(argv, capsys)
+    assert status == 0, err
+    warned = [line for line in err.splitlines() if "does not load" in line]
+    assert len(warned) == 1 and "design a = 0 mm does not load (" in warned[0] and "unreachable" in warned[0]
+    ds = xr.open_zarr(path)
+    assert bool(np.all(ds["status"].sel(a=0.0).values == STATUS.index("unreachable")))
+    assert np.isnan(float(ds["gci"].sel(a=0.0))) or float(ds["gci"].sel(a=0.0)) == 0.0
+    single = sweep(pkm_dhj.load(XACRO, args={"a": 0.2}), GRID)
+    np.testing.assert_allclose(ds["kappa"].sel(a=0.2).values, single["kappa"].values, rtol=1e-12, equal_nan=True)
+    assert _run(["plot", str(path), "-o", str(tmp_path / "bad.png")], capsys)[0] == 0
 
 
 def test_a_first_design_that_does_not_load_is_named():

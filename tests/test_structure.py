@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -193,3 +194,21 @@ def test_errors_pickle_with_their_attributes():
     ):
         back = pickle.loads(pickle.dumps(error))
         assert type(back) is type(error) and str(back) == str(error) and back.__dict__ == error.__dict__
+
+
+H4 = Path(__file__).resolve().parent / "data" / "h4_schoenflies.urdf"  # four arms, rod pairs, platform in 3 parts
+
+
+def test_an_ill_conditioned_exact_loop_is_not_named_a_near_miss():
+    """The H4 (Schoenflies, 4 DOF, eight idle rod spins) declared with three actuators: refused with the mobility
+    and the actuators to declare, without a near-miss note (its loops are merely ill-conditioned at q = 0,
+    relative singular value 6e-3: 'miss concurrency by 554 mm, fix the model' misled)."""
+    text = H4.read_text()
+    mech = pkm_dhj.loads(text, source="h4")
+    assert mech.mobility == 4 and mech.structure.idle == 8 and mech.topology == "graph"
+    assert '<pkm:actuated joint="sh4"/>' in text
+    with pytest.raises(pkm_dhj.MobilityError) as info:
+        pkm_dhj.loads(text.replace('<pkm:actuated joint="sh4"/>', ""), source="h4_three")
+    message = str(info.value)
+    assert "4 degrees of freedom, but 3 joints are declared actuated" in message and "declare 4" in message
+    assert "miss concurrency" not in message and "fix the model" not in message

@@ -194,14 +194,16 @@ def test_limb_at_a_serial_singularity_at_q0(model_text, write_urdf):
     """Leg 1's P axis along (B1 - A1) x s1: its R and P screws are dependent at q = 0 but not nearby.
 
     The mobility is judged at a generic configuration next to the reference, so
-    the model loads, and the reference is reported singular.
+    the model loads, and the reference is reported singular, with a warning (assembly branches can cross
+    there: the reference mode is a neighbour's, and a regular reference chooses it).
     """
     s1 = np.array([0.5, 0.866025403784, 0.0])
     a_minus_b = np.array([0.108253175473, -0.0625, 0.6364])
     axis = np.cross(a_minus_b, s1)
     axis /= np.linalg.norm(axis)
     text = edit(model_text("3rps"), LEG1_P_AXIS, '<axis xyz="{:.15g} {:.15g} {:.15g}"/>'.format(*axis))
-    mech = pkm_dhj.load(write_urdf("limb_singular", text))
+    with pytest.warns(UserWarning, match=r"limb_singular.*: the reference configuration is singular .*--reference-q"):
+        mech = pkm_dhj.load(write_urdf("limb_singular", text))
     assert mech.mobility == 3 and mech.structure.reference_singular
     assert mech.structure.idle == 0
 

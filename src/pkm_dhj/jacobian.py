@@ -250,7 +250,10 @@ def jacobian_at(
     derivation = derivation or mech.topology
     if derivation == "limbs":
         if mech.topology != "limbs":
-            raise OptionError(f"{mech.label} is not made of serial limbs ({mech.topology_note}); use the graph")
+            raise OptionError(
+                f"{mech.label} is not made of serial limbs ({mech.topology_note}); use the loop equations "
+                '(derivation="graph", the default for this model)'
+            )
         return generalized_jacobian(mech, solved.placements, solved.state.p, with_twists)
     if derivation != "graph":
         raise OptionError(f"derivation must be 'limbs' or 'graph', not '{derivation}'")

@@ -360,7 +360,15 @@ class _Builder:
             warnings.warn(f"{self.source}: {note}; `pkm-dhj describe` shows the near-misses", stacklevel=4)
             mech = replace(mech, misfit=assembly.residual, topology="graph", limbs=[], topology_note=note)
         try:
-            return self.structured(mech, state)
+            mech = self.structured(mech, state)
+            if mech.closures and mech.structure.reference_singular:
+                warnings.warn(
+                    f"{self.source}: the reference configuration is singular (the loops lose rank there, where "
+                    "assembly branches can cross): the reference working mode is that of a generic configuration "
+                    "next to it; to choose it, give a regular reference configuration (pkm:reference, --reference-q)",
+                    stacklevel=4,
+                )
+            return mech
         except (MobilityError, TopologyError, ClosureError) as exc:
             rounded = self.with_rounded_axes(mech, state)
             if rounded is None:

@@ -178,9 +178,13 @@ def near_misses(mech: Mechanism, solved: SolveResult, band: float = NEAR_MISS_BA
     )
 
 
+NOTE_BAND = 1e-3  # near-misses named in an error message: a loop merely ill-conditioned (1e-2) is not a CAD miss
+
+
 def near_miss_note(mech: Mechanism, solved: SolveResult) -> str:
-    """A clause for an error message naming the near-misses found, or an empty string."""
-    misses = near_misses(mech, solved)
+    """A clause for an error message naming the near-misses found (relative singular values below
+    :data:`NOTE_BAND`), or an empty string."""
+    misses = near_misses(mech, solved, band=NOTE_BAND)
     if misses is None:
         return ""
     return f" ({misses.describe()}: if they are meant to meet exactly, fix the model)"

@@ -182,13 +182,18 @@ def _check_room(path: Path, study: Study, variables: dict[str, Variable]) -> Non
 def _check_same(path: Path, want: dict) -> None:
     """Refuse a store of another study (one line naming what differs) or a folder that is not a store."""
     have = read_fingerprint(path)
-    if have == want:
+    # (the order of the grid's axes and of the design arguments lays out the maps: a dict's == ignores it)
+    reordered = [k for k in ("grid", "params") if _names(have.get(k)) != _names(want.get(k))]
+    if have == want and not reordered:
         return
     differs = [k for k in want if not _same_entry(k, have.get(k), want[k])]
-    if not differs and have.keys() == want.keys():
+    if not differs and not reordered and have.keys() == want.keys():
         return
+    for k in reordered:  # (the same names in another order: said so, with both orders)
+        if set(_names(have.get(k))) == set(_names(want.get(k))):
+            differs = [d for d in differs if d != k] + [f"{k} order"]
     differs = differs or ["its layout"]
-    if "grid" in differs and "block" in differs:
+    if ("grid" in differs or "grid order" in differs) and "block" in differs:
         differs.remove("block")  # the blocks follow the grid
     words = {
         "kind": "it is of another kind",
@@ -200,6 +205,10 @@ def _check_same(path: Path, want: dict) -> None:
         "maps": "what is kept differs (--merits-only)",
         "block": "the block size differs",
         "chunk_size": "the batch size (--chunk) differs",
+        "grid order": "the grid's axes are in another order (recorded "
+        f"{' '.join(_names(have.get('grid')))}, given {' '.join(_names(want.get('grid')))})",
+        "params order": "the design arguments are in another order (recorded "
+        f"{' '.join(_names(have.get('params')))}, given {' '.join(_names(want.get('params')))})",
     }
     if "chunk_size" in differs:  # (what to give to resume: the batch size the store was written with)
         words["chunk_size"] = (
@@ -210,6 +219,11 @@ def _check_same(path: Path, want: dict) -> None:
     raise SweepFileError(
         f"holds another study ({what}); remove it or write to another store to start a new one", str(path)
     )
+
+
+def _names(entry: Any) -> list[str]:
+    """The names of a fingerprint's grid or design arguments, in their order ([] where there are none)."""
+    return [str(k) for k in entry] if isinstance(entry, dict) else []
 
 
 ROUNDING = 1e-12

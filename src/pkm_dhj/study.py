@@ -450,16 +450,24 @@ def compute_block(job: BlockJob) -> BlockResult:
     shape = tuple(len(a.values) for a in job.axes)
     try:
         mech, spec = _mechanism(job.source, job.urdf, job.args, job.load_options, job.spec_options)
-    except PkmError as exc:
-        sums = block_sums(np.full(shape, np.nan), np.full(shape, STATUS.index("unreachable"), np.int8))
-        return BlockResult(job.design, job.block, sums, {}, time.perf_counter() - start, str(exc))
+    except PkmError as exc:  # (its cells unreachable, kappa NaN; the other maps keep their NaN fill)
+        failed = {"kappa": np.full(shape, np.nan), "status": np.full(shape, STATUS.index("unreachable"), np.int8)}
+        sums = block_sums(failed["kappa"], failed["status"])
+        kept = {k: failed[k] for k in _kept(job.maps) if k in failed}
+        return BlockResult(job.design, job.block, sums, kept, time.perf_counter() - start, str(exc))
     from .workspace import sweep_arrays
 
     flat = sweep_arrays(mech, spec, list(job.axes), job.chunk_size)
     arrays = {name: a.reshape(shape + a.shape[1:]) for name, a in zip(SWEEP_ARRAYS, flat)}
     sums = block_sums(arrays["kappa"], arrays["status"])
-    kept = {"all": SWEEP_ARRAYS, "kappa": ("kappa", "status"), "none": ()}[job.maps]
-    return BlockResult(job.design, job.block, sums, {k: arrays[k] for k in kept}, time.perf_counter() - start)
+    return BlockResult(
+        job.design, job.block, sums, {k: arrays[k] for k in _kept(job.maps)}, time.perf_counter() - start
+    )
+
+
+def _kept(maps: str) -> tuple[str, ...]:
+    """The maps a study keeps (``maps``: all, kappa or none)."""
+    return {"all": SWEEP_ARRAYS, "kappa": ("kappa", "status"), "none": ()}[maps]
 
 
 @functools.lru_cache(maxsize=8)
@@ -576,7 +584,8 @@ def run(
 
     Memory is bounded by the results in flight (the engine's window), not by
     the study.  ``on_done(k)`` is called after the k-th result is written;
-    a design that does not load raises its :class:`ModelError` unless ``on_error`` takes it.
+    a design that does not load (a degenerate geometry of the grid) is ``on_error``'s, by default
+    warned of once, naming it, and its cells are ``unreachable`` (the study goes on and can be finished).
     """
     from .files import signals_held
     from .workspace import _progress_bar
@@ -588,13 +597,12 @@ def run(
     label = f"{'study' if study.params else 'sweep'} {study.mech.name}"
     bar = _progress_bar(int((~skip * sizes).sum()), progress, label)
     computed = 0
+    failed = FailedDesigns(study)
     try:
         jobs = study.jobs(designs, skip, ship_text=not engine.shares_files)
         for result in engine.imap_unordered(compute_block, jobs):
             if result.error is not None:
-                if on_error is None:
-                    raise ModelError(f"design {design_text(designs[result.design])}: {result.error}")
-                on_error(result, designs[result.design])
+                (on_error or failed)(result, designs[result.design])
             with signals_held():
                 sink.write(result)
             computed += 1
@@ -606,6 +614,31 @@ def run(
         if bar is not None:
             bar.close()
     return RunCount(total, computed, total - todo)
+
+
+class FailedDesigns:
+    """The default ``on_error`` of :func:`run`: a warning per design that does not load (its first task), naming
+    it with the units its values were given in; the first few by name, then a count at the end of the run."""
+
+    SHOWN = 3
+
+    def __init__(self, study: Study):
+        self.units = {p.name: p.unit for p in study.params}
+        self.seen: set[int] = set()
+
+    def __call__(self, result: BlockResult, design: Mapping[str, float]) -> None:
+        import warnings
+
+        if result.design in self.seen:
+            return
+        self.seen.add(result.design)
+        if len(self.seen) <= self.SHOWN:
+            more = "" if len(self.seen) < self.SHOWN else " (further designs that do not load are not named)"
+            warnings.warn(
+                f"design {design_text(design, self.units)} does not load ({result.error}); its cells are "
+                f"unreachable{more}",
+                stacklevel=3,
+            )
 
 
 class MemorySink:
