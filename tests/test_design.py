@@ -264,3 +264,11 @@ def test_a_first_design_that_does_not_load_is_named():
     message = str(info.value)
     assert message.startswith("design a = 0 mm (the first of the design grid): ")
     assert "leave the platform 4 degrees of freedom" in message and "joints that coincide" in message
+
+
+def test_an_optimize_range_whose_lower_bound_does_not_load_says_so(capsys):
+    """optimize sets its study up at the lower bounds of the ranges: a = 0 there is named as such (it has no
+    design grid to be the first of)."""
+    status, _, err = _run(["optimize", XACRO, "--param", "a=0:300mm", *GRID_ARGS], capsys)
+    assert status == 2
+    assert "design a = 0 mm (the lower bounds of the --param ranges, which set up the search): " in err

@@ -244,3 +244,24 @@ def test_a_store_resumes_with_its_batch_size_when_no_chunk_is_given(tmp_path, ca
     )
     assert main([*argv, "--chunk", "5", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["skipped"] == 9
+
+
+def test_a_store_stopped_after_its_last_task_is_finished_by_a_rerun(uninterrupted, tmp_path, capsys):
+    """Every task done but the run stopped before its figures of merit and consolidated metadata (a Ctrl-C as the
+    workers shut down): not plotted as if finished (its merits would read NaN), and the same command finishes it
+    without computing a task."""
+    import json
+    import shutil
+
+    path = tmp_path / "stopped.zarr"
+    shutil.copytree(uninterrupted, path)
+    root = json.loads((path / "zarr.json").read_text())
+    del root["consolidated_metadata"]
+    (path / "zarr.json").write_text(json.dumps(root))
+    capsys.readouterr()
+    assert main(["plot", str(path), "-o", str(tmp_path / "x.png")]) == 2
+    assert "not finished (63 of 63 tasks done, its figures of merit not written)" in capsys.readouterr().err
+    assert main([*ARGV, "-o", str(path), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["computed"] == 0 and summary["skipped"] == 63
+    assert main(["plot", str(path), "-o", str(tmp_path / "x.png")]) == 0

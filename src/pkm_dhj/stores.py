@@ -312,6 +312,16 @@ def records_of(path: str | os.PathLike) -> np.ndarray:
     return np.asarray(records[...])
 
 
+def _consolidated(path: str | os.PathLike) -> bool:
+    """Whether a store's metadata was consolidated: :meth:`ZarrStore.finish` does that last, after the figures
+    of merit (a run stopped after its last task but before that has every task done and no merits)."""
+    try:
+        root = json.loads((Path(path) / "zarr.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(root, dict) and isinstance(root.get("consolidated_metadata"), dict)
+
+
 def open_store(path: str | os.PathLike):
     """A whole store as an ``xarray.Dataset`` (lazy, Dask arrays), with its fingerprint in ``attrs``.
 
@@ -324,9 +334,11 @@ def open_store(path: str | os.PathLike):
         raise SweepFileError("no such Zarr store", str(path))
     read_fingerprint(path, output=False)
     done, total = progress_of(path)
-    if done < total:
+    if done < total or not _consolidated(path):
+        merits = "" if done < total else ", its figures of merit not written"
         raise SweepFileError(
-            f"the store is not finished ({done} of {total} tasks done); rerun the command that made it", str(path)
+            f"the store is not finished ({done} of {total} tasks done{merits}); rerun the command that made it",
+            str(path),
         )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

@@ -344,8 +344,10 @@ def make_study(
     maps: str = "kappa",
     block_poses: int = BLOCK_POSES,
     chunk_size: int | None = None,
+    first_is: str = "the first of the design grid",
 ) -> Study:
-    """A checked study: the design arguments declared by the model, the first design loaded, the grid checked.
+    """A checked study: the design arguments declared by the model, the first design loaded, the grid checked
+    (``first_is``: what a message calls the first design where it does not load).
 
     Args:
         model: a ``.xacro`` model (a plain URDF for a study without ``params``).
@@ -376,7 +378,7 @@ def make_study(
     except ModelError as exc:
         if design_axes:  # (the message says which design: the first of the grid)
             units = {p.name: p.unit for p in design_axes}
-            exc.args = (f"design {design_text(first, units)} (the first of the design grid): {exc.args[0]}",)
+            exc.args = (f"design {design_text(first, units)} ({first_is}): {exc.args[0]}",)
         raise
     check_axes(mech, list(axes))
     options = dict(spec_options or {})

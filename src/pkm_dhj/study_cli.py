@@ -80,9 +80,10 @@ def add_parsers(sub, model_arg: Callable, dhj_args: Callable) -> None:
 # ----- building a study from the command line ----------------------------------------------
 
 
-def _study(args, params, maps: str, store: str | None = None) -> Study:
+def _study(args, params, maps: str, store: str | None = None, first_is: str = "") -> Study:
     """The study of a command: the model with its options, the design axes, the grid, the J_pa options; without
-    ``--chunk``, the batch size an existing ``store`` records (so that it resumes on either solver path)."""
+    ``--chunk``, the batch size an existing ``store`` records (so that it resumes on either solver path);
+    ``first_is``: what a message calls the first design (:func:`~pkm_dhj.study.make_study`)."""
     from .cli import _in_file, _spec_options, model_options
     from .cli_inputs import warn_unitless
     from .engine import check_options
@@ -109,6 +110,7 @@ def _study(args, params, maps: str, store: str | None = None) -> Study:
         maps=maps,
         block_poses=args.block or BLOCK_POSES,
         chunk_size=chunk,
+        **({"first_is": first_is} if first_is else {}),
     )
 
 
@@ -324,7 +326,7 @@ def cmd_optimize(args) -> int:
     if args.write_best:
         check_output(args.write_best, ("urdf",), inputs=(args.model,))
     ranges = [parse_range(text) for text in args.param]
-    study = _study(args, ranges, "none")
+    study = _study(args, ranges, "none", first_is="the lower bounds of the --param ranges, which set up the search")
     with open_engine(args.workers, args.scheduler) as engine:
         best = optimize(
             study,
