@@ -219,6 +219,23 @@ def test_model_that_is_not_utf8(capsys, tmp_path, model_text):
     raises(ModelError, lambda: pkm_dhj.loads(b"<robot>\xff</robot>", source="bytes.urdf"), "bytes.urdf", "not UTF-8")
 
 
+def test_a_model_in_the_encoding_its_xml_declaration_names(tmp_path, model_text):
+    """A file in ISO-8859-1 that says so (``<?xml ... encoding="ISO-8859-1"?>``, as older CAD exporters write
+    it) is valid XML: read in that encoding, accented names and all, with the bundled model's kappa; the same
+    text given as a str or as those bytes to loads is the same model (its declaration no longer says how its
+    UTF-8 bytes are parsed); undeclared Latin-1 stays refused (above)."""
+    text = model_text("3rps").replace("3-RPS", "3-RPS mod\u00e8le", 1)
+    text = text.replace('name="leg1_P"', 'name="jambe1_\u00e9"').replace('joint="leg1_P"', 'joint="jambe1_\u00e9"')
+    assert text.startswith('<?xml version="1.0"?>') and "jambe1_\u00e9" in text
+    latin = text.replace('<?xml version="1.0"?>', '<?xml version="1.0" encoding="ISO-8859-1"?>', 1)
+    path = tmp_path / "latin1_declared.urdf"
+    path.write_bytes(latin.encode("latin-1"))
+    clean = pkm_dhj.solve_pose(pkm_dhj.load(RPS), z=0.6, theta=0.2, psi=0.3).dexterity().kappa
+    for mech in (pkm_dhj.load(path), pkm_dhj.loads(latin.encode("latin-1"), source="b"), pkm_dhj.loads(latin)):
+        assert "jambe1_\u00e9" in mech.dof_names and "jambe1_\u00e9" in mech.actuator_names
+        assert pkm_dhj.solve_pose(mech, z=0.6, theta=0.2, psi=0.3).dexterity().kappa == pytest.approx(clean, rel=1e-12)
+
+
 def test_pose_file_that_is_not_utf8(capsys, tmp_path, mechanisms):
     path = tmp_path / "poses.csv"
     path.write_bytes(b"z,theta,psi\n0.6,0,0\n\xff0.6,0,0\n")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -216,8 +217,47 @@ def not_utf8(data: bytes, exc: UnicodeDecodeError) -> str:
     )
 
 
+# an XML declaration's encoding (its first bytes are ASCII in every encoding it can name but UTF-16/32)
+XML_ENCODING = re.compile(rb"""\A(?:\xef\xbb\xbf)?\s*<\?xml\s[^>]*?encoding\s*=\s*["']([A-Za-z][A-Za-z0-9._-]*)["']""")
+TEXT_ENCODING = re.compile(r"""\A(\ufeff?\s*<\?xml\s[^>]*?encoding\s*=\s*["'])([A-Za-z][A-Za-z0-9._-]*)(["'])""")
+
+
+def decoded(data: bytes) -> str:
+    """The text of a file's bytes: UTF-8 (a byte-order mark allowed), or the encoding its XML declaration names
+    (``encoding="ISO-8859-1"``, as older CAD exporters write), the declaration then saying UTF-8 as the text is
+    parsed (:func:`as_utf8`).
+
+    Raises:
+        UnicodeDecodeError: neither decodes it (that of UTF-8).
+    """
+    import codecs
+
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        match = XML_ENCODING.match(data[:1024])
+        try:
+            codec = codecs.lookup(match.group(1).decode("ascii")).name if match else "utf-8"
+        except LookupError:
+            codec = "utf-8"
+        if codec in ("utf-8", "utf-8-sig") or codec.startswith("utf-16") or codec.startswith("utf-32"):
+            raise
+        try:
+            return as_utf8(data.decode(codec))
+        except UnicodeDecodeError:
+            pass
+        raise
+
+
+def as_utf8(text: str) -> str:
+    """``text`` with its XML declaration's encoding, if any, saying UTF-8 (the text is parsed from its UTF-8
+    bytes: a declared ISO-8859-1 would decode them again wrongly)."""
+    return TEXT_ENCODING.sub(lambda m: m.group(1) + "UTF-8" + m.group(3), text, count=1)
+
+
 def read_limited(path: Path, limit: int, error=ModelError) -> str:
-    """The text of a UTF-8 file (a byte-order mark allowed) of at most ``limit`` bytes.
+    """The text of a file of at most ``limit`` bytes: UTF-8 (a byte-order mark allowed), or XML in the encoding
+    its declaration names (:func:`decoded`).
 
     Raises:
         error: naming the file: unreadable, too large, or not UTF-8.
@@ -230,7 +270,7 @@ def read_limited(path: Path, limit: int, error=ModelError) -> str:
     if len(data) > limit:
         raise error(f"the file is larger than {limit / 2**20:g} MiB, the limit for this kind of file", str(path))
     try:
-        return data.decode("utf-8-sig")
+        return decoded(data)
     except UnicodeDecodeError as exc:
         raise error(not_utf8(data, exc), str(path)) from None
 

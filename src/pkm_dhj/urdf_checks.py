@@ -17,7 +17,7 @@ import pinocchio as pin
 from lxml import etree
 
 from .errors import ModelError, NameNotFound, TopologyError
-from .sources import NAMESPACE, describe, not_utf8
+from .sources import NAMESPACE, as_utf8, decoded, describe, not_utf8
 
 MAX_MODEL_BYTES = 64 * 2**20  # a model file larger than this is refused
 MAX_TREE_DEPTH = 500  # joints from the base link to the farthest link (Pinocchio's parser recurses, and crashes
@@ -30,11 +30,12 @@ def _text_of(xml, source: str) -> str:
     if isinstance(xml, (bytes, bytearray)):
         data = bytes(xml)
         try:
-            xml = data.decode("utf-8-sig")
+            xml = decoded(data)
         except UnicodeDecodeError as exc:
             raise ModelError(not_utf8(data, exc), source) from None
     if not isinstance(xml, str):
         raise ModelError(f"a model is URDF text, not {type(xml).__name__}", source)
+    xml = as_utf8(xml)  # (text: whatever its declaration says, it is parsed from its UTF-8 bytes)
     if len(xml) > MAX_MODEL_BYTES:
         raise ModelError(f"the model is larger than {MAX_MODEL_BYTES / 2**20:g} MiB, the limit for a model", source)
     return xml
