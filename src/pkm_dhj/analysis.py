@@ -412,9 +412,9 @@ def _check_rows_measure(mech: Mechanism, rows: tuple[str, ...], p: float, beta, 
     if rank == mech.f:
         return
     # (blind at the reference only, e.g. O' rows at a symmetric home pose: fine once the platform moves)
-    from .graph import N_SAMPLES, _nearby_samples
+    from .graph import samples_near_generic
 
-    samples = _nearby_samples(mech, mech.structure.sample, N_SAMPLES)
+    samples = samples_near_generic(mech)
     if not samples:
         return  # (no configuration next to the reference to tell: the poses will say)
     rank = max([rank] + [rank_at(permitted_twists(mech, sample)) for sample in samples])
@@ -445,6 +445,14 @@ class DhjBatch:
     reasons: dict
     jacobian: GeneralizedJacobian | None = None
     mode: np.ndarray | None = None  # (N,) mode code (see evaluate), -1 where not ok or undetermined
+
+    def put(self, idx: np.ndarray, other: DhjBatch) -> None:
+        """Rows ``idx`` of kappa, the singular values, the status codes and the modes from ``other``'s rows (a
+        batch of poses solved again; J_pa and the reasons are left as they are)."""
+        for name in ("kappa", "singular_values", "code", "mode"):
+            target = getattr(self, name)
+            if target is not None:
+                target[idx] = getattr(other, name)
 
     @property
     def status(self) -> np.ndarray:

@@ -366,6 +366,17 @@ def _ranks(mech: Mechanism, solved: SolveResult) -> _Ranks:
     return _Ranks(rank_K, rank_T, rank_S, rank_TS, float(min(kept)), idle)
 
 
+def samples_near_generic(mech: Mechanism) -> list[SolveResult]:
+    """:func:`_nearby_samples` of the loader's generic configuration (``structure.sample``), found once per
+    mechanism: the configurations the load-time checks of task coordinates and point rows look at."""
+    from .memo import per_object
+
+    memo = per_object(mech)
+    if "samples near generic" not in memo:
+        memo["samples near generic"] = _nearby_samples(mech, mech.structure.sample, N_SAMPLES)
+    return memo["samples near generic"]
+
+
 def _nearby_samples(mech: Mechanism, reference: SolveResult, count: int) -> list[SolveResult]:
     """Assembled configurations a small random feasible motion away from the reference (fixed seed)."""
     sys = system(mech, "velocity")

@@ -361,14 +361,6 @@ class _Builder:
             mech = replace(mech, misfit=assembly.residual, topology="graph", limbs=[], topology_note=note)
         try:
             mech = self.structured(mech, state)
-            if mech.closures and mech.structure.reference_singular:
-                warnings.warn(
-                    f"{self.source}: the reference configuration is singular (the loops lose rank there, where "
-                    "assembly branches can cross): the reference working mode is that of a generic configuration "
-                    "next to it; to choose it, give a regular reference configuration (pkm:reference, --reference-q)",
-                    stacklevel=4,
-                )
-            return mech
         except (MobilityError, TopologyError, ClosureError) as exc:
             rounded = self.with_rounded_axes(mech, state)
             if rounded is None:
@@ -377,7 +369,15 @@ class _Builder:
                 mech = self.structured(rounded, state)
             except PkmError:
                 raise exc from None
-        warnings.warn(f"{self.source}: {mech.topology_note}; `pkm-dhj describe` shows the near-misses", stacklevel=4)
+            note = f"{self.source}: {mech.topology_note}; `pkm-dhj describe` shows the near-misses"
+            warnings.warn(note, stacklevel=4)
+        if mech.closures and mech.structure.reference_singular:
+            warnings.warn(
+                f"{self.source}: the reference configuration is singular (the loops lose rank there, where "
+                "assembly branches can cross): the reference working mode is that of a generic configuration "
+                "next to it; to choose it, give a regular reference configuration (pkm:reference, --reference-q)",
+                stacklevel=4,
+            )
         return mech
 
     def structured(self, mech: Mechanism, state) -> Mechanism:
@@ -727,7 +727,7 @@ class _Builder:
         """Refuse task coordinates that do not locate the platform: over the motions the loops permit, their
         rates have rank below f at the reference configuration and at every configuration next to it (x y yaw
         of a translational platform: yaw never changes, and z would be left for the solver to pick)."""
-        from .graph import N_SAMPLES, _nearby_samples, pose_rates
+        from .graph import pose_rates, samples_near_generic
 
         names, f = mech.pose_coordinates, mech.f
         rows = [names.index(c) for c in mech.task]
@@ -739,8 +739,7 @@ class _Builder:
         rates = [P for P in [pose_rates(mech, mech.structure.sample)] if P is not None]
         if rates and rank(rates[0], rows) == f:
             return
-        samples = _nearby_samples(mech, mech.structure.sample, N_SAMPLES)
-        rates += [P for P in (pose_rates(mech, sample) for sample in samples) if P is not None]
+        rates += [P for P in (pose_rates(mech, sample) for sample in samples_near_generic(mech)) if P is not None]
         if not rates or max(rank(P, rows) for P in rates) == f:
             return  # (no configuration where the angles have rates to tell: the poses will say)
         P = max(rates, key=lambda P: rank(P, list(range(6))))

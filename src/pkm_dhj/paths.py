@@ -88,10 +88,7 @@ def reach_in_reference_mode(
             best, batch = trial, tried
         else:
             best.put(idx, trial)
-            for name in ("kappa", "singular_values", "code", "mode"):
-                target = getattr(batch, name)
-                if target is not None:
-                    target[idx] = getattr(tried, name)
+            batch.put(idx, tried)
         found[idx[(tried.code == OK) & reached]] = True
     assert best is not None and batch is not None
     return best, batch, found

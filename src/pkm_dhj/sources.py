@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -230,23 +231,27 @@ def decoded(data: bytes) -> str:
     Raises:
         UnicodeDecodeError: neither decodes it (that of UTF-8).
     """
-    import codecs
-
     try:
         return data.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        match = XML_ENCODING.match(data[:1024])
-        try:
-            codec = codecs.lookup(match.group(1).decode("ascii")).name if match else "utf-8"
-        except LookupError:
-            codec = "utf-8"
-        if codec in ("utf-8", "utf-8-sig") or codec.startswith("utf-16") or codec.startswith("utf-32"):
-            raise
-        try:
-            return as_utf8(data.decode(codec))
-        except UnicodeDecodeError:
-            pass
-        raise
+    except UnicodeDecodeError as not_utf8_error:
+        codec = _declared_codec(data)
+        if codec is not None:
+            with contextlib.suppress(UnicodeDecodeError):
+                return as_utf8(data.decode(codec))
+        raise not_utf8_error from None
+
+
+def _declared_codec(data: bytes) -> str | None:
+    """The codec an XML declaration at the start of ``data`` names, where Python knows it and it is not a UTF
+    (UTF-8 failed already; UTF-16 and 32 declarations are not ASCII bytes); else None."""
+    import codecs
+
+    match = XML_ENCODING.match(data[:1024])
+    try:
+        codec = codecs.lookup(match.group(1).decode("ascii")).name if match else None
+    except LookupError:
+        return None
+    return None if codec is None or codec.startswith("utf") else codec
 
 
 def as_utf8(text: str) -> str:

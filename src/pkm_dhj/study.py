@@ -334,6 +334,9 @@ def _hashable(options: Mapping[str, Any]) -> dict[str, Any]:
     return {k: tuple(v) if isinstance(v, list) else v for k, v in options.items()}
 
 
+FIRST_DESIGN = "the first of the design grid"  # what a message calls the design a study is set up at
+
+
 def make_study(
     model: str,
     params: Sequence[DesignAxis | str] = (),
@@ -344,7 +347,7 @@ def make_study(
     maps: str = "kappa",
     block_poses: int = BLOCK_POSES,
     chunk_size: int | None = None,
-    first_is: str = "the first of the design grid",
+    first_is: str = FIRST_DESIGN,
 ) -> Study:
     """A checked study: the design arguments declared by the model, the first design loaded, the grid checked
     (``first_is``: what a message calls the first design where it does not load).
@@ -619,8 +622,9 @@ def run(
 
 
 class FailedDesigns:
-    """The default ``on_error`` of :func:`run`: a warning per design that does not load (its first task), naming
-    it with the units its values were given in; the first few by name, then a count at the end of the run."""
+    """The default ``on_error`` of :func:`run`: a warning per design that does not load (at its first task), naming
+    it with the units its values were given in, for the first :data:`SHOWN` of them (the last saying that further
+    ones are not named)."""
 
     SHOWN = 3
 

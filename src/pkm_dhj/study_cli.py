@@ -16,7 +16,7 @@ import numpy as np
 
 from .cli_inputs import json_text, plural, positive_int
 from .errors import OptionError
-from .study import BLOCK_POSES, MERITS, Study, best_design, design_text, merits, status_counts
+from .study import BLOCK_POSES, FIRST_DESIGN, MERITS, Study, best_design, design_text, merits, status_counts
 
 
 def run_options(p) -> None:
@@ -80,7 +80,7 @@ def add_parsers(sub, model_arg: Callable, dhj_args: Callable) -> None:
 # ----- building a study from the command line ----------------------------------------------
 
 
-def _study(args, params, maps: str, store: str | None = None, first_is: str = "") -> Study:
+def _study(args, params, maps: str, store: str | None = None, first_is: str = FIRST_DESIGN) -> Study:
     """The study of a command: the model with its options, the design axes, the grid, the J_pa options; without
     ``--chunk``, the batch size an existing ``store`` records (so that it resumes on either solver path);
     ``first_is``: what a message calls the first design (:func:`~pkm_dhj.study.make_study`)."""
@@ -110,7 +110,7 @@ def _study(args, params, maps: str, store: str | None = None, first_is: str = ""
         maps=maps,
         block_poses=args.block or BLOCK_POSES,
         chunk_size=chunk,
-        **({"first_is": first_is} if first_is else {}),
+        first_is=first_is,
     )
 
 

@@ -181,7 +181,7 @@ class _Sweeper:
             redo = self.sys.solve_from_reference(self.task_values(cells[other]), tol=self.tol)
             result.put(other, redo)
             again = evaluate(self.mech, self.spec, redo, want_J_pa=False, reference_mode=mode)
-            _put_batch(batch, other, again)
+            batch.put(other, again)
         # still in another mode: the paths moving one coordinate at a time, where one reaches the reference mode
         retried = retry_mode_changes(
             self.mech, self.spec, lambda k: self.task_values(cells[k]), self.tol, mode, batch.code
@@ -189,7 +189,7 @@ class _Sweeper:
         if retried is not None:
             idx, solved, again = retried
             result.put(idx, solved)
-            _put_batch(batch, idx, again)
+            batch.put(idx, again)
         self.kappa[cells] = batch.kappa
         self.sv[cells] = batch.singular_values
         self.status[cells] = batch.code
@@ -230,14 +230,6 @@ class _Sweeper:
         if not collect:
             return None
         return PoseState.concatenate([st for st, _ in kept]), np.concatenate([v for _, v in kept])
-
-
-def _put_batch(batch, idx: np.ndarray, other) -> None:
-    """Rows ``idx`` of a batch's indices (kappa, singular values, status code, mode) from another batch's."""
-    for name in ("kappa", "singular_values", "code", "mode"):
-        target = getattr(batch, name)
-        if target is not None:
-            target[idx] = getattr(other, name)
 
 
 def _extrapolate(history: list[tuple[PoseState, np.ndarray]], sys) -> tuple[PoseState, np.ndarray]:
