@@ -231,8 +231,11 @@ def test_working_mode_is_the_elbows_side(five_bar):
         kappa, angles = _oracle(x, y)
         conf = pkm_dhj.solve_pose(five_bar, x=x, y=y)
         assert conf.dexterity().kappa == pytest.approx(kappa, rel=1e-9), (x, y)
-    with pytest.raises(ModeChangeError):  # continuation from the reference ends with elbow 1 in
-        pkm_dhj.solve_pose(five_bar, x=-0.06, y=-0.04).dexterity()
+    # continuation from the reference ends with elbow 1 in: the solve says so, and returns the configuration
+    with pytest.warns(UserWarning, match="another working or assembly mode.*dexterity is refused"):
+        elbow_in = pkm_dhj.solve_pose(five_bar, x=-0.06, y=-0.04)
+    with pytest.raises(ModeChangeError):
+        elbow_in.dexterity()
     ds = sweep(five_bar, ["x=-300mm:300mm:25", "y=-100mm:600mm:29"], progress=False)
     status = ds["status"].values
     ok = np.argwhere(status == 0)

@@ -6,6 +6,7 @@ platform pose and the closure residual of one pose, computed once.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -279,7 +280,9 @@ def solve_pose(mech: Mechanism, start: Configuration | None = None, check_limits
     Without ``start``, the pose is reached by continuation from q = 0 and so
     lies in the reference configuration's assembly mode: along the straight path in task
     space, or where that ends in another working mode, along a path moving one task
-    coordinate at a time that ends in the reference one (:mod:`pkm_dhj.paths`).
+    coordinate at a time that ends in the reference one (:mod:`pkm_dhj.paths`).  Where no
+    such path does (each crosses a singularity), the configuration found is returned with a
+    warning that it lies in another working mode; its ``.dexterity()`` raises ModeChangeError.
 
     Raises:
         UnreachablePoseError: no configuration closes the loops (names the closure).
@@ -437,6 +440,13 @@ def _solve_one(
         sys.set_targets(state, values)
         result = sys.solve(state)
     _raise_unreachable(mech, result, what, check_limits)
+    if batch is not None and STATUS[batch.code[0]] == "mode-change":
+        warnings.warn(
+            f"{mech.label}: at {what() if callable(what) else what} the pose is {batch.reasons[0]}; the "
+            "configuration found is returned, but its dexterity is refused (ModeChangeError): solve from a start "
+            "configuration in the mode wanted",
+            stacklevel=3,
+        )
     # the working mode is checked for cold inverse solves; forward ones are pinned by the given actuator values
     conf = Configuration(mech, result, from_reference=start is None and mode == "inverse")
     conf._default_batch = batch  # (J_pa under the model's own spec, found with the mode: .dexterity()'s)
