@@ -16,6 +16,7 @@ from __future__ import annotations
 import itertools
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -25,6 +26,7 @@ import pkm_dhj
 from pkm_dhj.homogeneous import MOTION_ROWS, MOTION_TWISTS, best_rows, candidate_wrenches, canonical_motion
 
 NAMESPACE = "urn:pkm-dhj:1"
+MODELS = Path(__file__).resolve().parent.parent / "models"
 CANDIDATES = ("$0,10", "$0,20", "$0,30", "$1,10", "$1,20", "$2,10", "$2,20", "$3,10", "$3,20", "$4,10", "$4,20")
 PAPER_BETA = tuple(11 * math.pi / 6 - (i - 1) * 2 * math.pi / 3 for i in (1, 2, 3))
 TRICEPT_ROWS_O = ("$0,10", "$0,20", "$0,30")
@@ -363,3 +365,43 @@ def test_attested_rows():
     """The rows the paper's text gives: 1T2R (3-RPS, eq. 18) and 2R2T (sec. III)."""
     assert MOTION_ROWS["1T2R"] == ("$1,20", "$2,20", "$3,20")
     assert MOTION_ROWS[canonical_motion("2R2T")] == ("$0,10", "$0,20", "$4,10", "$4,20")
+
+
+# (the 3-RPS in the tree layout with its platform link's frame turned 90 deg about x, "y-up" as CAD parts often
+# are: the same geometry, the sockets' offsets re-expressed; plus a frame O_up on the platform with z normal to it)
+Y_UP = {  # (the bundled origin: the turned frame's)
+    '<origin xyz="-0.216506350946 0.125 -0" rpy="0 0 0"/>': '<origin xyz="-0.216506350946 0.125 -0" rpy="RX 0 0"/>',
+    '<origin xyz="0.216506350946 -0.125 0" rpy="0 0 0"/>': '<origin xyz="0.216506350946 0 0.125" rpy="-RX 0 0"/>',
+    '<origin xyz="-0.216506350946 -0.125 0" rpy="0 0 0"/>': '<origin xyz="-0.216506350946 0 0.125" rpy="-RX 0 0"/>',
+    '<origin xyz="1.53080849893e-17 0.25 0" rpy="0 0 0"/>': '<origin xyz="0 0 -0.25" rpy="-RX 0 0"/>',
+}
+O_UP = """  <link name="O_up"/>
+  <joint name="O_up_fixed" type="fixed"><parent link="platform"/><child link="O_up"/>
+    <origin xyz="0 0 0" rpy="-1.5707963267948966 0 0"/></joint>
+</robot>"""
+
+
+def test_a_platform_frame_not_normal_to_the_platform_is_warned_of_and_a_normal_reference_restores_kappa():
+    """A platform frame whose z lies in the platform (y-up) lays the default point set across the platform:
+    warned of at once, naming the frame and the fix; with O' given as a frame whose z is normal to the
+    platform (``reference=``), no warning and the bundled file's kappa and joints at the same pose."""
+    text = (MODELS / "3rps_tree.urdf").read_text()
+    for old, new in Y_UP.items():
+        assert text.count(old) == 1, old
+        text = text.replace(old, new.replace("RX", repr(math.pi / 2)))
+    text = text.replace("</robot>", O_UP)
+    y_up = pkm_dhj.loads(text, "y_up.urdf")
+    with pytest.warns(UserWarning, match=r"y_up.urdf: .*tilted about 90 deg .*frame 'platform'.*--reference"):
+        pkm_dhj.make_spec(y_up)
+    bundled = pkm_dhj.load(MODELS / "3rps_tree.urdf")
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        normal = pkm_dhj.loads(text, "y_up.urdf", reference="O_up")
+        pkm_dhj.make_spec(normal)
+        for pose in POSES["3rps"]:
+            mine = pkm_dhj.solve_pose(normal, **pose)
+            theirs = pkm_dhj.solve_pose(bundled, **pose)
+            np.testing.assert_allclose(mine.theta, theirs.theta, atol=1e-12)
+            assert mine.dexterity().kappa == pytest.approx(theirs.dexterity().kappa, rel=1e-12)

@@ -162,6 +162,7 @@ def default_points(mech: Mechanism) -> tuple[float | None, tuple[float, ...], st
     says where beta came from, for the output.
     """
     points = attachment_points(mech)
+    _warn_tilted_centres(mech, points)
     radius = np.hypot(points[:, 0], points[:, 1])
     off = radius > 1e-6 * mech.length_scale
     paper = "the paper's default, 11 pi/6 - 2 pi (i - 1)/3"
@@ -173,6 +174,46 @@ def default_points(mech: Mechanism) -> tuple[float | None, tuple[float, ...], st
         return p, beta, "the angles of the three platform joint centres"
     k = int(off.sum())
     return p, DEFAULT_BETA, f"{paper} (the platform has {k} joint centre{'' if k == 1 else 's'} off O', not 3)"
+
+
+TILTED_CENTRES = math.radians(25.0)  # the platform joint centres' plane this far from O''s xy-plane: warned of
+
+
+def centre_plane_tilt(points: np.ndarray, length_scale: float) -> float | None:
+    """About how far [rad] the plane of the platform joint centres ``points`` (k, 3), in the axes of O', is
+    tilted from the xy-plane of O', as that plane sees them: the arc cosine of the ratio of their second
+    principal spread in the xy-plane to their second one in space (a plane tilted by a from the xy-plane
+    foreshortens one direction of a round set of centres by cos a; centres off a plane through O', such as
+    a central limb's below it, leave the ratio at 1).  None where they do not span a plane."""
+    if len(points) < 3:
+        return None
+    centred = points - points.mean(axis=0)
+    spread_space = np.linalg.svd(centred, compute_uv=False)
+    spread_plane = np.linalg.svd(centred[:, :2], compute_uv=False)
+    if not spread_space[1] > 1e-6 * length_scale:
+        return None
+    return float(math.acos(min(1.0, spread_plane[1] / spread_space[1])))
+
+
+def _warn_tilted_centres(mech: Mechanism, points: np.ndarray) -> None:
+    """Warn (once per mechanism) where the platform joint centres lie in a plane tilted from O''s xy-plane: the
+    default point set (p, beta) is laid out in that xy-plane, taken as the platform's (a CAD part frame with
+    its y or x along the platform's normal gives a point set across the platform and an unintended kappa)."""
+    tilt = centre_plane_tilt(points, mech.length_scale)
+    memo = per_object(mech)
+    if tilt is None or tilt <= TILTED_CENTRES or memo.get("tilted centres warned"):
+        return
+    memo["tilted centres warned"] = True
+    import warnings
+
+    reference = mech.platform.name
+    warnings.warn(
+        f"{mech.source}: the platform's joint centres lie in a plane tilted about {math.degrees(tilt):.0f} deg from "
+        f"the xy-plane of O' (frame '{reference}'), in which the default point set of J_pa (p, beta) is laid out: "
+        "give O' a frame whose z is normal to the platform (<pkm:platform reference=...>, --reference FRAME), "
+        "or the points (p and beta) yourself",
+        stacklevel=4,
+    )
 
 
 def permitted_twists_at_reference(mech: Mechanism) -> np.ndarray:
