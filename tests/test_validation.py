@@ -827,3 +827,26 @@ def test_an_actuator_value_at_its_limit_written_to_fewer_digits_is_accepted(mode
     beyond = f"{math.radians(1.001):.12g}"
     with pytest.raises(JointLimitError, match=rf"actuator value {first}={beyond} rad is outside"):
         pkm_dhj.solve_forward(mech, **{first: math.radians(1.001)}, **rest)
+
+
+def test_a_model_in_millimetres_is_warned_of(model_text):
+    """A file written in millimetres reads as a robot hundreds of metres across: warned of at load, naming the
+    size and the fix; the bundled file, in metres, loads without it."""
+    import warnings
+
+    from lxml import etree
+
+    root = etree.fromstring(model_text("3rps").encode())
+    for el in root.iter():
+        if el.get("xyz") is not None:
+            el.set("xyz", " ".join(repr(1000.0 * float(v)) for v in el.get("xyz").split()))
+    for joint in root.iter("joint"):
+        limit = joint.find("limit")
+        if joint.get("type") == "prismatic" and limit is not None:
+            for side in ("lower", "upper"):
+                limit.set(side, repr(1000.0 * float(limit.get(side))))
+    with pytest.warns(UserWarning, match=r"mm_3rps.urdf: the model is 6\d\d.\d m across .* millimetres"):
+        pkm_dhj.loads(etree.tostring(root).decode(), "mm_3rps.urdf")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        pkm_dhj.loads(model_text("3rps"), "3rps.urdf")

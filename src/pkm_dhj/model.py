@@ -182,6 +182,7 @@ def dangling_joints(mech: Mechanism) -> list[str]:
 # unit motion, and over a workspace's motions the residual grows to a few times it, within the CAD tolerance 1e-5
 # for values up to about 1e-6 (a tilt of 3e-5 rad would leave most of a 3-RRR's workspace unreachable)
 ROUNDED_AXES_MAX = 1e-6
+LARGE_MODEL = 100.0  # [m] a model larger than this is warned of (a file in millimetres, read as metres)
 
 
 class _Builder:
@@ -305,6 +306,13 @@ class _Builder:
     # ----- elements --------------------------------------------------------
     def build(self) -> Mechanism:
         self.check_kinematics()
+        if self.scale > LARGE_MODEL:  # (a file in millimetres reads as metres: a robot hundreds of metres across)
+            warnings.warn(
+                f"{self.source}: the model is {self.scale:.4g} m across (its joint farthest from the base frame): "
+                "URDF lengths are metres; if the file is in millimetres, scale its lengths (origins, prismatic "
+                "limits, pkm: radius) by 0.001",
+                stacklevel=4,
+            )
         platform_el = self.one("platform")
         link = self.attr(platform_el, "link")
         if link not in [el.get("name") for el in self.root.findall("link")]:
