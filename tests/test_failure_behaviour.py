@@ -14,6 +14,7 @@ import socket
 import subprocess
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -517,6 +518,63 @@ def test_pose_file_with_a_byte_order_mark(tmp_path, mechanisms, capsys):
     assert "error" not in capsys.readouterr().err
 
 
+def test_pose_files_separated_by_tabs_or_by_semicolons_with_decimal_commas_are_read(tmp_path, mechanisms, capsys):
+    """A tab-separated file, and a European spreadsheet's export (';' separators, decimal commas), read as the
+    comma-separated file: the separator is the one the header uses (a header of task names holds no other)."""
+    mech = mechanisms["3rps"]
+    expected = [[0.6364, 0.1, 0.2], [0.64, -0.2, 0.3]]
+    texts = {
+        "tabs": "z\ttheta\tpsi\n0.6364\t0.1\t0.2\n0.64\t-0.2\t0.3\n",
+        "excel_eu": "\ufeffz;theta;psi\r\n0,6364;0,1;0,2\r\n0,64;-0,2;0,3\r\n",
+        "semicolons": "z;theta;psi\n0.6364;0.1;0.2\n0.64;-0.2;0.3\n",
+    }
+    for name, text in texts.items():
+        path = tmp_path / f"{name}.csv"
+        path.write_bytes(text.encode())
+        np.testing.assert_array_equal(read_poses(mech, str(path)), expected, err_msg=name)
+        assert main(["sweep", RPS, "--poses", str(path), "-o", str(tmp_path / f"{name}.nc"), "--no-progress"]) == 0
+        assert "error" not in capsys.readouterr().err
+
+
+def test_pose_file_values_may_carry_the_command_lines_units(tmp_path, mechanisms, capsys):
+    """``636.4mm``, ``20deg`` in a pose file mean what they mean on ``--pose``; a unit of the wrong kind or an unknown
+    one is refused naming the line, the coordinate and the value; an angle with a unit draws no "no unit" warning."""
+    mech = mechanisms["3rps"]
+    path = tmp_path / "units.csv"
+    path.write_text("z,theta,psi\n636.4mm,10deg,0.2\n63.64 cm,0.1rad,400deg\n")
+    poses = read_poses(mech, str(path))
+    np.testing.assert_allclose(
+        poses, [[0.6364, math.radians(10), 0.2], [0.6364, 0.1, math.radians(40)]], rtol=1e-15, atol=1e-15
+    )
+    assert capsys.readouterr().err == ""
+    for row, expected in (
+        ("0.6,10mm,0", "theta=10mm: theta is an angle (rad, deg)"),
+        ("0.6,0,0.2in", "psi: cannot read '0.2in' as a number with an optional unit (cm, deg, m, mm, rad)"),
+        ("0.6,,0", "theta: no value"),
+    ):
+        bad = tmp_path / "bad.csv"
+        bad.write_text(f"z,theta,psi\n0.6,0,0\n{row}\n")
+        raises(CoordinateError, lambda b=bad: read_poses(mech, str(b)), str(bad), "line 3", expected, f"got {row}")
+        one_line_error(capsys, ["sweep", RPS, "--poses", bad, "-o", tmp_path / "o.nc"], bad, "line 3", expected)
+
+
+def test_pose_file_decimal_commas_and_separators_that_cannot_be_read_are_named(tmp_path, mechanisms, capsys):
+    """A decimal comma outside a ';'-separated file, a thousands separator, a header of one field separated by
+    spaces: refused saying which separator or decimal mark was found and what the reader takes."""
+    mech = mechanisms["3rps"]
+    cases = {
+        "z\ttheta\tpsi\n0,6364\t0,1\t0,2\n": ("line 2", "z: '0,6364' has a decimal comma", "separated by ';'"),
+        'z,theta,psi\n"0,6364",0.1,0.2\n': ("line 2", "z: '0,6364' has a decimal comma", "separated by ';'"),
+        "z;theta;psi\n0,6364;1.000,5;0\n": ("line 2", "theta: '1.000,5'", "thousands"),
+        "z theta psi\n0.6364 0.1 0.2\n": ("the header is one field", "commas, tabs or ';'"),
+    }
+    for k, (text, expected) in enumerate(cases.items()):
+        path = tmp_path / f"bad{k}.csv"
+        path.write_text(text)
+        raises(CoordinateError, lambda p=path: read_poses(mech, str(p)), str(path), *expected)
+        one_line_error(capsys, ["sweep", RPS, "--poses", path, "-o", tmp_path / "o.nc"], path, *expected)
+
+
 def test_pose_file_angle_beyond_a_turn_warns_as_the_pose_option_does(tmp_path, mechanisms, capsys):
     path = tmp_path / "poses.csv"
     path.write_text("z,theta,psi\n0.6,0,0\n0.6,0,20\n0.6,0,-30\n")
@@ -609,6 +667,29 @@ def test_limits_without_a_range_are_unlimited_with_a_warning(model_text, write_u
     lower, upper = mech.system("inverse").limits
     k = mech.dof_names.index("leg1_R")
     assert lower[k] == -np.inf and upper[k] == np.inf
+
+
+@pytest.mark.parametrize("lower, upper", [("-1e308", "1e308"), ("-1.7e308", "1.7e308"), ("0", "1.79769313486e308")])
+def test_limits_too_far_apart_for_a_double_are_silent(capsys, mechanisms, model_text, write_urdf, lower, upper):
+    """Limits whose range overflows a double (upper - lower = inf) or whose margin does (upper + 1e-9 of the range):
+    no numpy overflow warning; the bounds hold the limits, as wide as an unlimited joint's where they overflow, and
+    the pose is solved as with the model's own limits."""
+    limit = '<limit lower="-1.57079632679" upper="1.57079632679" effort="1000" velocity="1"/>'
+    huge = f'<limit lower="{lower}" upper="{upper}" effort="1000" velocity="1"/>'
+    path = write_urdf("huge", edit(model_text("3rps"), limit, huge))
+    pose = dict(z=0.6364, theta=math.radians(20), psi=math.radians(30))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mech = pkm_dhj.load(path)
+        kappa = pkm_dhj.solve_pose(mech, **pose).dexterity().kappa
+        low, high = mech.system("inverse").limit_bounds()
+    k = mech.dof_names.index("leg1_R")
+    assert low[k] <= float(lower) and high[k] >= float(upper) and not np.isnan([low[k], high[k]]).any()
+    assert kappa == pytest.approx(pkm_dhj.solve_pose(mechanisms["3rps"], **pose).dexterity().kappa, rel=1e-12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert main(["kappa", str(path), "--pose", "z=636.4mm", "theta=20deg", "psi=30deg"]) == 0
+    assert "overflow" not in capsys.readouterr().err
 
 
 def test_names_one_letter_off_get_a_suggestion(capsys, model_text, write_urdf):

@@ -45,19 +45,21 @@ MAX_CSV_FIELD = 128 * 1024  # characters in one field of a pose file (the csv mo
 
 
 def read_poses(mech: Mechanism, path: str) -> np.ndarray:
-    """Task poses (P, f) from a CSV file whose header names the task coordinates (values in SI).
+    """Task poses (P, f) from a CSV file whose header names the task coordinates.
 
-    The file is UTF-8 (a byte-order mark is allowed).  Values must be finite
-    and within the model's scale (see :func:`pkm_dhj.configuration.checked_task`);
-    angles beyond a full turn draw the warning a bare number on ``--pose`` draws
-    and are reduced modulo a turn.
+    The file is UTF-8 (a byte-order mark is allowed).  Its fields are separated by
+    commas, by tabs or by semicolons: the header's separator, since task names hold
+    none; in a ';'-separated file (a European spreadsheet's export) a decimal
+    comma is read as a decimal point.  A value is an SI number (m, rad) or carries
+    one of the units ``--pose`` takes (``636.4mm``, ``20deg``).  Values must be
+    finite and within the model's scale (see
+    :func:`pkm_dhj.configuration.checked_task`); angles beyond a full turn are
+    reduced modulo a turn, and draw the warning a bare number on ``--pose`` draws
+    when they have no unit.
 
     Raises:
         CoordinateError: naming the file (and the line) and the problem.
     """
-    import csv
-    import io
-
     from .sources import not_utf8
     from .units import ANGLE_LIMIT, LENGTH_LIMIT, reduce_angle, value_problem
 
@@ -70,34 +72,36 @@ def read_poses(mech: Mechanism, path: str) -> np.ndarray:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise CoordinateError(f"{path}: {not_utf8(data, exc)}") from None
-    reader = csv.reader(io.StringIO(text, newline=""))
-    previous = csv.field_size_limit(MAX_CSV_FIELD)
-    try:
-        rows = list(reader)
-    except csv.Error as exc:
-        raise CoordinateError(f"{path}, line {reader.line_num}: cannot read it as CSV ({exc})") from None
-    finally:
-        csv.field_size_limit(previous)
+    rows = _csv_rows(path, text, ",")
+    separator = ","
+    if rows and len(rows[0]) == 1:  # no comma in the header: a tab- or ';'-separated file (or one of one column)
+        separator = next((s for s in ("\t", ";") if s in rows[0][0]), ",")
+        if separator != ",":
+            rows = _csv_rows(path, text, separator)
     if not rows:
         raise CoordinateError(f"{path}: empty pose file")
     header = [h.strip() for h in rows[0]]
     missing = [c for c in mech.task if c not in header]
     if missing:
-        shown = ",".join(h[:40] for h in header[:20])
+        shown = _shown([h[:40] for h in header[:20]], separator)
+        hint = ""
+        if len(header) == 1 and re.search(r"\s", header[0]):
+            hint = "; the header is one field: fields are separated by commas, tabs or ';', not spaces"
         raise CoordinateError(
             f"{path}: the header must name the task coordinates {' '.join(mech.task)}; missing {' '.join(missing)} "
-            f"(the header is '{shown[:200]}')"
+            f"(the header is '{shown[:200]}'){hint}"
         )
     twice = [c for c in mech.task if header.count(c) > 1]
     if twice:
         raise CoordinateError(f"{path}: the header names {' '.join(twice)} more than once")
     columns = [header.index(c) for c in mech.task]
+    kinds = [coordinate_kind(c) for c in mech.task]
     ignored = [h for h in header if h not in mech.task]
     if ignored:
         import warnings
 
         warnings.warn(f"{path}: columns {ignored} are not task coordinates: ignored", stacklevel=2)
-    out, lines = [], []
+    out, bare, lines = [], [], []
     for number, row in enumerate(rows[1:], start=2):
         if not row:
             continue
@@ -105,45 +109,98 @@ def read_poses(mech: Mechanism, path: str) -> np.ndarray:
             # (a value without a column would be dropped; empty fields after the last column are none)
             raise CoordinateError(
                 f"{path}, line {number}: {len(row)} fields, more than the {len(header)} columns the header names "
-                f"({_shown(header)}); got {_shown(row)}"
+                f"({_shown(header, separator)}); got {_shown(row, separator)}"
+            )
+        if len(row) <= max(columns):
+            raise CoordinateError(
+                f"{path}, line {number}: needs a value for each of {' '.join(mech.task)}, got {_shown(row, separator)}"
             )
         try:
-            out.append([float(row[k]) for k in columns])
-        except (ValueError, IndexError):
-            raise CoordinateError(
-                f"{path}, line {number}: needs a number for each of {' '.join(mech.task)}, got {_shown(row)}"
-            ) from None
+            read = [_pose_value(row[k], name, kind, separator) for k, name, kind in zip(columns, mech.task, kinds)]
+        except ValueError as exc:
+            raise CoordinateError(f"{path}, line {number}: {exc}; got {_shown(row, separator)}") from None
+        out.append([value for value, _ in read])
+        bare.append([unitless for _, unitless in read])
         lines.append(number)
     if not out:
         raise CoordinateError(f"{path}: no pose in the file (a header only)")
     poses = np.array(out, float).reshape(-1, len(mech.task))
     for k, name in enumerate(mech.task):
-        kind = coordinate_kind(name)
+        kind = kinds[k]
         limit = LENGTH_LIMIT * mech.length_scale if kind == "length" else ANGLE_LIMIT
         bad = np.flatnonzero(~(np.abs(poses[:, k]) <= limit))  # NaN too
         if bad.size:
             problem = value_problem(float(poses[bad[0], k]), kind, mech.length_scale)
             raise CoordinateError(f"{path}, line {lines[bad[0]]}: {name}: {problem} (model {mech.source})")
+    unitless = np.array(bare, bool).reshape(poses.shape)
     for k, name in enumerate(mech.task):  # warnings once every value is known to be accepted
-        kind = coordinate_kind(name)
-        if kind == "angle":
-            beyond = np.flatnonzero(np.abs(poses[:, k]) > 2 * math.pi)
-            if beyond.size:
-                first = float(poses[beyond[0], k])
-                more = f" ({beyond.size - 1} more values of {name} beyond a turn)" if beyond.size > 1 else ""
-                print(
-                    f"pkm-dhj: warning: {path}, line {lines[beyond[0]]}: {name}: {first:g} has no unit and is read as "
-                    f"{first:g} rad (pose files are in SI units); did you mean {first:g}deg = "
-                    f"{math.radians(first):.6g} rad?{more}",
-                    file=sys.stderr,
-                )
-                poses[:, k] = [reduce_angle(float(v)) for v in poses[:, k]]
+        if kinds[k] != "angle":
+            continue
+        outside = np.abs(poses[:, k]) > 2 * math.pi
+        beyond = np.flatnonzero(outside & unitless[:, k])  # (with a unit, as --pose psi=400deg: no warning)
+        if beyond.size:
+            first = float(poses[beyond[0], k])
+            more = f" ({beyond.size - 1} more values of {name} beyond a turn)" if beyond.size > 1 else ""
+            print(
+                f"pkm-dhj: warning: {path}, line {lines[beyond[0]]}: {name}: {first:g} has no unit and is read as "
+                f"{first:g} rad (a number without a unit is SI); did you mean {first:g}deg = "
+                f"{math.radians(first):.6g} rad?{more}",
+                file=sys.stderr,
+            )
+        if outside.any():
+            poses[:, k] = [reduce_angle(float(v)) for v in poses[:, k]]
     return poses
 
 
-def _shown(row: list[str]) -> str:
-    """A CSV row as its text, cut after 200 characters."""
-    text = ",".join(row)
+def _csv_rows(path: str, text: str, separator: str) -> list[list[str]]:
+    """The rows of a pose file's text, fields separated by ``separator``."""
+    import csv
+    import io
+
+    reader = csv.reader(io.StringIO(text, newline=""), delimiter=separator)
+    previous = csv.field_size_limit(MAX_CSV_FIELD)
+    try:
+        return list(reader)
+    except csv.Error as exc:
+        raise CoordinateError(f"{path}, line {reader.line_num}: cannot read it as CSV ({exc})") from None
+    finally:
+        csv.field_size_limit(previous)
+
+
+def _pose_value(field: str, name: str, kind: str, separator: str) -> tuple[float, bool]:
+    """A pose file's value in SI, and whether it has no unit: a number (SI) or a number with a unit of ``kind``
+    (``636.4mm``, as ``--pose`` takes); in a ';'-separated file a decimal comma stands for the point.
+
+    Raises:
+        ValueError: naming the coordinate and what is wrong.
+    """
+    text = field.strip()
+    if not text:
+        raise ValueError(f"{name}: no value (an empty field)")
+    if "," in text:
+        if separator != ";":
+            raise ValueError(
+                f"{name}: '{text}' has a decimal comma; the decimal mark is a point, except in a file separated by "
+                f"';' (a European spreadsheet's export)"
+            )
+        if "." in text or text.count(",") > 1:
+            raise ValueError(
+                f"{name}: '{text}' is not a number with one decimal comma; write numbers without thousands separators"
+            )
+        text = text.replace(",", ".")
+    try:
+        return float(text), True
+    except ValueError:
+        pass
+    try:
+        return parse_kind(text, kind, name), False
+    except ValueError as exc:
+        raise ValueError(f"{exc}; pose files take SI numbers (m, rad) or these units") from None
+
+
+def _shown(row: list[str], separator: str = ",") -> str:
+    """A CSV row as its text (a tab shown as \\t), cut after 200 characters."""
+    text = ("\\t" if separator == "\t" else separator).join(row)
     return text if len(text) <= 200 else text[:200] + " ..."
 
 

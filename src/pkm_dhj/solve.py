@@ -395,9 +395,12 @@ class PoseSystem:
         bounds = self._limit_bounds
         if bounds is None or bounds[0] is not limits:
             lower, upper = limits
-            margin = 1e-9 * np.maximum(1.0, np.abs(upper - lower))
-            margin = np.where(np.isfinite(margin), margin, 0.0)
-            low, high = lower - margin, upper + margin
+            with np.errstate(over="ignore"):
+                # (limits too far apart for a double, -1e308..1e308: their range is infinite, as an unlimited
+                # joint's, and so gets no margin; a bound the margin takes past the largest double is infinite)
+                margin = 1e-9 * np.maximum(1.0, np.abs(upper - lower))
+                margin = np.where(np.isfinite(margin), margin, 0.0)
+                low, high = lower - margin, upper + margin
             bounds = self._limit_bounds = (limits, low, high, list(zip(low.tolist(), high.tolist())))
         return bounds
 
