@@ -474,6 +474,67 @@ def test_view_draws_links_whose_mesh_is_missing_without_it(tmp_path, capsys):
         assert "2 mesh files not found: their links are drawn without" in scene.legend_lines
 
 
+LFS_POINTER_TEXT = """version https://git-lfs.github.com/spec/v1
+oid sha256:4d7a214614ab2935c943f9e0ff69d22eadbb8f32b1258daaa5e2ca24d17e2393
+size 12345
+"""
+
+
+def test_view_draws_links_whose_mesh_is_unreadable_without_it(tmp_path, capsys):
+    """``pkm-dhj view`` on a URDF whose mesh files exist but cannot be read (a Git LFS pointer, not pulled; an empty
+    file; it crashed in pin.buildGeomFromUrdfString): the page is written, one warning names the files and why, and
+    the mesh that can be read and the other visuals are drawn."""
+    from pkm_dhj.cli import main
+
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "part.stl").write_text(TETRAHEDRON_STL)
+    (tmp_path / "meshes" / "lfs.stl").write_text(LFS_POINTER_TEXT)
+    (tmp_path / "meshes" / "empty.stl").write_bytes(b"")
+    mesh = (
+        '<link name="{}"><visual><geometry><mesh filename="{}" scale="0.001 0.001 0.001"/></geometry></visual></link>'
+    )
+    text = (MODELS / "3rps.urdf").read_text()
+    for link, filename in [
+        ("platform_A1", "meshes/lfs.stl"),
+        ("platform_A2", "meshes/part.stl"),
+        ("platform_A3", "meshes/empty.stl"),
+    ]:
+        assert f'<link name="{link}"/>' in text
+        text = text.replace(f'<link name="{link}"/>', mesh.format(link, filename))
+    urdf = tmp_path / "3rps_lfs.urdf"
+    urdf.write_text(text)
+    html = tmp_path / "lfs.html"
+    assert main(["view", str(urdf), "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--html", str(html)]) == 0
+    captured = capsys.readouterr()
+    assert html.exists() and f"wrote {html}" in captured.out
+    warned = [line for line in captured.err.splitlines() if "mesh" in line]
+    assert len(warned) == 1 and warned[0].startswith(f"pkm-dhj: warning: {urdf}: 2 visual meshes unreadable"), warned
+    assert "'meshes/lfs.stl' of link 'platform_A1' (a Git LFS pointer, not the mesh: run git lfs pull)" in warned[0]
+    assert "'meshes/empty.stl' of link 'platform_A3' (an empty file)" in warned[0]
+    assert "part.stl" not in warned[0] and "not found" not in warned[0]
+
+    mech = pkm_dhj.load(urdf)
+    conf = pkm_dhj.solve_pose(mech, z=0.6364, theta=0.349, psi=0.524)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        scene = viewer.show_pose(mech, conf)
+    with scene:
+        assert [str(w.message).count("meshes unreadable") for w in caught] == [1], [str(w.message) for w in caught]
+        assert [(link, name) for link, name, _ in scene.unreadable_meshes] == [
+            ("platform_A1", "meshes/lfs.stl"),
+            ("platform_A3", "meshes/empty.stl"),
+        ]
+        assert scene.missing_meshes == ()
+        geometry = {g.name: g for g in scene.robot.visual_model.geometryObjects}
+        assert Path(geometry["platform_A2_0"].meshPath) == (tmp_path / "meshes" / "part.stl").resolve()
+        assert not any(name.startswith(("platform_A1", "platform_A3")) for name in geometry)
+        objects = scene.objects(viewer.VISUALS)
+        assert objects.get(f"{viewer.VISUALS}/platform_A2_0") == "Mesh"
+        assert set(objects) == {f"{viewer.VISUALS}/{name}" for name in geometry}
+        assert len(objects) == len(viewer.geometry_model(pkm_dhj.load(MODELS / "3rps.urdf")).geometryObjects) + 1
+        assert "2 mesh files unreadable: their links are drawn without" in scene.legend_lines
+
+
 def test_sweep_of_another_model_is_refused(mechanisms, sweeps, tmp_path):
     """A sweep made with another model is a SweepFileError naming the file (issue 12: not a CoordinateError)."""
     with pytest.raises(SweepFileError, match="another model .'3rps'"):

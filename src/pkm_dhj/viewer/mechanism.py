@@ -3,8 +3,8 @@
 The visuals are placed by Pinocchio's ``MeshcatVisualizer``; a URDF without
 ``<visual>`` elements shows the platform frame only, and the camera is then
 framed on the joint placements.  A visual whose mesh file cannot be found (a CAD export's
-``package://..._description/meshes``, not installed) is left out, with one warning: its link is drawn
-without it.
+``package://..._description/meshes``, not installed) or cannot be read (a Git LFS pointer, an empty or
+corrupt file) is left out, with one warning: its link is drawn without it.
 """
 
 from __future__ import annotations
@@ -29,44 +29,68 @@ if TYPE_CHECKING:
 VISUALS = f"{ROOT}/pinocchio/visuals"
 AXIS_RGB = ((0.85, 0.1, 0.1), (0.1, 0.7, 0.1), (0.1, 0.2, 0.9))  # platform frame x, y, z
 FLOOR_RGB = (0.55, 0.57, 0.6)
-MAX_LISTED = 5  # missing meshes named in the warning; the others are counted
+MAX_LISTED = 5  # missing (or unreadable) meshes named in the warning; the others are counted
+LFS_POINTER = b"version https://git-lfs.github.com/spec/"  # how a Git LFS pointer file begins
 
 
 def geometry_model(mech: Mechanism, kind=None):
     """Pinocchio visual (or collision) geometry of the mechanism's URDF, meshes found beside the file.
 
-    A mesh that cannot be found (see :func:`find_mesh`) is left out, with one warning naming them: its link is
-    drawn without it, as a link without visuals.
+    A mesh that cannot be found (see :func:`find_mesh`) or read (see :func:`unreadable_reason`) is left out, with
+    one warning naming them: its link is drawn without it, as a link without visuals.
     """
     return _geometry(mech, kind)[0]
 
 
-def _geometry(mech: Mechanism, kind=None) -> tuple[Any, list[tuple[str, str]]]:
-    """:func:`geometry_model` and the (link, mesh file name) of the meshes left out."""
+def _geometry(mech: Mechanism, kind=None) -> tuple[Any, list[tuple[str, str]], list[tuple[str, str, str]]]:
+    """:func:`geometry_model`, the (link, mesh file name) of the meshes left out as not found and the (link, mesh
+    file name, why) of those left out as unreadable."""
     import pinocchio as pin
 
     kind = pin.GeometryType.VISUAL if kind is None else kind
     tag = "collision" if kind == pin.GeometryType.COLLISION else "visual"
     dirs = mesh_dirs(mech)
-    xml, missing = found_meshes_only(mech.xml, mech.source, tag, dirs)
-    if missing:
-        warnings.warn(f"{mech.source}: {missing_text(missing, tag)}", stacklevel=2)
-    return pin.buildGeomFromUrdfString(mech.model, xml, kind, package_dirs=dirs), missing
+    xml, missing, unreadable = found_meshes_only(mech.xml, mech.source, tag, dirs)
+    try:
+        geometry = pin.buildGeomFromUrdfString(mech.model, xml, kind, package_dirs=dirs)
+    except Exception:  # (a mesh found but not loadable, whatever the loader raises): each tried, failing ones left out
+        xml, missing, unreadable = found_meshes_only(mech.xml, mech.source, tag, dirs, mesh_loader())
+        geometry = pin.buildGeomFromUrdfString(mech.model, xml, kind, package_dirs=dirs)
+    texts = [missing_text(missing, tag)] if missing else []
+    texts += [unreadable_text(unreadable, tag)] if unreadable else []
+    if texts:
+        warnings.warn(f"{mech.source}: {'; '.join(texts)}", stacklevel=2)
+    return geometry, missing, unreadable
 
 
 def missing_text(missing: list[tuple[str, str]], tag: str = "visual") -> str:
     """``2 visual meshes not found, their links are drawn without them: 'meshes/a.stl' of link 'a', ...`` (the
     first :data:`MAX_LISTED` named, the others counted)."""
-    listed = ", ".join(f"{name!r} of link {link!r}" for link, name in missing[:MAX_LISTED])
-    more = f" and {len(missing) - MAX_LISTED} more" if len(missing) > MAX_LISTED else ""
-    if len(missing) == 1:
-        what = f"{tag} mesh not found, its link is drawn without it"
-    else:
-        what = f"{len(missing)} {tag} meshes not found, their links are drawn without them"
+    listed = _listed([f"{name!r} of link {link!r}" for link, name in missing])
     return (
-        f"{what}: {listed}{more} (meshes are looked for relative to the URDF file and in ROS_PACKAGE_PATH; "
-        "package://NAME/... also in this environment's share/NAME folders)"
+        f"{_left_out(len(missing), tag, 'not found')}: {listed} (meshes are looked for relative to the URDF file "
+        "and in ROS_PACKAGE_PATH; package://NAME/... also in this environment's share/NAME folders)"
     )
+
+
+def unreadable_text(unreadable: list[tuple[str, str, str]], tag: str = "visual") -> str:
+    """``visual mesh unreadable, its link is drawn without it: 'meshes/a.stl' of link 'a' (an empty file)`` (the
+    first :data:`MAX_LISTED` named, with why, the others counted)."""
+    listed = _listed([f"{name!r} of link {link!r} ({why})" for link, name, why in unreadable])
+    return f"{_left_out(len(unreadable), tag, 'unreadable')}: {listed}"
+
+
+def _left_out(n: int, tag: str, what: str) -> str:
+    """``visual mesh not found, its link is drawn without it``, or for n > 1 ``2 visual meshes not found, ...``."""
+    if n == 1:
+        return f"{tag} mesh {what}, its link is drawn without it"
+    return f"{n} {tag} meshes {what}, their links are drawn without them"
+
+
+def _listed(names: list[str]) -> str:
+    """The first :data:`MAX_LISTED` of ``names``, comma separated, then ``and 3 more``."""
+    more = f" and {len(names) - MAX_LISTED} more" if len(names) > MAX_LISTED else ""
+    return ", ".join(names[:MAX_LISTED]) + more
 
 
 def mesh_dirs(mech: Mechanism) -> list[str]:
@@ -104,9 +128,59 @@ def find_mesh(filename: str, dirs: list[str]) -> Path | None:
     return found.resolve() if found is not None and found.is_file() else None
 
 
-def found_meshes_only(xml: str, source: str, tag: str, dirs: list[str]) -> tuple[str, list[tuple[str, str]]]:
+def mesh_loader() -> Any:
+    """The mesh loader Pinocchio's URDF parser uses by default (coal's ``MeshLoader``, hpp-fcl's before Pinocchio
+    3.4), to try the meshes with before Pinocchio loads them; None when neither is installed (Pinocchio built
+    without them loads no meshes)."""
+    for module in ("coal", "hppfcl"):
+        with contextlib.suppress(ImportError):
+            return __import__(module).MeshLoader()
+    return None
+
+
+def unreadable_reason(path: Path, scale: np.ndarray, loader) -> str | None:
+    """Why the mesh file ``path`` cannot be loaded by ``loader`` (see :func:`mesh_loader`) at ``scale`` (3,), or
+    None when it can (or there is no loader)."""
+    if loader is None:
+        return None
+    try:
+        loader.load(str(path), scale)
+    except Exception as error:  # whatever the mesh loader (assimp) raises, the mesh is not drawn
+        return _why_unreadable(path, error)
+    return None
+
+
+def _why_unreadable(path: Path, error: Exception) -> str:
+    """``an empty file``, ``a Git LFS pointer, not the mesh: run git lfs pull``, or ``not a readable mesh: ``
+    and the loader's message (without its source location and hints)."""
+    with contextlib.suppress(OSError), path.open("rb") as file:
+        head = file.read(len(LFS_POINTER))
+        if not head:
+            return "an empty file"
+        if head == LFS_POINTER:
+            return "a Git LFS pointer, not the mesh: run git lfs pull"
+    skipped = ("From file:", "in function:", "at line:", "Hint:", "Could not load resource")
+    lines = [line.strip().removeprefix("message:").strip() for line in str(error).splitlines()]
+    said = "; ".join(line for line in lines if line and not line.startswith(skipped))
+    return f"not a readable mesh: {said[:200] or type(error).__name__}"
+
+
+def mesh_scale(mesh) -> np.ndarray:
+    """The (3,) ``scale`` of a URDF ``<mesh>`` element (ones when it has none, or not three numbers)."""
+    try:
+        scale = np.array(mesh.get("scale", "1 1 1").split(), float)
+    except ValueError:
+        return np.ones(3)
+    return scale if scale.shape == (3,) else np.ones(3)
+
+
+def found_meshes_only(
+    xml: str, source: str, tag: str, dirs: list[str], loader=None
+) -> tuple[str, list[tuple[str, str]], list[tuple[str, str, str]]]:
     """The URDF text without the ``<visual>`` (or ``<collision>``: ``tag``) elements whose mesh file cannot be
-    found, the others naming the file found (absolute path); and the (link, mesh file name) left out.
+    found, or (given a ``loader``, see :func:`unreadable_reason`) cannot be read, the others naming the file found
+    (absolute path); the (link, mesh file name) left out as not found; and the (link, mesh file name, why) left out
+    as unreadable.
 
     The text is returned unchanged when it names no mesh.
     """
@@ -114,6 +188,7 @@ def found_meshes_only(xml: str, source: str, tag: str, dirs: list[str]) -> tuple
 
     root = _parse_xml(xml, source)
     missing: list[tuple[str, str]] = []
+    unreadable: list[tuple[str, str, str]] = []
     changed = False
     for link in _children(root, "link"):
         for element in _children(link, tag):
@@ -122,17 +197,21 @@ def found_meshes_only(xml: str, source: str, tag: str, dirs: list[str]) -> tuple
                 continue
             name = mesh.get("filename", "")
             found = find_mesh(name, dirs) if name.strip() else None
+            why = unreadable_reason(found, mesh_scale(mesh), loader) if found is not None else None
             if found is None:
                 link.remove(element)
                 missing.append((link.get("name", ""), name))
+            elif why is not None:
+                link.remove(element)
+                unreadable.append((link.get("name", ""), name, why))
             else:
                 mesh.set("filename", str(found))
             changed = True
     if not changed:
-        return xml, missing
+        return xml, missing, unreadable
     from lxml import etree
 
-    return etree.tostring(root, encoding="unicode"), missing
+    return etree.tostring(root, encoding="unicode"), missing, unreadable
 
 
 def _children(element, name: str) -> list:
@@ -157,11 +236,12 @@ def load_visuals(scene: Scene, mech: Mechanism, clear: tuple[str, ...]) -> Any:
     for path in clear:
         if any(p == path or p.startswith(path + "/") for p in scene.record):
             scene.delete(path)
-    geometry, missing = _geometry(mech)
+    geometry, missing, unreadable = _geometry(mech)
     robot = MeshcatVisualizer(mech.model, None, geometry)
     robot.initViewer(viewer=scene.vis, open=False, loadModel=False)
     robot.loadViewerModel(rootNodeName="pinocchio")
-    scene.robot, scene.mechanism, scene.missing_meshes = robot, mech, tuple(missing)
+    scene.robot, scene.mechanism = robot, mech
+    scene.missing_meshes, scene.unreadable_meshes = tuple(missing), tuple(unreadable)
     return robot
 
 

@@ -134,6 +134,7 @@ class Scene:
         self.robot: Any = None
         self.mechanism: Mechanism | None = None
         self.missing_meshes: tuple[tuple[str, str], ...] = ()  # (link, mesh file) not found, not drawn
+        self.unreadable_meshes: tuple[tuple[str, str, str], ...] = ()  # (link, mesh file, why) not drawn
         self.legend_lines: tuple[str, ...] = ()
         self.kappa: float | None = None
         self.colour_scale: ColourScale | None = None

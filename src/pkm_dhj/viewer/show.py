@@ -81,7 +81,7 @@ def show_pose(
             big,
             how,
             "platform frame O': x red, y green, z blue",
-            *_no_visuals_note(placements, scene.missing_meshes),
+            *_no_visuals_note(placements, scene.missing_meshes, scene.unreadable_meshes),
         )
         if legend:
             draw_legend(scene, legend_png(scene.legend_lines[0], scene.legend_lines[2:], big=big))
@@ -282,7 +282,8 @@ def _sweep_legend(
     """The legend lines of a sweep (kept in ``scene.legend_lines``), drawn when ``draw``."""
     failed_text = _failed_summary(ds, grid.status, grid.ok)
     shown_k = f"κ = {shown.kappa:.4g}" if math.isfinite(shown.kappa) else "κ = ∞"
-    lines = [*description, f"shown: {shown.text}, {shown_k}", *_no_visuals_note(placements, scene.missing_meshes)]
+    lost = _no_visuals_note(placements, scene.missing_meshes, scene.unreadable_meshes)
+    lines = [*description, f"shown: {shown.text}, {shown_k}", *lost]
     if n_frames:
         lines.append(f"Open Controls ▸ Animations ▸ play / time: {n_frames} poses")
     dims = " × ".join(f"{n} {s}" for n, s in zip(ds["kappa"].dims, ds["kappa"].shape, strict=True))
@@ -305,13 +306,16 @@ def _reset(scene: Scene, mech: Mechanism):
     return robot
 
 
-def _no_visuals_note(placements: dict, missing=()) -> list[str]:
-    """What is not drawn: the visuals whose mesh was not found (``missing``: (link, file)), or every visual."""
-    if missing:
-        lost = f"{len(missing)} mesh file{'s' if len(missing) > 1 else ''} not found"
+def _no_visuals_note(placements: dict, missing=(), unreadable=()) -> list[str]:
+    """What is not drawn: the visuals whose mesh was not found (``missing``: (link, file)) or could not be read
+    (``unreadable``: (link, file, why)), or every visual."""
+    n = len(missing) + len(unreadable)
+    if n:
+        what = " or ".join(w for meshes, w in ((missing, "not found"), (unreadable, "unreadable")) if meshes)
+        lost = f"{n} mesh file{'s' if n > 1 else ''} {what}"
         if not placements:
             return [f"{lost}: only the platform frame is drawn"]
-        return [f"{lost}: {'their links are' if len(missing) > 1 else 'its link is'} drawn without"]
+        return [f"{lost}: {'their links are' if n > 1 else 'its link is'} drawn without"]
     return [] if placements else ["the model has no <visual> elements: only the platform frame is drawn"]
 
 
