@@ -17,6 +17,7 @@ N_POSES = 20
 TOL = 1e-9
 RPS = {"platform": "platform", "task": "z theta psi"}
 RRR = {"platform": "platform", "task": "x y yaw", "orientation": "rpy"}
+BALL = '<joint name="leg1_S" type="ball" limited="false"/>'  # (MuJoCo reads a ball's range as a cone: none)
 
 
 def load_mjcf(path: Path, **options) -> pkm_dhj.Mechanism:
@@ -97,9 +98,7 @@ def test_several_joints_in_one_body_equal_a_ball(tmp_path, rps):
         f'<joint name="leg1_S{k}" type="hinge" axis="{a}" limited="false"/>'
         for k, a in ((1, "1 0 0"), (2, "0 1 0"), (3, "0 0 1"))
     )
-    path = tmp_path / "3rps_hinges.xml"
-    path.write_text((MODELS / "3rps_mjcf.xml").read_text().replace('<joint name="leg1_S" type="ball"/>', hinges))
-    mech = load_mjcf(path, **RPS)
+    mech = load_mjcf(variant(tmp_path, BALL, hinges), **RPS)
     assert {"leg1_S1", "leg1_S2", "leg1_S3"} <= set(mech.kinematics.dof_names)
     assert_same_kappa(mech, rps, rps_poses()[:3])
 
@@ -163,7 +162,7 @@ def test_external_entities_are_refused(tmp_path):
 
 
 def test_free_joints_and_several_top_level_bodies_are_refused(tmp_path):
-    free = variant(tmp_path, '<joint name="leg1_S" type="ball"/>', '<freejoint name="leg1_S"/>')
+    free = variant(tmp_path, BALL, '<freejoint name="leg1_S"/>')
     assert "'leg1_S' of body 'leg1_tip' is a free joint" in error_of(free)
     two = variant(tmp_path, "  </worldbody>", '    <body name="extra"/>\n  </worldbody>')
     assert "2 top-level bodies" in error_of(two)
@@ -185,3 +184,61 @@ def test_a_value_outside_a_joints_range_is_named_in_the_words_of_the_mjcf_file(r
     urdf = pkm_dhj.load(MODELS / "3rps.urdf")
     with pytest.raises(pkm_dhj.JointLimitError, match="outside the joint's URDF limits"):
         pkm_dhj.solve_forward(urdf, leg1_P=0.5, leg2_P=0.0, leg3_P=0.0)
+
+
+@pytest.mark.parametrize(
+    "old, new",
+    [
+        ('<body name="leg2_rod">', "<body>"),  # Pinocchio leaves it out, with leg2_tip
+        ('<body name="leg2_rod">', '<body pos="0 0 0">'),  # Pinocchio names it leg2_cylinderBis
+        ('<body name="leg2_rod">', '<body name="">'),
+    ],
+    ids=["bare", "with_pos", "empty_name"],
+)
+def test_a_body_without_a_name_is_refused_with_its_line(tmp_path, old, new):
+    """Pinocchio 4.1 leaves out a ``<body>`` without attributes (losing or misplacing the bodies in it) and reads
+    a second unnamed body as a copy of the first: an unnamed body is refused, by its line, with the fix."""
+    path = variant(tmp_path, old, new)
+    line = path.read_text().splitlines().index(f"        {new}") + 1
+    message = error_of(path)
+    assert f" (line {line}): a <body> has no name" in message and "give the body a name" in message
+
+
+def test_a_frame_is_refused_with_its_line(tmp_path):
+    """Pinocchio 4.1 leaves out everything inside a MuJoCo 3 ``<frame>``."""
+    text = (MODELS / "3rps_mjcf.xml").read_text()
+    start = '      <body name="leg3_cylinder" pos="0 0.125 0">'
+    assert start in text and text.count("    </body>\n  </worldbody>") == 1
+    text = text.replace(start, '      <frame pos="0 0.1 0">\n  <body name="leg3_cylinder" pos="0 0.025 0">')
+    text = text.replace("    </body>\n  </worldbody>", "    </frame>\n    </body>\n  </worldbody>")
+    text = text.replace("      </body>\n    </frame>", "      </body>\n      </frame>")
+    path = tmp_path / "frame.xml"
+    path.write_text(text)
+    line = text.splitlines().index('      <frame pos="0 0.1 0">') + 1
+    message = error_of(path)
+    assert f"<frame> (line {line}): <frame> is not supported" in message
+    assert "Move its bodies" in message and "pos and orientation folded into theirs" in message
+
+
+def test_the_mjcf_models_load_in_mujoco():
+    """The bundled MJCF models are MuJoCo models (masses, a ball's range), with MuJoCo's constraints met at the
+    reference configuration and its body placements those of Pinocchio's model."""
+    mujoco = pytest.importorskip("mujoco")
+    import pinocchio as pin
+
+    for name in ("3rps_mjcf.xml", "3rrr_mjcf.xml"):
+        model = mujoco.MjModel.from_xml_path(str(MODELS / name))
+        data = mujoco.MjData(model)
+        mujoco.mj_forward(model, data)
+        assert model.neq == 2 and np.all(model.body_mass[model.body_weldid != 0] > 0)  # (the moving bodies)
+        assert np.abs(data.efc_pos[data.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY]).max() < 1e-9
+        pmodel = pin.buildModelFromMJCF(str(MODELS / name))
+        pdata = pmodel.createData()
+        pin.framesForwardKinematics(pmodel, pdata, pin.neutral(pmodel))
+        for b in range(1, model.nbody):
+            body = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b)
+            placement = pdata.oMf[pmodel.getFrameId(body, pin.FrameType.BODY)]
+            assert np.allclose(placement.translation, data.xpos[b], atol=1e-12), body
+            assert np.allclose(placement.rotation, data.xmat[b].reshape(3, 3), atol=1e-12), body
+    ball = mujoco.MjModel.from_xml_path(str(MODELS / "3rps_mjcf.xml")).joint("leg1_S")
+    assert ball.type == mujoco.mjtJoint.mjJNT_BALL and not ball.limited

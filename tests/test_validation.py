@@ -850,3 +850,77 @@ def test_a_model_in_millimetres_is_warned_of(model_text):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         pkm_dhj.loads(model_text("3rps"), "3rps.urdf")
+
+
+# ---------------------------------------------------------------------------
+# processing instructions, and the file's line numbers in what Pinocchio's parser reads
+# ---------------------------------------------------------------------------
+
+PI_EDITS = (
+    ('<joint name="leg3_R" type="revolute">', '<?foo bar?>\n<joint name="leg3_R" type="revolute">'),
+    ("  </link>", "  <?editor\n   fold?>\n  </link>"),
+    ("</robot>", "<?end?>\n</robot>"),
+)
+LAYOUT_EDITS = (
+    (
+        '<robot name="3rps"',
+        '<!-- a comment\n     before the robot -->\n<?xml-stylesheet href="u.xsl"?>\n<robot name="3rps"',
+    ),
+    ('  <link name="leg1_cylinder">', '  <!-- a\n\n  comment -->\n  <link\n     name="leg1_cylinder"\n  >'),
+    ('<joint name="leg2_R" type="revolute">', '<joint name="leg2_R"\n    type="revolute"\n  >'),
+)
+
+
+def test_processing_instructions_inside_robot_are_accepted(model_text, write_urdf, mechanisms):
+    """A ``<?foo bar?>`` inside ``<robot>`` (which Pinocchio's URDF parser refuses) is left out, like one before it."""
+    text = model_text("3rps")
+    for old, new in PI_EDITS:
+        text = edit(text, old, new)
+    mech = pkm_dhj.load(write_urdf("pi_inner", text))
+    pose = {"z": 0.6364, "theta": 0.35, "psi": 0.5}
+    want = pkm_dhj.solve_pose(mechanisms["3rps"], **pose).dexterity().kappa
+    assert pkm_dhj.solve_pose(mech, **pose).dexterity().kappa == pytest.approx(want, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "edits", [LAYOUT_EDITS[:1], LAYOUT_EDITS, LAYOUT_EDITS + PI_EDITS], ids=["prolog", "comments_and_tags", "with_pis"]
+)
+def test_pinocchio_reads_each_element_on_its_line_of_the_file(model_text, write_urdf, monkeypatch, edits):
+    """The text given to Pinocchio holds every element on its line of the file (the line of the end of its start
+    tag, as in the messages naming elements), however many lines the prolog, comments, processing instructions
+    and start tags take: the line numbers in its parser's messages are the file's."""
+    from lxml import etree
+
+    text = model_text("3rps")
+    for old, new in edits:
+        text = edit(text, old, new)
+    read: list[str] = []
+    build = pin.buildModelFromXML
+
+    def spy(xml, *args, **kwargs):
+        read.append(xml)
+        return build(xml, *args, **kwargs)
+
+    monkeypatch.setattr(pin, "buildModelFromXML", spy)
+    pkm_dhj.load(write_urdf("layout", text))
+    parser = etree.XMLParser(remove_comments=True, remove_pis=True)
+    want = [(e.tag, e.get("name"), e.sourceline) for e in etree.fromstring(text.encode(), parser).iter()]
+    got = [(e.tag, e.get("name"), e.sourceline) for e in etree.fromstring(read[0].encode()).iter()]
+    assert got == want
+    assert got[0][2] == 6  # (<robot> after the two lines of a comment and a PI)
+
+
+def test_pinocchios_line_numbers_are_those_of_the_file():
+    """A node Pinocchio's parser refuses, left in the tree, is reported on its line of the file."""
+    from lxml import etree
+
+    from pkm_dhj.urdf_checks import _captured_stderr, _urdf_text
+
+    text = '<?xml version="1.0"?>\n<!-- a\n comment -->\n<robot name="r">\n  <link\n    name="a"/>\n'
+    text += "  <?foo bar\n baz?>\n</robot>"
+    root = etree.fromstring(text.encode(), etree.XMLParser(remove_comments=True))
+    tree = etree.tostring(root)
+    with _captured_stderr() as said, pytest.raises(ValueError):
+        pin.buildModelFromXML(_urdf_text(root))
+    assert "XML_ERROR_PARSING_DECLARATION" in said.text and "Line number=7:" in said.text
+    assert etree.tostring(root) == tree  # (the newlines were added to the text made, not to the tree)

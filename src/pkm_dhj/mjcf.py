@@ -6,7 +6,11 @@ placements and the constraint placements come from
 ``pinocchio.buildModelAndConstraintsFromMJCF``; what Pinocchio does not keep
 (joint and constraint names, joint limits, actuators) is read from the XML:
 
-* each body is a link named after it (at the body frame); a body with one
+* each body is a link named after it (at the body frame; a body without a
+  name, and MuJoCo 3's ``<frame>``, are refused: Pinocchio 4.1 leaves out
+  a ``<body>`` without attributes, losing or misplacing the bodies in it,
+  reads a second unnamed body as a copy of the first, and leaves out what a
+  ``<frame>`` holds); a body with one
   joint hangs from its parent on that joint, a body with several joints on a
   chain of them (intermediate links ``<joint>_link``);
 * ``hinge`` -> URDF ``revolute`` (``continuous`` when unlimited), ``slide``
@@ -111,6 +115,22 @@ def _parse(path: Path):
         raise ModelError("a <!DOCTYPE> (entity declarations) is not accepted in an MJCF model; remove it", str(path))
     for el in root.iter("include"):
         raise ModelError("<include> is not supported: merge the included file into the model", str(path), describe(el))
+    for el in root.iter("frame"):  # (MuJoCo 3)
+        raise ModelError(
+            "<frame> is not supported: Pinocchio's MJCF parser leaves out everything in it. Move its bodies (and "
+            "sites, geoms) out of it, with the frame's pos and orientation folded into theirs",
+            str(path),
+            describe(el),
+        )
+    for el in root.iter("body"):
+        if not (el.get("name") or "").strip():
+            raise ModelError(
+                "a <body> has no name (attribute name=...): Pinocchio's MJCF parser leaves out a <body> without "
+                "attributes, with its joints, and loses or misplaces the bodies in it, and it mixes up bodies "
+                "without names; give the body a name",
+                str(path),
+                describe(el),
+            )
     return root
 
 
@@ -172,8 +192,8 @@ def _bodies(root, source: str) -> list[_Body]:
             source,
         )
     bodies: list[_Body] = []
-    for k, el in enumerate(tops[0].iter("body")):
-        body = _Body(str(el.get("name") or f"body{k}"), el)
+    for el in tops[0].iter("body"):
+        body = _Body(str(el.get("name")), el)  # (every body is named: _parse)
         for n, jel in enumerate(j for j in el if j.tag in ("joint", "freejoint")):
             cls = _joint_class(jel)
             if cls not in classes:

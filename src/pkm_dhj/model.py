@@ -29,7 +29,6 @@ from typing import cast
 
 import numpy as np
 import pinocchio as pin
-from lxml import etree
 
 from .assembly import assemble
 from .closure import CLOSURE_TYPES, Closure, FrameRef, perpendiculars
@@ -69,6 +68,7 @@ from .urdf_checks import (  # noqa: F401
     _parser_messages,
     _pinocchio_model,
     _text_of,
+    _urdf_text,
 )
 from .xacro_models import expand, is_xacro
 
@@ -152,7 +152,7 @@ def _load_text(xml: str | bytes, source: str, overrides: Overrides, generated: b
     adopt_conventions(root, source)
     overrides.apply(root)
     # the tree as read (robot.yaml may have replaced joints); ``xml`` stays the text given, which reloads the same
-    model = _pinocchio_model(etree.tostring(root, encoding="unicode"), source)
+    model = _pinocchio_model(_urdf_text(root), source)  # (the file's line numbers in its messages)
     return _Builder(root, xml, source, model, overrides).build()
 
 

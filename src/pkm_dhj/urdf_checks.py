@@ -42,7 +42,9 @@ def _text_of(xml, source: str) -> str:
 
 
 def _parse_xml(xml: str, source: str):
-    parser = etree.XMLParser(resolve_entities=False, no_network=True, remove_comments=True)
+    """The ``<robot>`` element of the text, without comments and processing instructions (``<?foo bar?>``, which
+    Pinocchio's URDF parser refuses inside ``<robot>``); :func:`_urdf_text` keeps the elements on their lines."""
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, remove_comments=True, remove_pis=True)
     try:
         root = etree.fromstring(xml.encode("utf-8"), parser)
     except UnicodeEncodeError as exc:
@@ -54,6 +56,67 @@ def _parse_xml(xml: str, source: str):
     if etree.QName(root).localname != "robot":
         raise ModelError("the root element must be <robot>", source, describe(root))
     return root
+
+
+def _urdf_text(root) -> str:
+    """The tree as URDF text for Pinocchio, with every element read from the file on its line in the file.
+
+    Serialising writes each start tag on one line and leaves out what the tree does not hold (what comes before
+    ``<robot>``, comments, processing instructions), so the line numbers of Pinocchio's parser (TinyXML) would not
+    be the file's: newlines are added to the whitespace before each element that would come too early (that of
+    the element's ``sourceline``, as in the messages naming elements; elements added to the tree, or without
+    lines, are left where they fall).  The tree itself is left unchanged.
+    """
+    text = etree.tostring(root, encoding="unicode")
+    if not root.sourceline:  # (the text of a tree made from another file: no lines to keep)
+        return text
+    # the common case, checked at C speed: serialising only loses lines (it adds some only for a newline written
+    # as a character reference in text), so when the last element is on its line, so is every element
+    last = root  # (the last element in document order)
+    while (child := next((c for c in reversed(last) if isinstance(c.tag, str)), None)) is not None:
+        last = child
+    after = etree.tostring(last, encoding="unicode", with_tail=False).count("\n")
+    after += sum((el.tail or "").count("\n") for el in (last, *last.iterancestors()) if el is not root)
+    if last.sourceline and root.sourceline + text.count("\n") - after == last.sourceline:
+        return "\n" * (root.sourceline - 1) + text
+    changed: list[tuple[object, str, str | None]] = []
+    line, prefix = 1, 0
+
+    def pad(slot: tuple[object, str] | None, count: int) -> bool:
+        nonlocal prefix
+        if slot is None:  # before the root element
+            prefix += count
+            return True
+        node, attr = slot
+        old = getattr(node, attr)
+        if old is not None and old.strip():  # text that is not layout: left as it is
+            return False
+        changed.append((node, attr, old))
+        setattr(node, attr, "\n" * count + (old or ""))
+        return True
+
+    def visit(el, before: tuple[object, str] | None) -> None:
+        nonlocal line
+        target = el.sourceline  # (lxml: the line that ends a start tag, a comment, a PI)
+        if target and not isinstance(el.tag, str):  # a comment or a PI left in the tree: the line it starts on
+            target -= (el.text or "").count("\n")
+        if target and target > line and pad(before, target - line):
+            line = target
+        line += (el.text or "").count("\n")  # (an element's text, or a comment's, a PI's, an entity's)
+        if not isinstance(el.tag, str):
+            return
+        slot = (el, "text")
+        for child in el:
+            visit(child, slot)
+            line += (child.tail or "").count("\n")
+            slot = (child, "tail")
+
+    try:
+        visit(root, None)
+        return "\n" * prefix + etree.tostring(root, encoding="unicode")
+    finally:
+        for node, attr, old in reversed(changed):
+            setattr(node, attr, old)
 
 
 def _pinocchio_model(xml: str, source: str) -> pin.Model:
