@@ -15,6 +15,7 @@ import dataclasses
 import math
 import re
 from contextlib import nullcontext
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -382,3 +383,25 @@ def test_newton_goes_on_below_the_tolerance(mechanisms, which):
             assert rel.max() < 1e-12, rel.max()
         else:
             assert np.median(default.residual[ok]) > tol / 100  # (the floor this case is about)
+
+
+@pytest.mark.parametrize("which", ["compiled", "numpy"])
+def test_a_stiff_pose_system_is_solved_to_the_last_digits(which):
+    """A 6-RSS whose pose system is ill-conditioned at some cells (condition ~500): a residual of 1e-14 left
+    the joints 4e-12 rad and kappa 1.6e-10 relative off there; Newton going on to 1e-15 leaves every ok cell
+    of a sweep within 1e-12 of the single pose solved at it (cells sampled, the stiffest among them)."""
+    from pkm_dhj.workspace import sweep
+
+    mech = pkm_dhj.load(Path(__file__).parent / "data" / "rss6_hexa.urdf")
+    grid = ["x=-60mm:60mm:7", "y=-60mm:60mm:7", "z=300mm:420mm:7", "roll=-0.1:0.1:3", "pitch=0", "yaw=-0.2:0.2:3"]
+    with _path(which):
+        ds = sweep(mech, grid, progress=False)
+        kappa = ds["kappa"].values
+        names = list(ds["kappa"].dims)
+        ok = np.argwhere(np.isfinite(kappa))
+        assert len(ok) > 1000
+        stiff = ok[np.argsort(kappa[tuple(ok.T)])[-5:]]  # (the largest kappa: the ill-conditioned cells)
+        for cell in [*stiff, *ok[::97]]:
+            pose = {n: float(ds[n].values[i]) for n, i in zip(names, cell)}
+            single = pkm_dhj.solve_pose(mech, **pose).dexterity().kappa
+            assert single == pytest.approx(kappa[tuple(cell)], rel=1e-12), pose

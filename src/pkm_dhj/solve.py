@@ -40,7 +40,10 @@ MAX_STEP_ANGLE = 0.3  # [rad] largest change of an angle per iteration
 MAX_STEP_LENGTH = 0.3  # [length_scale] largest change of a length per iteration
 MAX_CONTINUATION_STEPS = 200  # continuation steps at most (30 deg or 10 % of the model size each)
 POSE_EQUATION = "platform pose"  # the name of the equations that hold the platform at its target pose
-REFINE = 0.01  # Newton goes on below the accepted residual, while it halves it, down to this fraction of it
+# Newton goes on below the accepted residual, while it halves it, down to this fraction of it: the joints of a pose
+# system an ill-conditioned limb makes stiff (a 6-RSS's, its Jacobian's condition some 500) are the residual times
+# that condition off, and kappa up to 1e-10 relative at 1e-14 (tests/test_single_pose.py)
+REFINE = 0.001
 
 
 class PoseSystem:
