@@ -421,3 +421,110 @@ def test_a_pose_file_row_with_more_fields_than_the_header_is_refused(capsys, tmp
     )
     poses.write_text("z,theta,psi\n0.6364,0.1,0.2,\n")  # (an empty field after the last column: no value lost)
     assert main(["sweep", RPS, "--poses", str(poses), "-o", str(tmp_path / "p.nc"), "--no-progress"]) == 0
+
+
+def test_an_empty_output_name_is_refused_as_such(tmp_path, capsys):
+    """``-o ""`` names the current folder to the file checks: the line says the name is empty."""
+    grid = ["--grid", "z=0.6", "--grid", "theta=0", "--grid", "psi=0"]
+    nc = tmp_path / "s.nc"
+    assert main(["sweep", RPS, *grid, "-o", str(nc)]) == 0
+    capsys.readouterr()
+    cases = [
+        (["sweep", RPS, *grid, "-o", ""], "-o"),
+        (["plot", str(nc), "-o", ""], "-o"),
+        (["view", RPS, "--sweep", str(nc), "--html", ""], "--html"),
+        (
+            [
+                "optimize",
+                str(ROOT / "models" / "3rps.urdf.xacro"),
+                "--param",
+                "a=200mm:300mm",
+                *grid,
+                "--write-best",
+                "",
+            ],
+            "--write-best",
+        ),
+    ]
+    for argv, option in cases:
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert err == f"pkm-dhj: error: {option}: the output name is empty; give the name of the file to write\n"
+
+
+INTERRUPTING_DRIVER = """
+import os, signal, sys, time
+import pkm_dhj.files, pkm_dhj.results
+from pkm_dhj.cli import main
+
+where, sig = sys.argv[1], getattr(signal, sys.argv[2])
+
+
+def signalled(*args, **kwargs):  # the signal, sent at the step patched, lands while it sleeps
+    os.kill(os.getpid(), sig)
+    time.sleep(60)
+
+
+if where == "after save":  # (the sweep's summary, after save() has renamed its file into place)
+    pkm_dhj.results.figures_of_merit = signalled
+elif where == "after rename":  # (inside the atomic write, the rename done, the folder not yet fsynced)
+    pkm_dhj.files._fsync_folder = signalled
+else:  # before the write
+    pkm_dhj.results.save = signalled
+sys.exit(main(sys.argv[3:]))
+"""
+
+
+@pytest.mark.parametrize(
+    "command, where, sig",
+    [
+        ("sweep", "after save", "SIGINT"),
+        ("sweep", "after save", "SIGTERM"),
+        ("sweep", "after rename", "SIGTERM"),
+        ("sweep", "before write", "SIGINT"),
+        ("plot", "after rename", "SIGINT"),
+        ("optimize", "after rename", "SIGTERM"),
+    ],
+)
+def test_an_interrupt_after_the_output_is_written_says_so(tmp_path, command, where, sig):
+    """A real Ctrl-C or SIGTERM, sent by the process to itself at a patched step (so that it lands there every
+    time): once the new output is in place the line names it as written, before that the old file is kept."""
+    import sys
+
+    driver = tmp_path / "driver.py"
+    driver.write_text(INTERRUPTING_DRIVER)
+    grid = ["--grid", "z=0.6", "--grid", "theta=0:10deg:2", "--grid", "psi=0"]
+    sweep_file = tmp_path / "s.nc"
+    assert main(["sweep", RPS, *grid, "-o", str(sweep_file), "--no-progress"]) == 0
+    out = {"sweep": tmp_path / "out.nc", "plot": tmp_path / "out.png", "optimize": tmp_path / "best.urdf"}[command]
+    out.write_text("old")
+    argv = {
+        "sweep": ["sweep", RPS, *grid, "--no-progress", "-o", str(out)],
+        "plot": ["plot", str(sweep_file), "-o", str(out)],
+        "optimize": [
+            "optimize",
+            str(ROOT / "models" / "3rps.urdf.xacro"),
+            "--param",
+            "a=200mm:300mm",
+            *grid,
+            "--popsize",
+            "3",
+            "--maxiter",
+            "1",
+            "--no-progress",
+            "--write-best",
+            str(out),
+        ],
+    }[command]
+    run = subprocess.run(
+        [sys.executable, str(driver), where, sig, *argv], capture_output=True, text=True, timeout=300, cwd=tmp_path
+    )
+    what, status = {"SIGINT": ("interrupted", 130), "SIGTERM": ("terminated", 143)}[sig]
+    assert run.returncode == status, run.stderr
+    last = run.stderr.strip().splitlines()[-1]
+    if where == "before write":
+        assert last == f"pkm-dhj: {what}; no output was written or changed" and out.read_text() == "old"
+    else:
+        assert last == f"pkm-dhj: {what} after writing {out}, which is complete", run.stderr
+        assert out.read_bytes() != b"old" and out.stat().st_size > 100
+    assert not [p for p in tmp_path.iterdir() if ".part" in p.name]

@@ -10,6 +10,7 @@ import xarray as xr
 import pkm_dhj
 from pkm_dhj import paper
 from pkm_dhj.analysis import STATUS
+from pkm_dhj.grid import Axis
 from pkm_dhj.rotations import rotation
 from pkm_dhj.solve import PoseState, system
 from pkm_dhj.workspace import figures_of_merit, open_sweep, parse_axis, save, sweep, sweep_poses
@@ -17,6 +18,7 @@ from pkm_dhj.workspace import figures_of_merit, open_sweep, parse_axis, save, sw
 MODELS = Path(__file__).resolve().parent.parent / "models"
 RPS_GRID = ["z=536.4mm:736.4mm:5", "theta=0:40deg:9", "psi=0:360deg:25"]
 TRICEPT_GRID = ["x=-500mm:500mm:9", "y=-500mm:500mm:9", "z=1000mm:1200mm:3"]
+SMALL_GRID = ["z=0.6", "theta=0:40deg:3", "psi=0:360deg:3"]
 
 
 @pytest.fixture(scope="module")
@@ -48,6 +50,51 @@ def test_parse_axis_units_and_counts():
     assert np.allclose(parse_axis("psi=0,90deg,180deg").values, np.radians([0, 90, 180]))
     with pytest.raises(pkm_dhj.CoordinateError, match="START:STOP:COUNT"):
         parse_axis("z=1:2")
+
+
+def test_parse_axis_refuses_a_dropped_stop_and_duplicate_values():
+    """COUNT 1 with STOP != START would drop STOP; equal values would label two slices alike."""
+    refused = {
+        "z=0.6:0.7:1": "one value: write z=0.6",
+        "theta=0:40deg:1": "one value: write theta=0",
+        "z=0.6:0.6:3": "duplicate values; one value: write z=0.6",
+        "z=0.6:0.6000000000000001:3": "duplicate values",
+        "psi=0,0,0": "duplicate values (0 is given 3 times)",
+        "psi=0,0deg,90deg": "duplicate values (0 and 0deg are equal)",
+    }
+    for text, expected in refused.items():
+        with pytest.raises(pkm_dhj.CoordinateError, match=r"grid '.*': .*") as info:
+            parse_axis(text)
+        assert str(info.value).startswith(f"grid '{text}': ") and expected in str(info.value), text
+    assert parse_axis("z=0.6:0.6:1").values.tolist() == [0.6]  # START = STOP, one value: as z=0.6
+    assert parse_axis("z=0.7:0.6:3").values == pytest.approx([0.7, 0.65, 0.6])  # a reversed range stays valid
+    assert parse_axis("psi=360deg:0:5").values == pytest.approx(np.radians([360, 270, 180, 90, 0]))
+
+
+def test_axis_takes_real_sequences_and_refuses_other_values(rps):
+    """Lists, tuples and int arrays are float axes; complex, bool, object and text values are refused by name."""
+    axes = [Axis("z", [0.6]), Axis("theta", (0, 0.1)), Axis("psi", np.array([0]))]
+    assert all(a.values.dtype == np.float64 for a in axes)
+    ds = sweep(rps, axes, progress=False)
+    assert ds["kappa"].shape == (1, 2, 1) and ds["theta"].values.tolist() == [0.0, 0.1]
+    refused = [
+        (np.array([0.6 + 0j]), "not complex numbers"),
+        ([0.6, 1j], "not complex numbers"),
+        (np.array([False, True]), "not booleans"),
+        ([True, 0.5], "not booleans"),
+        (np.array([0.6], dtype=object), "got Python objects"),
+        ([None], "got Python objects"),
+        (["600mm"], "got text"),
+        ("0.6", "got the text '0.6'"),
+        (0.6, "one-dimensional"),
+        ([[0.6, 0.7]], "one-dimensional"),
+    ]
+    for values, expected in refused:
+        with pytest.raises(pkm_dhj.CoordinateError, match="grid axis 'theta'") as info:
+            Axis("theta", values)
+        assert expected in str(info.value), values
+    with pytest.raises(pkm_dhj.CoordinateError, match=r"grid axis 'psi' has duplicate values \(0\)"):
+        sweep(rps, [Axis("z", [0.6]), Axis("theta", [0.0]), Axis("psi", [0.0, 0.0])], progress=False)
 
 
 def test_grid_must_cover_the_task_coordinates(rps):
@@ -187,6 +234,114 @@ def test_two_workers_give_the_same_result(rps):
     two = sweep(rps, grid, workers=2)
     np.testing.assert_allclose(two["kappa"].values, one["kappa"].values, rtol=1e-9)
     np.testing.assert_array_equal(two["status"].values, one["status"].values)
+
+
+class _Bar:
+    """A progress bar that records its updates (the sweep's own bar is made by ``_progress_bar``)."""
+
+    def __init__(self, total):
+        self.total, self.updates, self.closed = total, [], False
+
+    def update(self, n):
+        self.updates.append(int(n))
+
+    def close(self):
+        self.closed = True
+
+
+def test_the_progress_bar_of_workers_follows_their_batches(rps, monkeypatch):
+    """With workers, the bar moves as their batches are solved (a count shared with the worker processes), not
+    once per worker's part; the results are the serial sweep's (the workers are slowed down here, by a sleep
+    after each batch they evaluate, so that the bar is read while they work)."""
+    import time
+
+    from pkm_dhj import workspace
+
+    grid = ["z=536.4mm:736.4mm:3", "theta=0:40deg:5", "psi=0:360deg:8"]  # 120 poses, 60 a worker
+    one = sweep(rps, grid, chunk_size=4, progress=False)
+    bars: list[_Bar] = []
+    monkeypatch.setattr(workspace, "_progress_bar", lambda total, progress, desc: bars.append(_Bar(total)) or bars[-1])
+    monkeypatch.setattr(workspace, "PROGRESS_POLL", 0.02, raising=False)
+    evaluate = workspace._Sweeper._evaluate
+
+    def slow(self, *args, **kwargs):
+        evaluate(self, *args, **kwargs)
+        time.sleep(0.03)
+
+    monkeypatch.setattr(workspace._Sweeper, "_evaluate", slow)  # (inherited by the forked workers)
+    two = sweep(rps, grid, chunk_size=4, workers=2, progress=True)
+    (bar,) = bars
+    assert bar.closed and sum(bar.updates) == bar.total == 120
+    assert len(bar.updates) > 4 and max(bar.updates) < 60, bar.updates
+    np.testing.assert_allclose(two["kappa"].values, one["kappa"].values, rtol=1e-9)
+    np.testing.assert_array_equal(two["status"].values, one["status"].values)
+
+
+def test_workers_are_capped_at_the_last_axis_and_the_cores_with_a_warning(rps, monkeypatch):
+    """More workers than values on the split axis: as many as there are values, a warning says so; one value:
+    this process; more workers than CPU cores: a warning too (the cores are the process's affinity mask)."""
+    from pkm_dhj import engine
+
+    grid = ["z=536.4mm:736.4mm:3", "theta=0:40deg:3", "psi=0:90deg:2"]
+    one = sweep(rps, grid)
+    with pytest.warns(
+        UserWarning, match="5 workers asked for a grid whose last axis, psi, .* has 2 values: starting 2"
+    ):
+        two = sweep(rps, grid, workers=5)
+    xr.testing.assert_allclose(two, one)
+    with pytest.warns(UserWarning, match="4 workers asked for .* has 1 value: running in this process"):
+        sweep(rps, [*grid[:2], "psi=0"], workers=4)
+    monkeypatch.setattr(engine, "cpu_cores", lambda: 1)
+    with pytest.warns(UserWarning, match="2 worker processes on 1 CPU core .*: they share them"):
+        sweep(rps, grid, workers=2)
+
+
+@pytest.mark.parametrize(
+    "call, error, message",
+    [
+        (
+            lambda m: sweep(m, SMALL_GRID, chunk_size=float("nan")),
+            "OptionError",
+            "sweep: chunk_size must be a positive",
+        ),
+        (lambda m: sweep(m, SMALL_GRID, chunk_size=2.5), "OptionError", "chunk_size must be a positive whole .* 2.5"),
+        (lambda m: sweep(m, SMALL_GRID, chunk_size=True), "OptionError", "chunk_size must be .*, not True"),
+        (lambda m: sweep(m, SMALL_GRID, chunk_size=0), "OptionError", "chunk_size must be .*, not 0"),
+        (lambda m: sweep(m, SMALL_GRID, workers=None), "OptionError", "sweep: workers must be a positive whole number"),
+        (lambda m: sweep(m, SMALL_GRID, workers=2.7), "OptionError", "workers must be .*, not 2.7"),
+        (lambda m: sweep(m, SMALL_GRID, workers="2"), "OptionError", "workers must be .*, not '2'"),
+        (lambda m: sweep(m, SMALL_GRID, progress="no"), "OptionError", "progress must be True, False or None"),
+        (
+            lambda m: sweep(m, [("z", ["600mm"]), ("theta", [0.0]), ("psi", [0.0])]),
+            "CoordinateError",
+            "grid axis 'z': the values of a .* must be numbers .* not the text '600mm'; .* 'z=600mm'",
+        ),
+        (lambda m: sweep(m, [("z",), "theta=0", "psi=0"]), "CoordinateError", r"axes\[0\] must be a text"),
+        (lambda m: sweep(m, [(3, [0.6]), "theta=0", "psi=0"]), "CoordinateError", r"axes\[0\]: the name .* not 3"),
+        (lambda m: sweep(m, "z=0.6"), "CoordinateError", "axes must be a list of grid axes"),
+        (
+            lambda m: sweep_poses(m, np.zeros((2, 3, 1)) + 0.6),
+            "CoordinateError",
+            r"poses must be a table of P poses by 3 columns \(z theta psi\) .* shape \(2, 3, 1\)",
+        ),
+        (lambda m: sweep_poses(m, [[True, False, False]]), "CoordinateError", "poses must be numbers"),
+        (lambda m: sweep_poses(m, [[0.6, 0.0, 0.0]], chunk_size=2.5), "OptionError", "sweep_poses: chunk_size must"),
+        (lambda m: sweep_poses(m, [[0.6, 0.0, 0.0]], progress="no"), "OptionError", "progress must be True"),
+    ],
+)
+def test_sweep_arguments_are_refused_by_name(rps, call, error, message):
+    """Arguments of the Python API that are not what they should be: refused naming the argument and what it takes
+    (no raw numpy or int() errors, nothing truncated or taken as true)."""
+    with pytest.raises(getattr(pkm_dhj, error), match=message):
+        call(rps)
+
+
+def test_sweep_arguments_of_the_right_kinds_are_taken(rps):
+    """Whole numbers of numpy's types, bools of numpy's for progress, (name, values) pairs of numbers."""
+    grid = [("z", [0.6]), ("theta", np.radians([0.0, 10.0])), ("psi", (0.0, 1.0))]
+    ds = sweep(rps, grid, chunk_size=np.int64(3), workers=np.int32(1), progress=np.bool_(False))
+    assert ds["kappa"].shape == (1, 2, 2)
+    np.testing.assert_allclose(sweep(rps, grid, chunk_size=4)["kappa"].values, ds["kappa"].values, rtol=1e-12)
 
 
 def test_sweep_poses_list(rps):

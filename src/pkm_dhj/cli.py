@@ -537,6 +537,44 @@ def _on_sigterm(signum, frame) -> None:
 
 MAX_MESSAGE = 2000  # characters of an error message printed; the rest is cut
 
+OUTPUT_OPTIONS = {"output": "-o", "html": "--html", "write_best": "--write-best"}  # (argparse dest: option)
+
+
+def _refuse_empty_outputs(args) -> None:
+    """Refuse an output option given as an empty name (``-o ""``), which would name the current folder."""
+    for dest, option in OUTPUT_OPTIONS.items():
+        if getattr(args, dest, None) == "":
+            raise OptionError(f"{option}: the output name is empty; give the name of the file to write")
+
+
+def _file_identity(path: str) -> tuple[int, int, int, int] | None:
+    """What is at ``path`` now (device, inode, mtime, size; None for nothing): a new file renamed over it differs."""
+    import os
+
+    try:
+        st = os.lstat(path)
+    except OSError:
+        return None
+    return (st.st_dev, st.st_ino, st.st_mtime_ns, st.st_size)
+
+
+def _file_outputs(args) -> dict[str, tuple[int, int, int, int] | None]:
+    """The files the command may write, each with what is there before it runs (:func:`_file_identity`).
+
+    A Zarr store is left out: the commands writing one report what it keeps when interrupted.
+    """
+    paths = [getattr(args, dest, None) for dest in OUTPUT_OPTIONS]
+    files = [str(p) for p in paths if p and not str(p).lower().rstrip("/").endswith(".zarr")]
+    return {path: _file_identity(path) for path in files}
+
+
+def _interrupted_line(what: str, before: dict[str, tuple[int, int, int, int] | None]) -> str:
+    """The line of an interrupted command: which outputs were already renamed into place, else that none was."""
+    written = [path for path, identity in before.items() if _file_identity(path) != identity]
+    if written:
+        return f"pkm-dhj: {what} after writing {' and '.join(written)}, which is complete"
+    return f"pkm-dhj: {what}; no output was written or changed"
+
 
 def main(argv=None) -> int:
     """Run one command; errors end in one line on stderr and status 2, Ctrl-C in 130, SIGTERM in 143."""
@@ -558,7 +596,10 @@ def main(argv=None) -> int:
     warnings.showwarning = _warning_line
     if threading.current_thread() is threading.main_thread():
         previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    before: dict[str, tuple[int, int, int, int] | None] = {}
     try:
+        _refuse_empty_outputs(args)
+        before = _file_outputs(args)
         return COMMANDS[args.command](args)
     except PkmError as exc:
         if isinstance(exc, JointLimitError):
@@ -576,11 +617,11 @@ def main(argv=None) -> int:
         return 2
     except KeyboardInterrupt:
         remove_pending()
-        print("pkm-dhj: interrupted; no output was written or changed", file=sys.stderr)
+        print(_interrupted_line("interrupted", before), file=sys.stderr)
         return 130
     except Terminated:
         remove_pending()
-        print("pkm-dhj: terminated; no output was written or changed", file=sys.stderr)
+        print(_interrupted_line("terminated", before), file=sys.stderr)
         return 143
     finally:
         warnings.showwarning = shown

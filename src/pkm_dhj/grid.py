@@ -18,10 +18,49 @@ MAX_AXIS_VALUES = 1_000_000  # values on one grid axis (the whole grid is bounde
 
 @dataclass(frozen=True)
 class Axis:
-    """One grid axis: a task coordinate name and its values [m or rad]."""
+    """One grid axis: a task coordinate name and its values [m or rad].
+
+    ``values`` may be any one-dimensional sequence of real numbers (a list, a
+    tuple, a numpy array of ints or floats); it is kept as a float array.
+
+    Raises:
+        CoordinateError: naming the axis, for values that are not real numbers
+            (complex, bool, text, objects) or not one-dimensional.
+    """
 
     name: str
     values: np.ndarray
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "values", _real_values(self.name, self.values))
+
+
+def _real_values(name: str, values) -> np.ndarray:
+    """``values`` as a 1-D float array, refusing what is not a sequence of real numbers (see :class:`Axis`)."""
+    what = f"grid axis '{name}'"
+    if isinstance(values, (str, bytes)):
+        raise CoordinateError(
+            f"{what}: values must be real numbers [m or rad], got the text {values!r} "
+            f"(parse_axis reads text such as '{name}=START:STOP:COUNT')"
+        )
+    try:
+        array = np.asarray(values)
+    except (ValueError, TypeError):  # (ragged nested lists)
+        raise CoordinateError(f"{what}: values must be a one-dimensional sequence of real numbers [m or rad]") from None
+    kind = array.dtype.kind
+    scalars = np.asarray(values, dtype=object).ravel() if not isinstance(values, np.ndarray) else ()
+    if kind == "b" or any(isinstance(v, (bool, np.bool_)) for v in scalars):
+        raise CoordinateError(f"{what}: values must be real numbers [m or rad], not booleans (True/False)")
+    if kind == "c":
+        raise CoordinateError(f"{what}: values must be real numbers [m or rad], not complex numbers")
+    if kind not in "iuf":
+        got = {"U": "text", "S": "bytes", "O": "Python objects"}.get(kind, f"values of type {array.dtype}")
+        example = f" such as {str(array.ravel()[0])!r}" if array.size else ""
+        raise CoordinateError(f"{what}: values must be real numbers [m or rad], got {got}{example}")
+    if array.ndim != 1:
+        shape = "a single number" if array.ndim == 0 else f"an array of shape {array.shape}"
+        raise CoordinateError(f"{what}: values must be a one-dimensional sequence, got {shape}")
+    return np.array(array, dtype=float)
 
 
 def parse_axis(text: str) -> Axis:
@@ -54,17 +93,39 @@ def parse_axis(text: str) -> Axis:
                 raise ValueError("COUNT must be at least 1")
             if count > MAX_AXIS_VALUES:
                 raise ValueError(f"COUNT {count} is more than {MAX_AXIS_VALUES:,} values on one axis")
+            one = f"{name}={parts[0].strip()}"
+            if count == 1 and start != stop:
+                raise ValueError(
+                    f"COUNT 1 gives START alone and drops STOP; one value: write {one}, a range: COUNT 2 or more"
+                )
+            if count > 1 and start == stop:
+                raise ValueError(f"START and STOP are equal: {count} duplicate values; one value: write {one}")
             values = np.linspace(start, stop, count)
             # a value that is zero but for linspace's rounding (-1.1e-16 at the middle of -0.9:0.9:7) is zero
             values[np.abs(values) <= 1e-14 * max(abs(start), abs(stop))] = 0.0
+            if np.unique(values).size < count:
+                raise ValueError(f"duplicate values: START and STOP are too close for {count} distinct values")
         else:
             items = spec.split(",")
             if len(items) > MAX_AXIS_VALUES:
                 raise ValueError(f"{len(items)} values are more than {MAX_AXIS_VALUES:,} on one axis")
             values = np.array(_values(name, items))
+            if np.unique(values).size < values.size:
+                raise ValueError(f"duplicate values ({_repeated(items, values)}); list each value once")
     except ValueError as exc:
         raise CoordinateError(f"grid '{text}': {exc}") from None
     return Axis(name, values)
+
+
+def _repeated(items: list[str], values: np.ndarray) -> str:
+    """The items of equal values, e.g. ``0 is given 3 times; 0deg and 0 are equal``."""
+    out = []
+    for v in dict.fromkeys(values.tolist()):
+        texts = [t.strip() for t, w in zip(items, values) if w == v]
+        if len(texts) > 1:
+            same = len(set(texts)) == 1
+            out.append(f"{texts[0]} is given {len(texts)} times" if same else f"{' and '.join(texts)} are equal")
+    return "; ".join(out)
 
 
 def _values(name: str, items: list[str]) -> list[float]:
@@ -98,6 +159,13 @@ def check_axes(mech: Mechanism, axes: list[Axis]) -> None:
             raise CoordinateError(f"{mech.source}: grid axis '{a.name}' needs at least one value, all finite")
         if a.values.size > MAX_AXIS_VALUES:
             raise CoordinateError(f"{mech.source}: grid axis '{a.name}' has more than {MAX_AXIS_VALUES:,} values")
+        unique, counts = np.unique(a.values, return_counts=True)
+        if unique.size < a.values.size:
+            repeated = ", ".join(f"{v:.6g}" for v in unique[counts > 1][:5])
+            raise CoordinateError(
+                f"{mech.source}: grid axis '{a.name}' has duplicate values ({repeated}); "
+                "each value labels one slice of the grid: give each once"
+            )
         if a.name in mech.task:
             kind = coordinate_kind(a.name)
             worst = float(a.values[np.argmax(np.abs(a.values))])
