@@ -10,6 +10,7 @@ temporary file may remain.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import shutil
@@ -127,6 +128,67 @@ def test_workers_stop_promptly_on_ctrl_c(good_output):
     assert proc.returncode == 130, err[-2000:]
     assert "Traceback" not in err and "BrokenPipe" not in err, err[-3000:]
     assert _digest(out) == before
+
+
+def _children(pid: int) -> list[int]:
+    """The processes whose parent is ``pid`` (read from /proc)."""
+    out = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+            except (OSError, IndexError):
+                continue
+            if int(fields[1]) == pid:
+                out.append(int(entry.name))
+    return out
+
+
+def _running(pid: int) -> bool:
+    """Whether process ``pid`` exists and has not ended (a zombie, not reaped by an init that does not, has)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return False
+    return state not in ("Z", "X")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="parent-death signals are Linux's (prctl)")
+def test_workers_end_with_a_parent_killed_by_sigkill(tmp_path):
+    """A sweep with --workers 2 whose process is killed by SIGKILL (nothing can stop its workers then): the worker
+    processes end with it, instead of computing their parts on, reparented to init, and printing tracebacks (the
+    workers are slowed down, by a sleep before each batch, so that they would compute on for minutes)."""
+    out = tmp_path / "orphans.nc"
+    slowed = (
+        "import sys, time; from pkm_dhj import workspace; solve = workspace._Sweeper._solve; "
+        "workspace._Sweeper._solve = lambda self, *a, **k: (time.sleep(0.2), solve(self, *a, **k))[1]; "
+        "from pkm_dhj.cli import main; sys.exit(main(sys.argv[1:]))"
+    )
+    grid = ["--grid", "z=0.6:0.65:10", "--grid", "theta=0:10deg:10", "--grid", "psi=0:90deg:4"]  # 200 poses a worker
+    args = [sys.executable, "-c", slowed, "sweep", MODEL, *grid, "-o", str(out), "--no-progress", "--workers", "2"]
+    args += ["--chunk", "1"]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    workers: list[int] = []
+    try:
+        deadline = time.monotonic() + 120
+        while len(workers) < 2 and time.monotonic() < deadline and proc.poll() is None:
+            workers = _children(proc.pid)
+            time.sleep(0.02)
+        assert len(workers) == 2, f"workers {workers}, status {proc.poll()}"
+        time.sleep(0.5)  # (they are computing)
+        assert all(_running(pid) for pid in workers)
+        proc.kill()
+        proc.wait(timeout=60)
+        deadline = time.monotonic() + 5
+        while any(_running(pid) for pid in workers) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not any(_running(pid) for pid in workers), "the workers outlived their parent"
+        assert not out.exists()
+    finally:
+        proc.kill()
+        for pid in workers:
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.kill(pid, signal.SIGKILL)
 
 
 def test_output_held_open_by_another_process(good_output):

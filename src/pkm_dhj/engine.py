@@ -7,6 +7,9 @@
   existing cluster whose scheduler is given (``--scheduler tcp://HOST:PORT``;
   its workers need this package installed, each design's model is sent to
   them as URDF text; local workers expand the xacro model themselves).
+* :class:`LocalEngine`: what :func:`open_engine` gives for ``--workers N``: the
+  local cluster started when the first tasks come, with no more workers than
+  tasks (a warning says so), or none at all when there is nothing to compute.
 
 The Dask engine keeps a bounded number of tasks in flight (:data:`WINDOW_PER_WORKER`
 per worker) and submits the next one as each result is taken, so results
@@ -20,7 +23,9 @@ from __future__ import annotations
 import contextlib
 import itertools
 import logging
+import os
 import re
+import warnings
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
@@ -137,16 +142,97 @@ def _quiet_logs() -> Callable[[], None]:
     return undo
 
 
+def cpu_cores() -> int:
+    """The CPU cores this process may run on (its affinity mask, where the platform has one)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def warn_cores(workers: int) -> None:
+    """Warn when more worker processes are started than this process has CPU cores (they share them)."""
+    cores = cpu_cores()
+    if workers > cores:
+        warnings.warn(
+            f"{workers} worker processes on {cores} CPU core{'s' * (cores != 1)} (those this process may use): "
+            f"they share them, and run no faster than {cores} would",
+            stacklevel=3,
+        )
+
+
+def capped_workers(workers: int, tasks: int, what: str | None = None) -> int:
+    """``workers`` capped at the number of ``tasks`` (at least 1), with a warning when capped; ``what``: the tasks,
+    as the warning names them (by default ``"3 tasks"``)."""
+    n = max(1, min(int(workers), int(tasks)))
+    if n < workers:
+        what = what or f"{tasks} task{'s' * (tasks != 1)}"
+        where = "running in this process" if n == 1 else f"starting {n} worker processes"
+        warnings.warn(f"{workers} workers asked for {what}: {where}", stacklevel=3)
+    return n
+
+
+class LocalEngine:
+    """A :class:`DaskEngine` on a local cluster of up to ``workers`` processes, started when the first tasks come.
+
+    The cluster has as many workers as the first call to :meth:`imap_unordered` has tasks, up to ``workers``
+    (a warning says when fewer); a single task runs in this process (:class:`SerialEngine`), and no tasks (a
+    finished store resumed) start nothing.
+    """
+
+    shares_files = True
+
+    def __init__(self, workers: int):
+        self.requested = int(workers)
+        self.engine: SerialEngine | DaskEngine | None = None
+
+    @property
+    def workers(self) -> int:
+        """Tasks run at once (those asked for, until the cluster is started)."""
+        return self.requested if self.engine is None else self.engine.workers
+
+    def start(self, tasks: int) -> SerialEngine | DaskEngine:
+        """Start the engine for ``tasks`` tasks (once)."""
+        if self.engine is None:
+            n = capped_workers(self.requested, tasks)
+            self.engine = SerialEngine() if n == 1 else local_cluster(n)
+        return self.engine
+
+    def imap_unordered(self, function: Callable[[Any], Any], jobs: Iterable[Any]) -> Iterator[Any]:
+        """The results of ``function(job)`` as tasks finish (see :meth:`DaskEngine.imap_unordered`)."""
+        pending = iter(jobs)
+        engine = self.engine
+        if engine is None:
+            head = list(itertools.islice(pending, self.requested))  # (fewer than asked: all the tasks there are)
+            if not head:
+                return
+            engine = self.start(len(head))
+            pending = itertools.chain(head, pending)
+        yield from engine.imap_unordered(function, pending)
+
+    def worker_pids(self) -> dict[str, int]:
+        """Process id of each worker, by address (none before the cluster is started, or without one)."""
+        return self.engine.worker_pids() if isinstance(self.engine, DaskEngine) else {}
+
+    def close(self) -> None:
+        """Stop the cluster, if one was started."""
+        if self.engine is not None:
+            self.engine.close()
+
+
 def local_cluster(workers: int) -> DaskEngine:
     """A :class:`DaskEngine` on a new LocalCluster of ``workers`` processes of one thread, on 127.0.0.1.
 
     The worker processes ignore Ctrl-C (the terminal sends it to them too):
-    this process stops them when it is interrupted.
+    this process stops them when it is interrupted.  More workers than CPU
+    cores are warned of.
     """
     import signal
 
     import dask
     from distributed import Client, LocalCluster
+
+    warn_cores(int(workers))
 
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # inherited by the worker processes started now
     try:
@@ -218,18 +304,19 @@ def check_options(workers: int, scheduler: str | None) -> None:
 
 
 @contextlib.contextmanager
-def open_engine(workers: int = 1, scheduler: str | None = None) -> Iterator[SerialEngine | DaskEngine]:
+def open_engine(workers: int = 1, scheduler: str | None = None) -> Iterator[SerialEngine | DaskEngine | LocalEngine]:
     """The engine of ``--workers`` / ``--scheduler``, stopped on leaving (also on Ctrl-C).
 
     One worker and no scheduler: this process.  Otherwise a LocalCluster of
-    ``workers`` processes, or the cluster of ``scheduler``.
+    up to ``workers`` processes, as many as there are tasks (:class:`LocalEngine`,
+    started with the first tasks), or the cluster of ``scheduler``.
     """
     check_options(workers, scheduler)
-    engine: SerialEngine | DaskEngine
+    engine: SerialEngine | DaskEngine | LocalEngine
     if scheduler is not None:
         engine = connect(scheduler)
     elif workers > 1:
-        engine = local_cluster(workers)
+        engine = LocalEngine(workers)
     else:
         engine = SerialEngine()
     try:
@@ -238,4 +325,16 @@ def open_engine(workers: int = 1, scheduler: str | None = None) -> Iterator[Seri
         engine.close()
 
 
-__all__ = ["DaskEngine", "EngineError", "SerialEngine", "check_options", "connect", "local_cluster", "open_engine"]
+__all__ = [
+    "DaskEngine",
+    "EngineError",
+    "LocalEngine",
+    "SerialEngine",
+    "capped_workers",
+    "check_options",
+    "connect",
+    "cpu_cores",
+    "local_cluster",
+    "open_engine",
+    "warn_cores",
+]

@@ -29,13 +29,14 @@ take about ``8 (f + ndof + 9)`` bytes per pose.
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .analysis import STATUS, DhjSpec, evaluate, reference_mode, spec_for
-from .errors import CoordinateError
+from .errors import CoordinateError, OptionError
 from .files import signals_held
 from .grid import Axis, check_axes, parse_axis
 from .paths import retry_mode_changes
@@ -298,12 +299,66 @@ _EXTRAPOLATE: dict[int, Callable[..., np.ndarray]] = {2: _linear, 3: _quadratic,
 
 
 def _run_block(args):
-    """Worker entry: sweep one block of the grid (the last axis split between workers)."""
+    """Worker entry: sweep one block of the grid (the last axis split between workers), counting its poses in the
+    count shared with the parent (:func:`_worker_init`), batch by batch, for its progress bar."""
     source, xml, overrides, spec, axes, chunk_size = args
     from .model import reload
 
     mech = reload(xml, source, **overrides)
-    return sweep_arrays(mech, spec, axes, chunk_size)
+    return sweep_arrays(mech, spec, axes, chunk_size, progress=_WORKER_PROGRESS)
+
+
+def _positive_whole(value, name: str, default: str | None = None) -> int:
+    """``value`` as an int, refused unless a whole number of at least 1 (bools and floats too); ``default``: what
+    None means, for the message, where the caller takes None."""
+    import numbers
+
+    if isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_)) and int(value) >= 1:
+        return int(value)
+    expected = "a positive whole number" + (f" or None ({default})" if default is not None else "")
+    raise OptionError(f"{name} must be {expected}, not {value!r:.60}")
+
+
+def _check_progress(progress) -> None:
+    """Refuse a ``progress`` that is not True, False or None (a text such as ``"no"`` would show a bar)."""
+    if progress is not None and not isinstance(progress, (bool, np.bool_)):
+        raise OptionError(
+            f"progress must be True, False or None (a bar when stderr is a terminal), not {progress!r:.60}"
+        )
+
+
+def _grid_axis(mech: Mechanism, item, k: int) -> Axis:
+    """``axes[k]`` of :func:`sweep` as an :class:`Axis`: a text ``NAME=START:STOP:COUNT``, an Axis, or a
+    ``(name, values)`` pair of numbers [SI] (an Axis checks them); anything else refused by its place."""
+    if isinstance(item, str):
+        return parse_axis(item)
+    if isinstance(item, Axis):
+        return item
+    try:
+        name, values = item
+    except (TypeError, ValueError):
+        raise CoordinateError(
+            f"{mech.label}: axes[{k}] must be a text 'NAME=START:STOP:COUNT', an Axis or a (name, values) pair, "
+            f"not {item!r:.60}"
+        ) from None
+    if not isinstance(name, str):
+        raise CoordinateError(
+            f"{mech.label}: axes[{k}]: the name of a (name, values) pair must be a task coordinate "
+            f"({' '.join(mech.task)}), not {name!r:.40}"
+        )
+    try:
+        texts = [v for v in np.asarray(values, dtype=object).ravel() if isinstance(v, (str, bytes))]
+    except (TypeError, ValueError):
+        texts = []
+    if isinstance(values, (str, bytes)) or texts:
+        text = values if isinstance(values, (str, bytes)) else texts[0]
+        items = [values] if isinstance(values, (str, bytes)) else np.asarray(values, dtype=object).ravel()
+        written = f"{name}={','.join(str(v) for v in items)}"
+        raise CoordinateError(
+            f"{mech.label}: grid axis '{name}': the values of a (name, values) pair must be numbers [SI: m or rad], "
+            f"not the text {text!r:.40}; give values with units as a text axis instead: {written!r:.80}"
+        )
+    return Axis(name, values)
 
 
 def batch_size(chunk_size: int | None, compiled: bool) -> int:
@@ -322,13 +377,14 @@ def _spec_of(mech: Mechanism, spec: DhjSpec | None, options: dict) -> DhjSpec:
     return spec_for(mech, spec, options)
 
 
-def sweep_arrays(mech: Mechanism, spec: DhjSpec, axes: list[Axis], chunk_size: int | None = None):
-    """The result arrays of a sweep over the grid of ``axes``, without a dataset or a progress bar.
+def sweep_arrays(mech: Mechanism, spec: DhjSpec, axes: list[Axis], chunk_size: int | None = None, progress=None):
+    """The result arrays of a sweep over the grid of ``axes``, without a dataset.
 
     Returns ``(kappa, singular_values, status, residual, joints, pose)``, flat
     in C order of the axes (one block of a design study or of a streamed sweep).
+    ``progress``: an object whose ``update(n)`` is called as each batch of n poses is solved (a tqdm bar).
     """
-    sweeper = _Sweeper(mech, spec, axes, chunk_size, None)
+    sweeper = _Sweeper(mech, spec, axes, chunk_size, progress)
     sweeper.run()
     return sweeper.kappa, sweeper.sv, sweeper.status, sweeper.residual, sweeper.joints, sweeper.pose
 
@@ -352,23 +408,40 @@ def sweep(
         spec: how J_pa is formed (default: the model's, see :func:`make_spec`).
         chunk_size: largest number of poses solved in one batch (default: 1024 on the numpy path, 4096
             on the compiled one).
-        workers: processes to use (the last axis is split between them).
+        workers: processes to use (the last axis is split between them: no more processes than its values, a
+            warning says when fewer are started, and another when more than the CPU cores this process may use);
+            1, the default, sweeps in this process.
         progress: show a progress bar (default: when stderr is a terminal).
         options: :func:`make_spec`'s keywords (``method``, ``rows``, ``motion``, ``p``, ``beta``,
             ``independent``, ``systematic``) instead of ``spec``, e.g. ``sweep(mech, grid, p=0.1)``.
+
+    Raises:
+        OptionError: ``chunk_size`` not a positive whole number or None, ``workers`` not a positive whole
+            number, ``progress`` not True, False or None.
+        CoordinateError: an axis that is not one of the forms above, or does not fit the mechanism.
     """
     spec = _spec_of(mech, spec, options)
-    axes = [
-        parse_axis(a) if isinstance(a, str) else a if isinstance(a, Axis) else Axis(a[0], np.asarray(a[1], float))
-        for a in axes
-    ]
+    if chunk_size is not None:
+        chunk_size = _positive_whole(chunk_size, "sweep: chunk_size", "the solver path's batch size")
+    workers = _positive_whole(workers, "sweep: workers")
+    _check_progress(progress)
+    if isinstance(axes, (str, Axis)) or not hasattr(axes, "__iter__"):
+        raise CoordinateError(
+            f"{mech.label}: axes must be a list of grid axes, one per task coordinate ({' '.join(mech.task)}), "
+            f"not {axes!r:.60}"
+        )
+    axes = [_grid_axis(mech, a, k) for k, a in enumerate(axes)]
     check_axes(mech, axes)
-    if (chunk_size is not None and int(chunk_size) < 1) or int(workers) < 1:
-        raise CoordinateError(f"chunk_size and workers must be positive, got {chunk_size} and {workers}")
     shape = tuple(len(a.values) for a in axes)
     n = int(np.prod([float(s) for s in shape]))
     check_memory(mech, n)
-    workers = max(1, min(int(workers), len(axes[-1].values)))
+    if workers > 1:
+        from .engine import capped_workers
+
+        k = len(axes[-1].values)
+        workers = capped_workers(
+            workers, k, f"a grid whose last axis, {axes[-1].name}, split between them, has {k} value{'s' * (k != 1)}"
+        )
     bar = _progress_bar(n, progress, f"sweep {mech.name}")
     if workers == 1:
         sweeper = _Sweeper(mech, spec, axes, chunk_size, bar)
@@ -381,17 +454,61 @@ def sweep(
     return make_dataset(mech, spec, axes, shape, arrays)
 
 
-def _worker_init() -> None:
-    """Workers leave Ctrl-C to the parent, which stops them with SIGTERM (no tracebacks from the children)."""
+PR_SET_PDEATHSIG = 1  # prctl(2) option: the signal a process gets when the thread that started it ends
+PROGRESS_POLL = 0.1  # [s] between reads of the pool workers' shared count of solved poses (the progress bar)
+_WORKER_PROGRESS: _SharedCount | None = None  # in a pool worker: where it counts the poses it solves
+
+
+class _SharedCount:
+    """A progress bar's ``update(n)`` adding to a count shared with the parent process (a ``multiprocessing.Value``)."""
+
+    def __init__(self, value):
+        self.value = value
+
+    def update(self, n: int) -> None:
+        with self.value.get_lock():
+            self.value.value += int(n)
+
+
+def die_with_parent(parent: int) -> None:
+    """On Linux, have this process killed (SIGKILL) when its parent ends, also by SIGKILL, which leaves the parent no
+    chance to stop it (``prctl(PR_SET_PDEATHSIG)``); ``parent``: its pid, to catch a parent that ended before the
+    call.  Elsewhere nothing."""
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
     import signal
 
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) != 0:
+            return
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:  # the parent ended before the prctl (this process was reparented): end now
+        os.kill(os.getpid(), signal.SIGKILL)
+
+
+def _worker_init(parent: int | None = None, counter=None) -> None:
+    """Workers leave Ctrl-C to the parent, which stops them with SIGTERM (no tracebacks from the children), die with
+    the parent process ``parent`` (:func:`die_with_parent`) and add the poses they solve to ``counter``."""
+    import signal
+
+    global _WORKER_PROGRESS
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # forked children inherit the command line's handler
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})  # ... and the mask held while the pool starts
+    if parent is not None:
+        die_with_parent(parent)
+    _WORKER_PROGRESS = None if counter is None else _SharedCount(counter)
 
 
 def _parallel(mech: Mechanism, spec, axes, chunk_size, workers, bar):
+    """The result arrays of a sweep whose last axis is split between ``workers`` processes (a pool), the progress
+    bar following the poses they solve, batch by batch (a shared count, read every :data:`PROGRESS_POLL` s)."""
     import multiprocessing as mp
+
+    from .engine import warn_cores
 
     splits = np.array_split(np.arange(len(axes[-1].values)), workers)
     options = mech.overrides.as_kwargs()
@@ -399,15 +516,24 @@ def _parallel(mech: Mechanism, spec, axes, chunk_size, workers, bar):
         (mech.source, mech.xml, options, spec, axes[:-1] + [Axis(axes[-1].name, axes[-1].values[s])], chunk_size)
         for s in splits
     ]
+    warn_cores(workers)
     ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
+    counter = ctx.Value("q", 0)
     with signals_held():  # a Ctrl-C while the workers are being forked would hang the pool's shutdown
-        pool = ctx.Pool(workers, initializer=_worker_init)
+        pool = ctx.Pool(workers, initializer=_worker_init, initargs=(os.getpid(), counter))
+    shown = 0
     with pool:
-        parts = []
-        for part, s in zip(pool.imap(_run_block, jobs), splits):
-            parts.append(part)
-            if bar is not None:
-                bar.update(int(np.prod([len(a.values) for a in axes[:-1]])) * len(s))
+        pending = pool.map_async(_run_block, jobs, chunksize=1)
+        while not pending.ready():
+            pending.wait(PROGRESS_POLL)
+            done = int(counter.value)
+            if bar is not None and done > shown:
+                bar.update(done - shown)
+                shown = done
+        parts = pending.get()
+    total = int(np.prod([len(a.values) for a in axes]))
+    if bar is not None and total > shown:
+        bar.update(total - shown)
     shape_head = tuple(len(a.values) for a in axes[:-1])
     out = []
     for k in range(6):
@@ -439,8 +565,7 @@ def check_memory(mech: Mechanism, n_poses: int) -> None:
 
 
 def _progress_bar(total: int, progress: bool | None, desc: str):
-    import sys
-
+    _check_progress(progress)
     if progress is None:
         progress = sys.stderr.isatty()
     if not progress:
@@ -483,10 +608,24 @@ def sweep_poses(
     ``sample``, with the task coordinates as coordinates along it.  ``options``: as for :func:`sweep`.
     """
     spec = _spec_of(mech, spec, options)
+    if chunk_size is not None:
+        chunk_size = _positive_whole(chunk_size, "sweep_poses: chunk_size", "the solver path's batch size")
+    _check_progress(progress)
+    expected = f"a table of P poses by {mech.f} columns ({' '.join(mech.task)}) [m, rad]"
+    table: np.ndarray | None = None
     try:
-        poses = np.atleast_2d(np.asarray(poses, float))
+        raw = np.asarray(poses)
+        if raw.dtype.kind in "iuf" or (
+            raw.dtype.kind == "O" and not any(isinstance(v, (str, bytes, bool, np.bool_, complex)) for v in raw.ravel())
+        ):
+            table = np.atleast_2d(np.asarray(raw, float))
     except (TypeError, ValueError):
-        raise CoordinateError(f"{mech.label}: poses must be numbers, (P, {mech.f}) [m, rad]") from None
+        pass
+    if table is None:
+        raise CoordinateError(f"{mech.label}: poses must be numbers (real, not texts, booleans or complex), {expected}")
+    poses = table
+    if poses.ndim != 2:
+        raise CoordinateError(f"{mech.label}: poses must be {expected}, not an array of shape {poses.shape}")
     if poses.size == 0 or not np.all(np.isfinite(poses)):
         raise CoordinateError(f"{mech.label}: give at least one pose, with finite values")
     if poses.shape[1] != mech.f:
