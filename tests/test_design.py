@@ -78,6 +78,19 @@ def test_killed_worker_still_completes(cluster):
     assert killed[0] not in cluster.worker_pids().values()
 
 
+def test_open_engine_starts_no_more_workers_than_tasks():
+    """--workers 3 for 2 tasks: a real local cluster of 2 worker processes, started when the tasks come, with a
+    warning; none at all for no tasks."""
+    from pkm_dhj.engine import open_engine
+
+    with open_engine(3) as engine:
+        assert list(engine.imap_unordered(abs, [])) == [] and engine.worker_pids() == {}
+        with pytest.warns(UserWarning, match="3 workers asked for 2 tasks: starting 2 worker processes"):
+            assert sorted(engine.imap_unordered(abs, [-1, -2])) == [1, 2]
+        assert engine.workers == 2 and len(set(engine.worker_pids().values())) == 2
+        assert sorted(engine.imap_unordered(abs, [-3, -4, -5])) == [3, 4, 5]  # (the same cluster)
+
+
 def _oracle_merits(ds) -> dict[str, float]:
     """The merits of one single sweep, from its cells (the definitions of pkm_dhj.study, restated)."""
     kappa, status = ds["kappa"].values.ravel(), ds["status"].values.ravel()
@@ -272,3 +285,120 @@ def test_an_optimize_range_whose_lower_bound_does_not_load_says_so(capsys):
     status, _, err = _run(["optimize", XACRO, "--param", "a=0:300mm", *GRID_ARGS], capsys)
     assert status == 2
     assert "design a = 0 mm (the lower bounds of the --param ranges, which set up the search): " in err
+
+
+def test_a_zero_stroke_design_is_the_most_limited_not_unlimited(tmp_path, capsys):
+    """stroke = 0 writes the legs' <limit lower="0" upper="0"/>, the CAD exporters' spelling of "no limits": in a
+    study whose stroke argument set them, the legs are locked at their reference length, the design ranks last
+    (joint-limit cells), not as good as the longest stroke, and nothing says "treated as unlimited"; the same on
+    workers that are sent each design's URDF text (a remote cluster)."""
+    from pkm_dhj.engine import SerialEngine
+
+    path = tmp_path / "stroke.zarr"
+    argv = ["design", XACRO, "--param", "stroke=0,1mm,400mm", *GRID_ARGS, "-o", str(path), "--json"]
+    status, out, err = _run(argv, capsys)
+    assert status == 0, err
+    assert "unlimited" not in err
+    assert json.loads(out)["best"]["design"] == {"stroke": pytest.approx(0.4)}
+    ds = xr.open_zarr(path)
+    gci = ds["gci"].values
+    assert gci[0] <= gci[1] < gci[2] and gci[0] < 0.1
+    status_zero = ds["status"].sel(stroke=0.0).values
+    assert np.mean(status_zero == STATUS.index("joint-limit")) > 0.9
+    study = make_study(XACRO, ["stroke=0,1mm,400mm"], GRID)
+    assert study.locked == ("leg1_P", "leg2_P", "leg3_P")
+
+    class Remote(SerialEngine):
+        shares_files = False  # (the tasks carry each design's URDF text)
+
+    remote = design_study(study, Remote())
+    np.testing.assert_array_equal(remote["gci"].values, gci)
+
+
+def test_a_zero_range_the_design_arguments_do_not_set_stays_unlimited(tmp_path):
+    """A xacro model whose R joints carry the exporters' literal 0 0 (no limits) in every design: a study over a
+    keeps them unlimited, and says so, as a plain load does."""
+    text = Path(XACRO).read_text().replace('lower="${-tilt}" upper="${tilt}"', 'lower="0" upper="0"')
+    model = tmp_path / "open_r.urdf.xacro"
+    model.write_text(text)
+    with pytest.warns(UserWarning, match=r"joints \['leg1_R', 'leg2_R', 'leg3_R'\] .* treated as unlimited"):
+        study = make_study(str(model), ["a=200mm,300mm"], GRID)
+    assert study.locked == ()
+    lower, upper = study.mech.system("inverse").limits
+    assert np.isinf(lower[study.mech.dof_names.index("leg1_R")])
+
+
+@pytest.mark.parametrize(
+    "option, value, message",
+    [
+        ("--seed", "-1", "argument --seed: a seed is a whole number from 0 to 4294967295, got -1"),
+        ("--seed", "4294967296", "argument --seed: a seed is a whole number from 0 to 4294967295, got 4294967296"),
+        ("--tol", "-1", "argument --tol: must be a positive finite number, got -1"),
+        ("--tol", "nan", "argument --tol: must be a positive finite number, got nan"),
+        ("--tol", "0", "argument --tol: must be a positive finite number, got 0"),
+    ],
+)
+def test_optimize_refuses_a_bad_seed_or_tol(capsys, option, value, message):
+    """(scipy's differential evolution raised on a negative seed; a negative or NaN tol was taken.)"""
+    with pytest.raises(SystemExit) as info:  # (argparse's refusal: one line, status 2)
+        main(["optimize", XACRO, "--param", "a=200mm:300mm", *GRID_ARGS, option, value])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert info.value.code == 2 and len(lines) == 1 and lines[0].startswith("pkm-dhj: error: "), lines
+    assert message in lines[0]
+
+
+@pytest.mark.parametrize(
+    "keywords, message",
+    [
+        ({"seed": -1}, "the seed must be a whole number from 0 to 4294967295"),
+        ({"seed": 2**32}, "the seed must be a whole number from 0 to 4294967295"),
+        ({"seed": 1.5}, "the seed must be a whole number"),
+        ({"tol": -1.0}, "the tolerance (tol) must be a positive finite number"),
+        ({"tol": math.nan}, "the tolerance (tol) must be a positive finite number"),
+        ({"tol": math.inf}, "the tolerance (tol) must be a positive finite number"),
+    ],
+)
+def test_optimize_api_refuses_a_bad_seed_or_tol(keywords, message):
+    from pkm_dhj.optimize import optimize
+    from pkm_dhj.study import parse_range
+
+    ranges = [parse_range("a=200mm:300mm")]
+    study = make_study(XACRO, ranges, ["z=636.4mm", "theta=0", "psi=0"], maps="none")
+    with pytest.raises(pkm_dhj.OptionError) as info:
+        optimize(study, ranges, None, **keywords)
+    assert message in str(info.value)
+
+
+def test_a_motion_type_spelt_otherwise_resumes_the_store(tmp_path, capsys):
+    """Motion types are case- and order-insensitive: --motion 1t2r, then 1T2R or 2R1T, is one study (the store
+    records 1T2R); so is a store an older version wrote with the motion as given; other rows are another study."""
+    import zarr
+
+    from pkm_dhj.stores import FINGERPRINT
+
+    path = tmp_path / "motion.zarr"
+    base = ["design", XACRO, "--param", "a=0.2,0.3", *GRID_ARGS, "-o", str(path), "--merits-only", "--json"]
+    assert _run([*base, "--motion", "1t2r"], capsys)[0] == 0
+    group = zarr.open_group(str(path), mode="r+")
+    assert group.attrs[FINGERPRINT]["options"] == {"motion": "1T2R"}
+    for spelling in ("1T2R", "2r1t"):
+        status, out, err = _run([*base, "--motion", spelling], capsys)
+        assert status == 0, err
+        assert (json.loads(out)["computed"], json.loads(out)["skipped"]) == (0, 2)
+    group.attrs[FINGERPRINT] = {**group.attrs[FINGERPRINT], "options": {"motion": "1t2r"}}  # (as written before)
+    status, out, err = _run([*base, "--motion", "1T2R"], capsys)
+    assert status == 0 and json.loads(out)["skipped"] == 2, err
+    status, _, err = _run([*base, "--rows", "1,10 2,10 3,10"], capsys)
+    assert status == 2 and "holds another study (the J_pa options differ)" in err
+
+
+def test_rows_spelt_otherwise_are_one_study():
+    """Rows as one text or as a sequence, p as a text with a unit or in metres: one fingerprint."""
+    from pkm_dhj.stores import fingerprint
+
+    grid = ["z=636.4mm", "theta=0", "psi=0"]
+    one = make_study(XACRO, ["a=0.2,0.3"], grid, spec_options={"rows": "$1,20 $2,20 $3,20", "p": "250mm"})
+    two = make_study(XACRO, ["a=0.2,0.3"], grid, spec_options={"rows": ["$1,20", "$2,20", "$3,20"], "p": 0.25})
+    assert fingerprint(one, "study") == fingerprint(two, "study")
+    other = make_study(XACRO, ["a=0.2,0.3"], grid, spec_options={"rows": ["$2,20", "$1,20", "$3,20"], "p": 0.25})
+    assert fingerprint(other, "study") != fingerprint(one, "study")  # (the rows' order is J_pa's)

@@ -669,6 +669,46 @@ def test_limits_without_a_range_are_unlimited_with_a_warning(model_text, write_u
     assert lower[k] == -np.inf and upper[k] == np.inf
 
 
+def test_equal_nonzero_limits_lock_the_joint(model_text, write_urdf):
+    """lower = upper = 0.05 m is a leg locked at 5 mm, not the exporters' 0 0 (no limits): silent, the bounds hold
+    that value, and a pose that needs another leg length is past the joint's limits."""
+    limit = '<limit lower="-0.4" upper="0.4" effort="1000" velocity="1"/>'
+    path = write_urdf(
+        "locked", edit(model_text("3rps"), limit, '<limit lower="0.05" upper="0.05" effort="1000" velocity="1"/>')
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mech = pkm_dhj.load(path)
+    low, high = mech.system("inverse").limit_bounds()
+    k = mech.dof_names.index("leg1_P")
+    assert low[k] == pytest.approx(0.05, abs=2e-9) and high[k] == pytest.approx(0.05, abs=2e-9)
+    with pytest.raises(pkm_dhj.JointLimitError, match=r"'leg1_P' .* outside its URDF limits \[0.05, 0.05\] m"):
+        pkm_dhj.solve_pose(mech, z=0.6364, theta=math.radians(20), psi=math.radians(30))
+
+
+def test_zero_limits_are_locked_where_a_design_study_set_them(model_text, write_urdf):
+    """0 0 on joints a design study's arguments set (zero_range_locked: a zero stroke) locks them at 0, silently;
+    outside it, the same 0 0 stays the exporters' convention (unlimited, warned of)."""
+    from pkm_dhj.urdf_checks import zero_range_locked
+
+    text = model_text("3rps").replace('lower="-0.4" upper="0.4"', 'lower="0" upper="0"')
+    path = write_urdf("stroke0", text)
+    legs = ["leg1_P", "leg2_P", "leg3_P"]
+    with zero_range_locked(legs), warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mech = pkm_dhj.load(path)
+    low, high = mech.system("inverse").limit_bounds()
+    for name in legs:
+        k = mech.dof_names.index(name)
+        assert -2e-9 < low[k] <= 0.0 <= high[k] < 2e-9
+    assert pkm_dhj.solve_pose(mech, z=0.6364, theta=0, psi=0).dexterity().kappa == pytest.approx(1.0)
+    with pytest.raises(pkm_dhj.JointLimitError):
+        pkm_dhj.solve_pose(mech, z=0.6364, theta=math.radians(20), psi=math.radians(30))
+    with pytest.warns(UserWarning, match=r"joints \['leg1_P', 'leg2_P', 'leg3_P'\] .* treated as unlimited"):
+        lower, _ = pkm_dhj.load(path).system("inverse").limits
+    assert np.isinf(lower[mech.dof_names.index("leg1_P")])
+
+
 @pytest.mark.parametrize("lower, upper", [("-1e308", "1e308"), ("-1.7e308", "1.7e308"), ("0", "1.79769313486e308")])
 def test_limits_too_far_apart_for_a_double_are_silent(capsys, mechanisms, model_text, write_urdf, lower, upper):
     """Limits whose range overflows a double (upper - lower = inf) or whose margin does (upper + 1e-9 of the range):

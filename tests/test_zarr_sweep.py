@@ -265,3 +265,111 @@ def test_a_store_stopped_after_its_last_task_is_finished_by_a_rerun(uninterrupte
     summary = json.loads(capsys.readouterr().out)
     assert summary["computed"] == 0 and summary["skipped"] == 63
     assert main(["plot", str(path), "-o", str(tmp_path / "x.png")]) == 0
+
+
+SMALL = ["sweep", MODEL, "--grid", "z=536.4mm:736.4mm:3", "--grid", "theta=0:40deg:3", "--grid", "psi=0:360deg:4"]
+SMALL += ["--block", "4", "--no-progress"]  # 9 tasks
+
+
+def test_an_interrupt_after_the_last_task_says_a_rerun_finishes_the_store(tmp_path, capsys, monkeypatch):
+    """Ctrl-C once every task is done, before the figures of merit: the line says a rerun finishes the store (not
+    that it computes the rest), and it does, computing nothing."""
+    from pkm_dhj import stores
+
+    path = tmp_path / "last.zarr"
+
+    def interrupt(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(stores.ZarrStore, "finish", interrupt)
+    assert main([*SMALL, "-o", str(path)]) == 130
+    err = capsys.readouterr().err.strip()
+    assert err.endswith(f"{path} keeps all 9 tasks; run the same command again to finish the store"), err
+    monkeypatch.undo()
+    assert main([*SMALL, "-o", str(path), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["computed"] == 0
+    assert progress_of(path) == (9, 9)
+
+
+def test_a_full_disk_names_the_store_and_what_it_keeps(tmp_path, capsys, monkeypatch):
+    """No space left on the store's disk after 3 tasks (made so here: a full disk cannot be had): one line naming
+    the store, the finished tasks it keeps and that the same command resumes it, which it does."""
+    import errno
+
+    from pkm_dhj import stores
+
+    path = tmp_path / "full.zarr"
+    real = stores.ZarrStore.write
+    written = []
+
+    def write(self, result):
+        if len(written) == 3:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        real(self, result)
+        written.append(result)
+
+    monkeypatch.setattr(stores.ZarrStore, "write", write)
+    assert main([*SMALL, "-o", str(path)]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0] == (
+        f"pkm-dhj: error: {path}: No space left on device ([Errno 28]) while writing the store; the store keeps "
+        "the 3 finished tasks of 9: free some space and run the same command again to compute the rest"
+    )
+    monkeypatch.undo()
+    assert main([*SMALL, "-o", str(path), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert (summary["computed"], summary["skipped"]) == (6, 3)
+
+
+def test_two_runs_creating_one_store_at_once(tmp_path, capsys, monkeypatch):
+    """Another run puts its store in place as this one lays out its own: of the same study, it is resumed (this
+    run computes the tasks, the store ends whole); of another, refused saying so (not a bare 'Directory not
+    empty')."""
+    from pkm_dhj import stores
+
+    real = stores._create
+    other: dict = {}
+
+    def racing(path, variables, coords, attrs, designs, blocks):
+        theirs = {**attrs, stores.FINGERPRINT: {**attrs[stores.FINGERPRINT], **other}}
+        assert real(path, variables, coords, theirs, designs, blocks)  # (the other run's, first)
+        return real(path, variables, coords, attrs, designs, blocks)
+
+    monkeypatch.setattr(stores, "_create", racing)
+    path = tmp_path / "race.zarr"
+    assert main([*SMALL, "-o", str(path), "--json"]) == 0, capsys.readouterr().err
+    assert json.loads(capsys.readouterr().out)["computed"] == 9 and progress_of(path) == (9, 9)
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".part.zarr")]
+    other["block"] = [1, 1, 1]
+    path = tmp_path / "race2.zarr"
+    assert main([*SMALL, "-o", str(path)]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"pkm-dhj: error: {path}: another run created it at the same moment; holds another study (the block size "
+        "differs); remove it or write to another store to start a new one"
+    )
+
+
+def test_workers_are_capped_at_the_tasks_and_a_finished_store_starts_none(tmp_path, capsys, monkeypatch):
+    """--workers beyond the tasks of a Zarr sweep: a cluster of as many workers as tasks, a warning says so; one task
+    runs in this process; a finished store resumed starts nothing (the cluster is a stand-in here, which records the
+    workers asked of it: a real one is started in test_design.py)."""
+    from pkm_dhj import engine
+
+    started: list[int] = []
+
+    def cluster(workers: int):
+        started.append(workers)
+        return engine.SerialEngine()
+
+    monkeypatch.setattr(engine, "local_cluster", cluster)
+    argv = ["sweep", MODEL, "--grid", "z=0.6", "--grid", "theta=0", "--grid", "psi=0:10deg:5", "--no-progress"]
+    assert main([*argv, "-o", str(tmp_path / "one.zarr"), "--workers", "6"]) == 0
+    assert started == []
+    assert "pkm-dhj: warning: 6 workers asked for 1 task: running in this process" in capsys.readouterr().err
+    argv = ["sweep", MODEL, "--grid", "z=0.6:0.7:3", "--grid", "theta=0:10deg:3", "--grid", "psi=0:10deg:5"]
+    argv += ["--block", "15", "--no-progress", "-o", str(tmp_path / "three.zarr"), "--workers", "6"]
+    assert main(argv) == 0
+    assert started == [3]
+    assert "pkm-dhj: warning: 6 workers asked for 3 tasks: starting 3 worker processes" in capsys.readouterr().err
+    assert main([*argv, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["skipped"] == 3 and started == [3]

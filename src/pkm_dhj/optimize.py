@@ -23,6 +23,7 @@ maxima and means over a grid, not smooth functions of the design).
 from __future__ import annotations
 
 import math
+import numbers
 import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -35,6 +36,29 @@ from .study import MERITS, MemorySink, Study, design_text, merits, run
 
 OBJECTIVES = ("gci", "worst", "mean")
 FAILED = 1e6  # objective value of a design that leaves part of the workspace not ok (worst, mean)
+MAX_SEED = 2**32 - 1  # the largest seed differential evolution takes (numpy's RandomState)
+
+
+def check_search(seed, tol) -> None:
+    """Refuse a seed differential evolution would not take (a whole number from 0 to 2**32 - 1, or None, or a
+    numpy Generator or RandomState) and a tolerance that is not a positive finite number.
+
+    Raises:
+        OptionError: naming the value.
+    """
+    if seed is not None and not isinstance(seed, (np.random.Generator, np.random.RandomState)):
+        if (
+            isinstance(seed, (bool, np.bool_))
+            or not isinstance(seed, numbers.Integral)
+            or not 0 <= int(seed) <= MAX_SEED
+        ):
+            raise OptionError(f"the seed must be a whole number from 0 to {MAX_SEED} (or None), not {seed!r:.60}")
+    if (
+        isinstance(tol, (bool, np.bool_))
+        or not isinstance(tol, numbers.Real)
+        or not (math.isfinite(tol) and float(tol) > 0)
+    ):
+        raise OptionError(f"the tolerance (tol) must be a positive finite number, not {tol!r:.60}")
 
 
 def objective_value(found: Mapping[str, float], objective: str) -> float:
@@ -146,8 +170,12 @@ def optimize(
         ranges: one axis ``(low, high)`` per design argument.
         engine: where the tasks run (:mod:`pkm_dhj.engine`).
         objective: ``"gci"``, ``"worst"`` or ``"mean"``.
-        maxiter, popsize, seed, tol: those of :func:`scipy.optimize.differential_evolution`.
+        maxiter, popsize, seed, tol: those of :func:`scipy.optimize.differential_evolution` (a seed from 0 to
+            2**32 - 1, a positive finite tol).
         progress: a progress bar over the generations (default: when stderr is a terminal).
+
+    Raises:
+        OptionError: an unknown objective, a seed or tol differential evolution would not take.
     """
     from scipy.optimize import differential_evolution
 
@@ -155,6 +183,7 @@ def optimize(
 
     if objective not in OBJECTIVES:
         raise OptionError(f"objective must be one of {', '.join(OBJECTIVES)}, not '{objective}'")
+    check_search(seed, tol)
     names = [r.name for r in ranges]
     bounds = [(float(r.values[0]), float(r.values[-1])) for r in ranges]
     evaluator = _Evaluator(study, engine, names, objective)
@@ -200,4 +229,4 @@ def optimize(
     )
 
 
-__all__ = ["FAILED", "OBJECTIVES", "Generation", "Optimum", "objective_value", "optimize"]
+__all__ = ["FAILED", "MAX_SEED", "OBJECTIVES", "check_search", "Generation", "Optimum", "objective_value", "optimize"]

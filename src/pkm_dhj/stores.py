@@ -70,24 +70,51 @@ def fingerprint(study: Study, kind: str) -> dict[str, Any]:
 
     The batch size recorded is the one the tasks use (the path's default where none is given): batches set
     where continuation restarts and which cells carry a neighbour's prediction error, so the cells' last
-    digits depend on it.
+    digits depend on it.  The J_pa options are recorded in one spelling (:func:`spec_key`: ``--motion 1t2r``
+    and ``1T2R`` are one study).  The joints a zero range locks (:attr:`pkm_dhj.study.Study.locked`) are
+    recorded where there are any (an older store of such a study read them as unlimited).
     """
     from . import compiled
     from .workspace import batch_size
 
-    return _json(
-        {
-            "kind": kind,
-            "model_sha256": study.model_digest,
-            "args": {k: str(v) for k, v in study.fixed_args.items()},
-            "params": {p.name: [float(v) for v in p.values] for p in study.params},
-            "grid": {a.name: [float(v) for v in a.values] for a in study.axes},
-            "options": {k: list(v) if isinstance(v, tuple) else v for k, v in study.spec_options.items()},
-            "maps": study.maps,
-            "block": list(study.block),
-            "chunk_size": batch_size(study.chunk_size, compiled.enabled()),
-        }
-    )
+    found = {
+        "kind": kind,
+        "model_sha256": study.model_digest,
+        "args": {k: str(v) for k, v in study.fixed_args.items()},
+        "params": {p.name: [float(v) for v in p.values] for p in study.params},
+        "grid": {a.name: [float(v) for v in a.values] for a in study.axes},
+        "options": spec_key(study.spec_options),
+        "maps": study.maps,
+        "block": list(study.block),
+        "chunk_size": batch_size(study.chunk_size, compiled.enabled()),
+    }
+    if study.locked:
+        found["locked"] = list(study.locked)
+    return _json(found)
+
+
+def spec_key(options: Any) -> Any:
+    """The J_pa options (:func:`pkm_dhj.make_spec`'s keywords) in one spelling, as JSON values: a motion type in
+    its canonical name (``1t2r``, ``2R1T`` -> ``1T2R``), rows as a list of names (``"$1,20 $2,20"`` or a
+    sequence), ``p`` and ``beta`` as numbers [m, rad] (``"100mm"`` -> 0.1).  Options that do not read are left
+    as they are (refused where the spec is made)."""
+    if not isinstance(options, dict):
+        return options
+    from .analysis import _given_forms
+    from .homogeneous import canonical_motion
+
+    out = {k: list(v) if isinstance(v, tuple) else v for k, v in options.items()}
+    try:
+        motion = out.get("motion")
+        if isinstance(motion, str):
+            out["motion"] = canonical_motion(motion)
+        rows, p, beta = _given_forms(out.get("rows"), out.get("p"), out.get("beta"))
+    except (OptionError, TypeError, ValueError):
+        return out
+    for key, value in (("rows", rows), ("p", p), ("beta", beta)):
+        if out.get(key) is not None:
+            out[key] = list(value) if isinstance(value, tuple) else value
+    return out
 
 
 def recorded_chunk(path: str | os.PathLike) -> int | None:
@@ -125,7 +152,17 @@ class ZarrStore:
             _check_same(self.path, want)
         else:
             _check_room(self.path, study, self.variables)
-            _create(self.path, self.variables, coords, {**attrs, FINGERPRINT: want}, study.n_designs, study.n_blocks)
+            self.fresh = _create(
+                self.path, self.variables, coords, {**attrs, FINGERPRINT: want}, study.n_designs, study.n_blocks
+            )
+            if not self.fresh:  # another run created it as this one was laying it out: resumed, if the same study
+                try:
+                    _check_same(self.path, want)
+                except SweepFileError as exc:
+                    reason = str(exc).removeprefix(f"{self.path}: ")
+                    raise SweepFileError(
+                        f"another run created it at the same moment; {reason}", str(self.path)
+                    ) from None
         group: Any = zarr.open_group(str(self.path), mode="r+")
         self.arrays: dict[str, Any] = {name: group[name] for name, v in self.variables.items() if v.per_task}
         self.records: Any = group[f"{PROGRESS}/{RECORDS}"]
@@ -181,12 +218,14 @@ def _check_room(path: Path, study: Study, variables: dict[str, Variable]) -> Non
 
 def _check_same(path: Path, want: dict) -> None:
     """Refuse a store of another study (one line naming what differs) or a folder that is not a store."""
-    have = read_fingerprint(path)
+    have = dict(read_fingerprint(path))
+    if "options" in have:  # (an older store recorded the options as given: --motion 1t2r)
+        have["options"] = _json(spec_key(have["options"]))
     # (the order of the grid's axes and of the design arguments lays out the maps: a dict's == ignores it)
     reordered = [k for k in ("grid", "params") if _names(have.get(k)) != _names(want.get(k))]
     if have == want and not reordered:
         return
-    differs = [k for k in want if not _same_entry(k, have.get(k), want[k])]
+    differs = [k for k in [*want, *(k for k in have if k not in want)] if not _same_entry(k, have.get(k), want.get(k))]
     if not differs and not reordered and have.keys() == want.keys():
         return
     for k in reordered:  # (the same names in another order: said so, with both orders)
@@ -205,6 +244,8 @@ def _check_same(path: Path, want: dict) -> None:
         "maps": "what is kept differs (--merits-only)",
         "block": "the block size differs",
         "chunk_size": "the batch size (--chunk) differs",
+        "locked": "the joints locked where a design gives them no range differ (a store written before such "
+        "joints were locked, not unlimited)",
         "grid order": "the grid's axes are in another order (recorded "
         f"{' '.join(_names(have.get('grid')))}, given {' '.join(_names(want.get('grid')))})",
         "params order": "the design arguments are in another order (recorded "
@@ -269,8 +310,10 @@ def read_fingerprint(path: str | os.PathLike, output: bool = True) -> dict:
     return value
 
 
-def _create(path: Path, variables: dict[str, Variable], coords: dict, attrs: dict, designs: int, blocks: int) -> None:
-    """Write an empty store (coordinates, arrays, records) in a temporary folder, then rename it into place."""
+def _create(path: Path, variables: dict[str, Variable], coords: dict, attrs: dict, designs: int, blocks: int) -> bool:
+    """Write an empty store (coordinates, arrays, records) in a temporary folder, then rename it into place;
+    whether it was (False: another run, started at the same moment, put its own store there first, which is left
+    as it is: the caller resumes it, or refuses it when it holds another study)."""
     import xarray as xr
     import zarr
 
@@ -292,10 +335,17 @@ def _create(path: Path, variables: dict[str, Variable], coords: dict, attrs: dic
         progress.create_array(
             RECORDS, shape=(designs, blocks, len(SUMS)), chunks=(1, 1, len(SUMS)), dtype="float64", fill_value=np.nan
         )
-        os.rename(temporary, path)
+        try:
+            os.rename(temporary, path)
+        except OSError:
+            if not os.path.lexists(path):  # (not a race: the folder cannot be renamed)
+                raise
+            shutil.rmtree(temporary, ignore_errors=True)
+            return False
     except BaseException:
         shutil.rmtree(temporary, ignore_errors=True)
         raise
+    return True
 
 
 def progress_of(path: str | os.PathLike) -> tuple[int, int]:

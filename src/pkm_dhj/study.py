@@ -227,6 +227,9 @@ class Study:
         block: the block (chunk) shape over the workspace grid.
         chunk_size: poses solved in one batch inside a block (None: the solver path's default,
             :func:`pkm_dhj.workspace.batch_size`).
+        locked: the joints whose ``<limit>`` the design arguments set (:func:`design_limited_joints`): at a
+            design that gives one of them lower = upper = 0 (a zero stroke) it is locked at 0, not unlimited
+            as a CAD export's ``0 0`` would be.
     """
 
     mech: Mechanism
@@ -237,6 +240,7 @@ class Study:
     maps: str = "kappa"
     block: tuple[int, ...] = ()
     chunk_size: int | None = None
+    locked: tuple[str, ...] = ()
 
     @property
     def model_digest(self) -> str:
@@ -327,7 +331,9 @@ class Study:
             text = self.urdf(design) if ship_text or not design else None
             for b in todo:
                 axes = self.block_axes(b)
-                yield BlockJob(d, b, self.mech.source, text, args, options, spec, axes, self.chunk_size, self.maps)
+                yield BlockJob(
+                    d, b, self.mech.source, text, args, options, spec, axes, self.chunk_size, self.maps, self.locked
+                )
 
 
 def _hashable(options: Mapping[str, Any]) -> dict[str, Any]:
@@ -367,6 +373,7 @@ def make_study(
     from .analysis import make_spec
     from .grid import check_axes, parse_axis
     from .model import load
+    from .urdf_checks import zero_range_locked
 
     design_axes = tuple(parse_param(p) if isinstance(p, str) else p for p in params)
     axes = tuple(parse_axis(a) if isinstance(a, str) else a for a in grid)
@@ -376,8 +383,10 @@ def make_study(
     if int(block_poses) < 1 or (chunk_size is not None and int(chunk_size) < 1):
         raise OptionError(f"poses per task and per batch must be positive, got {block_poses} and {chunk_size}")
     first = {p.name: float(p.values[0]) for p in design_axes}
+    locked = design_limited_joints(str(model), fixed, design_axes) if design_axes else ()
     try:
-        mech = load(model, args={**fixed, **first} or None, **dict(load_options or {}))
+        with zero_range_locked(locked):
+            mech = load(model, args={**fixed, **first} or None, **dict(load_options or {}))
     except ModelError as exc:
         if design_axes:  # (the message says which design: the first of the grid)
             units = {p.name: p.unit for p in design_axes}
@@ -396,6 +405,7 @@ def make_study(
         maps,
         block_shape(shape, int(block_poses)),
         None if chunk_size is None else int(chunk_size),
+        locked,
     )
     tasks = study.n_designs * study.n_blocks
     if tasks > MAX_TASKS:
@@ -404,6 +414,47 @@ def make_study(
             f"{int(block_poses):,} poses, more than {MAX_TASKS:,}; use a smaller grid (or a larger --block)"
         )
     return study
+
+
+def design_limited_joints(model: str, fixed: Mapping[str, Any], params: Sequence[DesignAxis]) -> tuple[str, ...]:
+    """The joints whose ``<limit>`` the design arguments set: those whose lower or upper differs between the model
+    expanded at the first design of the grid, at the last one and at the file's defaults (a range the arguments
+    give no value within is left out, as a reference that does not expand).
+
+    Where a design gives one of these joints lower = upper = 0 (``lower="${-stroke}" upper="${stroke}"`` at a
+    zero stroke), the study locks it there (:func:`pkm_dhj.urdf_checks.zero_range_locked`), and the design comes
+    out as the most limited, not as unlimited as the CAD exporters' ``0 0`` (no limits) would read it; a
+    ``0 0`` the arguments do not change stays the exporters' convention.
+    """
+    from lxml import etree
+
+    from .urdf_checks import joint_limit_texts
+    from .xacro_models import expand
+
+    first = {p.name: float(p.values[0]) for p in params}
+    last = {p.name: float(p.values[-1]) for p in params}
+    found: list[dict[str, tuple[str | None, str | None]]] = []
+    for design in (first, last, {}):
+        try:
+            root = etree.fromstring(expand(model, {**fixed, **design}).encode("utf-8"))
+        except Exception:  # (a design that does not expand or parse: refused, naming it, where it is loaded)
+            continue
+        found.append(joint_limit_texts(root))
+    if len(found) < 2:
+        return ()
+    names = [n for n in found[0] if all(n in f for f in found[1:])]
+    return tuple(n for n in names if any(_limit_values(f[n]) != _limit_values(found[0][n]) for f in found[1:]))
+
+
+def _limit_values(texts: tuple[str | None, str | None]) -> tuple:
+    """A ``<limit>``'s lower and upper as numbers where they read as one (``0.4`` and ``0.40`` are the same)."""
+    out: list[Any] = []
+    for text in texts:
+        try:
+            out.append(float(text) if text is not None else None)
+        except ValueError:
+            out.append(text)
+    return tuple(out)
 
 
 # ----- the tasks ---------------------------------------------------------------------
@@ -423,6 +474,7 @@ class BlockJob:
     axes: tuple[Axis, ...]
     chunk_size: int | None
     maps: str
+    locked: tuple[str, ...] = ()  # the joints a zero range locks (:attr:`Study.locked`)
 
     @property
     def poses(self) -> int:
@@ -454,7 +506,7 @@ def compute_block(job: BlockJob) -> BlockResult:
     start = time.perf_counter()
     shape = tuple(len(a.values) for a in job.axes)
     try:
-        mech, spec = _mechanism(job.source, job.urdf, job.args, job.load_options, job.spec_options)
+        mech, spec = _mechanism(job.source, job.urdf, job.args, job.load_options, job.spec_options, job.locked)
     except PkmError as exc:  # (its cells unreachable, kappa NaN; the other maps keep their NaN fill)
         failed = {"kappa": np.full(shape, np.nan), "status": np.full(shape, STATUS.index("unreachable"), np.int8)}
         sums = block_sums(failed["kappa"], failed["status"])
@@ -477,14 +529,17 @@ def _kept(maps: str) -> tuple[str, ...]:
 
 @functools.lru_cache(maxsize=8)
 def _mechanism(
-    source: str, urdf: str | None, args: tuple, load_options: tuple, spec_options: tuple
+    source: str, urdf: str | None, args: tuple, load_options: tuple, spec_options: tuple, locked: tuple = ()
 ) -> tuple[Mechanism, DhjSpec]:
-    """A design loaded once per worker process, with its J_pa settings (the blocks of a design share it)."""
+    """A design loaded once per worker process, with its J_pa settings (the blocks of a design share it);
+    ``locked``: the joints a zero range locks (:attr:`Study.locked`)."""
     from .analysis import make_spec
     from .model import reload
+    from .urdf_checks import zero_range_locked
     from .xacro_models import expand
 
-    mech = reload(expand(source, dict(args)) if urdf is None else urdf, source, **dict(load_options))
+    with zero_range_locked(locked):
+        mech = reload(expand(source, dict(args)) if urdf is None else urdf, source, **dict(load_options))
     return mech, make_spec(mech, **dict(spec_options))
 
 
@@ -811,6 +866,7 @@ __all__ = [
     "block_sums",
     "check_params",
     "compute_block",
+    "design_limited_joints",
     "design_study",
     "design_text",
     "designs_of",

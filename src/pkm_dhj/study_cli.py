@@ -8,6 +8,9 @@ of ``--workers`` / ``--scheduler`` (:mod:`pkm_dhj.engine`).
 
 from __future__ import annotations
 
+import argparse
+import errno
+import math
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -16,6 +19,7 @@ import numpy as np
 
 from .cli_inputs import json_text, plural, positive_int
 from .errors import OptionError
+from .optimize import MAX_SEED
 from .study import BLOCK_POSES, FIRST_DESIGN, MERITS, Study, best_design, design_text, merits, status_counts
 
 
@@ -46,6 +50,28 @@ def run_options(p) -> None:
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
 
 
+def seed_number(text: str) -> int:
+    """``--seed``: a whole number from 0 to 2**32 - 1 (what differential evolution takes as a seed)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a seed is a whole number from 0 to {MAX_SEED}, got '{text}'") from None
+    if not 0 <= value <= MAX_SEED:
+        raise argparse.ArgumentTypeError(f"a seed is a whole number from 0 to {MAX_SEED}, got {text}")
+    return value
+
+
+def positive_number(text: str) -> float:
+    """``--tol``: a finite number above 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a positive number, got '{text}'") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text}")
+    return value
+
+
 def add_parsers(sub, model_arg: Callable, dhj_args: Callable) -> None:
     """The ``design`` and ``optimize`` subcommands."""
 
@@ -73,8 +99,10 @@ def add_parsers(sub, model_arg: Callable, dhj_args: Callable) -> None:
     p.add_argument("--write-best", metavar="FILE.urdf", help="write the best design's expanded model (URDF)")
     p.add_argument("--maxiter", type=positive_int, default=30, help="generations at most (default 30)")
     p.add_argument("--popsize", type=positive_int, default=10, help="population size per design argument")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.add_argument("--tol", type=float, default=0.01, help="relative convergence tolerance (default 0.01)")
+    p.add_argument("--seed", type=seed_number, default=0, help=f"random seed, 0 to {MAX_SEED} (default 0)")
+    p.add_argument(
+        "--tol", type=positive_number, default=0.01, help="relative convergence tolerance, above 0 (default 0.01)"
+    )
 
 
 # ----- building a study from the command line ----------------------------------------------
@@ -127,16 +155,31 @@ def _run_to_store(args, study: Study, kind: str) -> tuple[Any, Any]:
     return count, store
 
 
-def _interrupted(path: str, status: int, what: str) -> int:
-    """The one line of an interrupted study (what the store keeps, read back from it: a task written as the signal
-    came may land after it, the Zarr library writing from a thread of its own), and the exit status."""
-    from .stores import progress_of
+def _state(path: str) -> tuple[int, int, bool] | None:
+    """Tasks done and in all of a store, and whether it is finished (its figures of merit written), read back from
+    it (a task written as the command stopped may land after it, the Zarr library writing from a thread of its
+    own); None where there is no store."""
+    from .stores import _consolidated, progress_of
 
     try:
         done, total = progress_of(path)
-        kept = f"{path} keeps {done} of {total} tasks; run the same command again to compute the rest"
     except Exception:
+        return None
+    return done, total, _consolidated(path)
+
+
+def _interrupted(path: str, status: int, what: str) -> int:
+    """The one line of an interrupted study (what the store keeps, and what to do: run the same command again to
+    compute the rest, or only to finish the store when every task is done), and the exit status."""
+    state = _state(path)
+    if state is None:
         kept = f"{path} was not created"
+    elif state[0] < state[1]:
+        kept = f"{path} keeps {state[0]} of {state[1]} tasks; run the same command again to compute the rest"
+    elif not state[2]:
+        kept = f"{path} keeps all {state[1]} tasks; run the same command again to finish the store"
+    else:
+        kept = f"{path} is finished"
     print(f"pkm-dhj: {what}; {kept}", file=sys.stderr)
     # the store's writes are whole (signals are held while a task is written), but the Zarr library's event loop
     # may still hold tasks of its own when the process ends: asyncio's "Task was destroyed" lines would follow
@@ -147,8 +190,32 @@ def _interrupted(path: str, status: int, what: str) -> int:
     return status
 
 
+DISK_FULL = (errno.ENOSPC, errno.EDQUOT)  # a write refused for want of room: the store keeps the tasks done
+
+
+def _disk_full(path: str, exc: OSError):
+    """The error of a store whose disk filled up: naming the store, the tasks it keeps, how to resume."""
+    from .errors import SweepFileError
+
+    why = f"{exc.strerror or exc} ([Errno {exc.errno}])"
+    state = _state(path)
+    if state is None:
+        kept = "the store was not created; free some space and run the same command again"
+    elif state[0] < state[1]:
+        kept = (
+            f"the store keeps the {state[0]} finished tasks of {state[1]}: free some space and run the same "
+            "command again to compute the rest"
+        )
+    elif not state[2]:
+        kept = f"the store keeps all {state[1]} tasks: free some space and run the same command again to finish it"
+    else:
+        kept = "the store is finished"
+    return SweepFileError(f"{why} while writing the store; {kept}", path)
+
+
 def _guarded(path: str, body: Callable[[], int]) -> int:
-    """``body()``, with Ctrl-C and SIGTERM reported as what the store keeps (status 130 and 143)."""
+    """``body()``, with Ctrl-C and SIGTERM reported as what the store keeps (status 130 and 143), and a full disk as
+    an error naming the store and what it keeps (:class:`~pkm_dhj.errors.SweepFileError`, status 2)."""
     from .cli import Terminated
 
     try:
@@ -157,6 +224,10 @@ def _guarded(path: str, body: Callable[[], int]) -> int:
         return _interrupted(path, 130, "interrupted")
     except Terminated:
         return _interrupted(path, 143, "terminated")
+    except OSError as exc:
+        if exc.errno not in DISK_FULL:
+            raise
+        raise _disk_full(path, exc) from None
 
 
 # ----- design ----------------------------------------------------------------------------------

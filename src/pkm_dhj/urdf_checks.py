@@ -5,6 +5,7 @@ tree of named links, sane joints (limits, axes), a bounded depth, and urdfdom's 
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import math
 import os
 import re
@@ -23,6 +24,41 @@ MAX_MODEL_BYTES = 64 * 2**20  # a model file larger than this is refused
 MAX_TREE_DEPTH = 500  # joints from the base link to the farthest link (Pinocchio's parser recurses, and crashes
 #                       on chains of a few thousand)
 MIN_AXIS_NORM = 1e-9  # a joint or closure axis shorter than this is refused as zero; others are normalised
+
+# the joints whose <limit> a design study's arguments set (:func:`zero_range_locked`)
+_LOCKED_AT_ZERO: contextvars.ContextVar[frozenset[str]] = contextvars.ContextVar("locked_at_zero", default=frozenset())
+
+
+@contextlib.contextmanager
+def zero_range_locked(names):
+    """Inside the block, the joints ``names`` with a ``<limit>`` of lower = upper = 0 (or neither given) are locked
+    at 0, not unlimited: a design study's joints whose limits its design arguments set, at a design that gives them
+    no range (a zero stroke), where the CAD exporters' convention (0 0: no limits) would read the design as the
+    least limited of all."""
+    token = _LOCKED_AT_ZERO.set(frozenset(names))
+    try:
+        yield
+    finally:
+        _LOCKED_AT_ZERO.reset(token)
+
+
+def joint_limit_texts(root) -> dict[str, tuple[str | None, str | None]]:
+    """The ``lower`` and ``upper`` attributes of each one-DOF joint's ``<limit>`` (None where not given), by joint
+    name: what :func:`zero_range_locked` compares between designs."""
+    out: dict[str, tuple[str | None, str | None]] = {}
+    for joint in root.findall("joint"):
+        if joint.get("type") in ("revolute", "prismatic"):
+            limit = joint.find("limit")
+            out[str(joint.get("name"))] = (None, None) if limit is None else (limit.get("lower"), limit.get("upper"))
+    return out
+
+
+def _lock(limit, value: float) -> None:
+    """Give a ``<limit>`` of lower = upper = ``value`` the least range Pinocchio's limits hold (the solver reads a
+    joint whose limits are equal as unlimited; its tests widen the limits by 1e-9 against round-off anyway)."""
+    upper = value + abs(value) * 1e-15 if value != 0.0 else 1e-300
+    limit.set("lower", repr(float(value)))
+    limit.set("upper", repr(float(upper)))
 
 
 def _text_of(xml, source: str) -> str:
@@ -306,10 +342,13 @@ def _numbers(text: str | None) -> list[float] | None:
 def _check_joints(root, source: str) -> None:
     """What Pinocchio accepts but would compute wrongly: zero or non-finite axes, reversed limits.
 
-    Mimic joints are checked once the platform is known (``model._Builder.check_mimic_joints``).  Warns of
-    joints whose ``<limit>`` gives no range (no lower and upper, or equal ones: urdfdom reads [0, 0], as some CAD
-    exports write it), which are treated as unlimited."""
+    Mimic joints are checked once the platform is known (``model._Builder.check_mimic_joints``).  A joint whose
+    ``<limit>`` has equal nonzero lower and upper is locked at that value.  Warns of joints whose ``<limit>`` gives no
+    range at all (lower = upper = 0, or neither given: urdfdom reads [0, 0], as some CAD exports write it for a
+    joint without limits), which are treated as unlimited, unless they are among the joints
+    :func:`zero_range_locked` locks (a design study's, whose limits a design argument set to 0): locked at 0."""
     no_range = []
+    locked = _LOCKED_AT_ZERO.get()
     for joint in root.findall("joint"):
         name, kind = joint.get("name"), joint.get("type")
         where = describe(joint)
@@ -335,11 +374,16 @@ def _check_joints(root, source: str) -> None:
                     source,
                     where,
                 )
-            if (lower or [0.0])[0] == (upper or [0.0])[0]:
+            low, high = (lower or [0.0])[0], (upper or [0.0])[0]
+            one_each = all(v is None or len(v) == 1 for v in (lower, upper))  # (else urdfdom says what is wrong)
+            if low == high and one_each and math.isfinite(low) and (low != 0.0 or name in locked):  # locked there
+                _lock(limit, low)
+            elif low == high:
                 no_range.append(name)
     if no_range:
         warnings.warn(
-            f"{source}: joints {no_range} have a <limit> without a range (lower = upper, or not given: read as 0): "
-            "they are treated as unlimited; give lower and upper to limit them",
+            f"{source}: joints {no_range} have a <limit> without a range (lower = upper = 0, or not given: read as "
+            "0, as CAD exports write it for a joint without limits): they are treated as unlimited; give lower and "
+            "upper to limit them (equal nonzero ones lock the joint)",
             stacklevel=4,
         )
