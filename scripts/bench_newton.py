@@ -6,8 +6,9 @@ turn ``--rounds`` times (so that a drift of the machine hits them alike):
 * ``refine``: Newton goes on below the accepted residual while it halves it,
   to ``solve.REFINE`` times it (the default), or stops at the first residual
   below the tolerance (``REFINE = 1``, the rule before);
-* ``carry``: each cell starts from its prediction moved by the prediction error
-  of the cell before it on its grid line (the default), or from its prediction.
+* ``carry``: each cell starts from its prediction moved by its neighbours' prediction
+  errors (the two cells before it on its grid line, extrapolated; a line's first cell
+  the previous line's first: the default), or from its prediction.
 
 The grids are those of ``scripts/bench_sweep.py`` (Fig. 4 of the 3-RPS, the
 Stewart's and the Delta's).  Compiled path only (the numpy path carries no
@@ -36,8 +37,8 @@ def variants(mech, grid, repeat: int, rounds: int) -> dict[tuple[bool, bool], fl
 
     solve_cells = _Sweeper.solve_cells
 
-    def without_carry(self, cells, start, cold=None, line=1):
-        return solve_cells(self, cells, start, cold, 1)
+    def without_carry(self, cells, start, cold=None, lines=(1, 1)):
+        return solve_cells(self, cells, start, cold, (1, 1))
 
     best: dict[tuple[bool, bool], float] = {}
     try:

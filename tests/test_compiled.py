@@ -151,16 +151,17 @@ def test_sweeps_run_the_compiled_batches(mechanisms, monkeypatch):
 
 @pytest.mark.parametrize("name", ["3rps", "stewart", "delta", "3rrr", "spm"])
 def test_carried_prediction_errors_leave_a_sweep_unchanged(mechanisms, name, monkeypatch):
-    """A sweep past the workspace whose poses start from their predictions moved by their line neighbours'
-    prediction errors (the default) has the statuses, kappa, joints and poses of the same sweep without."""
+    """A sweep past the workspace whose poses start from their predictions moved by their neighbours' prediction
+    errors (the default: along grid lines and from line start to line start) has the statuses, kappa, joints and
+    poses of the same sweep without."""
     from pkm_dhj.workspace import _Sweeper
 
     mech = mechanisms[name]
     carried = sweep(mech, GRIDS[name], progress=False)
     solve_cells = _Sweeper.solve_cells
 
-    def without(self, cells, start, cold=None, line=1):
-        return solve_cells(self, cells, start, cold, 1)
+    def without(self, cells, start, cold=None, lines=(1, 1)):
+        return solve_cells(self, cells, start, cold, (1, 1))  # (every cell a plane's first: nothing carried)
 
     monkeypatch.setattr(_Sweeper, "solve_cells", without)
     plain = sweep(mech, GRIDS[name], progress=False)
@@ -554,3 +555,18 @@ def test_the_compile_command_announces_a_compilation_once(capsys, monkeypatch, t
     assert both.count("compiling the kernels") == 1, both
     assert both.count("compiled the kernels in") == 1, both
     assert (tmp_path / "pkm_dhj-kernels-test.ready").is_file()
+
+
+def test_carry_codes_follow_the_grid_lines():
+    """Cells in C order on lines of 3 cells, 2 lines to a plane: each line's next cells continue it, the first cell
+    of a plane's second line starts from the first line's first, each plane's first line from none."""
+    from pkm_dhj.compiled.pose import CONTINUES, FIRST_START, STARTS
+    from pkm_dhj.compiled.sweeps import WarmBatches
+
+    codes = WarmBatches.carry_codes(12, (3, 2))
+    first, start, on = FIRST_START, STARTS, CONTINUES
+    assert codes.dtype == np.int8
+    assert codes.tolist() == [first, on, on, start, on, on, first, on, on, start, on, on]
+    assert WarmBatches.carry_codes(4, (1, 1)).tolist() == [first] * 4  # (lines of one cell, planes of one line)
+    assert WarmBatches.carry_codes(4, (1, 4)).tolist() == [first, start, start, start]
+

@@ -107,7 +107,13 @@ class _Sweeper:
             values[:, self.mech.task.index(name)] = axis_values[idx]
         return values
 
-    def solve_cells(self, cells: np.ndarray, start: PoseState | None, cold: np.ndarray | None = None, line: int = 1):
+    def solve_cells(
+        self,
+        cells: np.ndarray,
+        start: PoseState | None,
+        cold: np.ndarray | None = None,
+        lines: tuple[int, int] = (1, 1),
+    ):
         """Solve the given flat cells from ``start``; ``cold`` cells (or all, without start) from q = 0.
 
         Without ``start``, on a grid, the cells are a line (a sweep's first): on the compiled path its first
@@ -115,13 +121,14 @@ class _Sweeper:
         the joints' limits allow, ``compiled.sweeps.walkable``); the poses of a list (``sweep_poses``) need not
         be neighbours, each from q = 0.
 
-        ``start``: the caller's own poses (solved in place where one batch takes them all); ``line``: the
-        cells run along grid lines of this many cells (consecutive cells of a line are neighbours: the
-        compiled path carries a prediction's error over to the next cell of its line).
+        ``start``: the caller's own poses (solved in place where one batch takes them all); ``lines``: the
+        cells run along grid lines of ``lines[0]`` cells, ``lines[1]`` lines to a plane (consecutive cells of a
+        line are neighbours, and so are the first cells of consecutive lines of a plane: the compiled path
+        carries predictions' errors over to the next cell, ``compiled.sweeps.carry_codes``).
         Returns the solved states and which of them are valid starting points.
         """
         states, valid = [], []
-        carry = np.arange(len(cells)) % max(int(line), 1) != 0
+        carry = None if self.warm is None else self.warm.carry_codes(len(cells), lines)
         for lo in range(0, len(cells), self.chunk_size):
             part = slice(lo, lo + self.chunk_size)
             n = len(cells[part])
@@ -133,14 +140,14 @@ class _Sweeper:
                 else:
                     guess = start if n == len(cells) else start.take(part)
                     cold_part = np.zeros(n, bool) if cold is None else cold[part]
-                st, ok = self._solve(cells[part], guess, cold_part, carry[part])
+                st, ok = self._solve(cells[part], guess, cold_part, None if carry is None else carry[part])
             states.append(st)
             valid.append(ok)
             if self.progress is not None:
                 self.progress.update(n)
         return PoseState.concatenate(states), np.concatenate(valid)
 
-    def _solve(self, cells: np.ndarray, guess: PoseState, cold: np.ndarray, carry: np.ndarray):
+    def _solve(self, cells: np.ndarray, guess: PoseState, cold: np.ndarray, carry: np.ndarray | None):
         if self.warm is not None and not cold.all():
             return self.warm.solve(cells, guess, cold, carry)
         values = self.task_values(cells)
@@ -224,8 +231,8 @@ class _Sweeper:
         history = [first]  # the last four solved slices with their validity, oldest first
         for k in range(1, cells.shape[0]):
             guess, cold_k = _extrapolate(history, self.sys) if self.warm is None else self.warm.extrapolate(history)
-            line = cells.shape[-1]  # (the lines of a slice run along its last axis)
-            history = history[-3:] + [self.solve_cells(cells[k].ravel(), guess, cold_k, line)]
+            lines = (cells.shape[-1], cells.shape[-2] if cells.ndim > 2 else 1)  # (a slice's lines: its last axis)
+            history = history[-3:] + [self.solve_cells(cells[k].ravel(), guess, cold_k, lines)]
             if collect:
                 kept.append(history[-1])
         if not collect:

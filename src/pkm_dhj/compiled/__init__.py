@@ -252,7 +252,7 @@ def continue_from(
         cache["step tol"],
         float(sys.stall_tol),
         REFINE,
-        np.zeros(0, np.bool_),
+        np.zeros(0, np.int8),
         out,
     )
     _write_back(state, arrays)

@@ -43,9 +43,13 @@ ROT_NONE, ROT_FULL, ROT_AXIS, ROT_NORMAL = 0, 1, 2, 3
 # factor kinds of the Newton step
 # (NORMAL and MINNORM: Cholesky factors of the damped Gram matrix; the _LU kinds: its LU, where Cholesky failed)
 SQUARE, NORMAL, MINNORM, BLOCK, NORMAL_LU, MINNORM_LU = 0, 1, 2, 3, 4, 5
-# a sweep's pose starts from its prediction moved by its neighbour's prediction error where that error moves no
+# a sweep's pose starts from its prediction moved by its neighbours' prediction errors where that move shifts no
 # unknown by more than this many Newton step limits (:func:`continuation`)
 CARRY_LIMIT = 0.5
+# how a sweep's pose takes its neighbours' prediction errors (:func:`continuation`'s ``carry`` codes): not at all
+# (a cell solved from q = 0: its error is not carried either, and the chains end at it), as the next cell of a
+# grid line, as a line's first cell next to the previous line's first, or as a line's first cell without one
+NO_CARRY, CONTINUES, STARTS, FIRST_START = 0, 1, 2, 3
 
 
 TRIG_STEP = 2.0**-5  # (rad) the series of sin_cos: truncated below 1e-21
@@ -852,7 +856,7 @@ def newton(t, state, tol, stall_tol, refine, max_iter, out) -> int:
     index of the worst equation, converged (``done``) and ``flipped`` flags.
     """
     none = np.zeros((0, 3, 4))
-    return newton_batch(byref(t), state, np.zeros(0, np.bool_), none, (tol, stall_tol, refine), max_iter, out)
+    return newton_batch(byref(t), state, np.zeros(0, np.int8), none, (tol, stall_tol, refine), max_iter, out)
 
 
 @njit(**ALLOC)
@@ -865,7 +869,7 @@ def newton_batch(t, state, carry, angle_trig, tols, max_iter, out) -> int:
     base = base_kind(t)
     work = make_work(t.n_unknowns, t.parent.shape[0])
     one = make_newton_scratch(t, base)
-    shift = np.empty((2, t.n_unknowns))
+    shift = np.empty((6, t.n_unknowns))
     w, s1 = byref(work), byref(one)
     loop_state, loop_out = unowned(state), unowned(out)
     iterations = newton_loop(
@@ -882,8 +886,9 @@ NewtonScratch = namedtuple("NewtonScratch", "r J A piv Ab pivb step y")
 def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s1, carry, angle_trig, shift) -> int:
     """The iterations of :func:`newton` over the batch, pose by pose (no allocation, no reference counting);
     ``s1``: one pose's :data:`NewtonScratch`, ``base``: the factor kind of the system; ``carry`` (n,) or empty:
-    see :func:`continuation`; ``shift`` (2, n_unknowns): work space (a pose's predicted unknowns and its
-    prediction error).  Returns the most iterations a pose made.
+    see :func:`continuation`; ``shift`` (6, n_unknowns): work space (a pose's predicted unknowns, its
+    prediction error, the errors of the two cells before it on its line and of the previous line's first cell,
+    the move of its start).  Returns the most iterations a pose made.
 
     Every decision is the pose's own (its convergence, its chord steps), so that a pose's iterations do not
     depend on the others of its batch; a pose's residuals and factors stay in ``s1`` (in cache)."""
@@ -902,20 +907,43 @@ def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s1, ca
         return 0
     iterations = 1
     carrying = carry.shape[0] > 0
-    predicted, error = shift[0], shift[1]
-    carried = False  # whether ``error`` holds the previous pose's prediction error, small enough to carry
+    predicted, error, before, before2, first, move = shift[0], shift[1], shift[2], shift[3], shift[4], shift[5]
+    on_line = 0  # how many cells before this one on its grid line have their prediction errors in before, before2
+    has_first = False  # whether ``first`` holds the prediction error of the previous line's first cell
     for i in range(n):
         start_trig(w.trig, angle_trig, i)
+        code = carry[i] if carrying else NO_CARRY
         if carrying:
             read_unknowns(t, theta[i], p_s[i], angles[i], predicted)
-            if carried and carry[i]:
-                update(t, theta[i], R_s[i], p_s[i], angles[i], error, w)
+            if code == CONTINUES and on_line == 2 and extrapolated_error(before, before2, t.clamp, move):
+                update(t, theta[i], R_s[i], p_s[i], angles[i], move, w)
+            elif code == CONTINUES and on_line > 0:
+                update(t, theta[i], R_s[i], p_s[i], angles[i], before, w)
+            elif code == STARTS and has_first:
+                update(t, theta[i], R_s[i], p_s[i], angles[i], first, w)
         stop, ok, turned, e, at = newton_pose(
             t, theta[i], R_s[i], p_s[i], angles[i], fkR[i], fkp[i], fkax[i], s1, tol, stall_tol, refine, max_iter,
             base, w,
         )  # fmt: skip
         if carrying:  # (a pose turned half a turn, a spurious solution, or not solved, has no error to carry)
-            carried = ok and not turned and prediction_error(t, theta[i], p_s[i], angles[i], predicted, error)
+            measured = (
+                code != NO_CARRY
+                and ok
+                and not turned
+                and prediction_error(t, theta[i], p_s[i], angles[i], predicted, error)
+            )
+            if code != CONTINUES:  # (a line's first cell, or one solved from q = 0: the chains start again)
+                on_line = 0
+                has_first = measured
+            for k in range(error.shape[0] if measured else 0):  # (the errors moved along: no array copies)
+                if code != CONTINUES:
+                    first[k] = error[k]
+                before2[k] = before[k]
+                before[k] = error[k]
+            if measured:
+                on_line = min(on_line + 1, 2)
+            else:
+                on_line = 0
         residual[i] = e
         worst[i] = at
         done[i] = ok and not turned
@@ -973,6 +1001,19 @@ def prediction_error(t, theta, p_state, angles, predicted, error) -> bool:
     for k in range(error.shape[0]):
         error[k] -= predicted[k]
         if not abs(error[k]) <= CARRY_LIMIT * clamp[k]:
+            small = False
+    return small
+
+
+@njit(**JIT)
+def extrapolated_error(before, before2, clamp, out) -> bool:
+    """The prediction error of a grid line's next cell extrapolated from its two previous cells' (``before``, then
+    ``before2`` further back), ``2 before - before2``, into ``out``; whether every entry is within
+    :data:`CARRY_LIMIT` step limits (else the last error alone is carried)."""
+    small = True
+    for k in range(out.shape[0]):
+        out[k] = 2.0 * before[k] - before2[k]
+        if not abs(out[k]) <= CARRY_LIMIT * clamp[k]:
             small = False
     return small
 
@@ -1079,13 +1120,17 @@ def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, refine
     iterations, the last to ``tol`` (and ``refine``, see :func:`converged`) in at most 40.  ``state`` and ``out``
     as :func:`newton`'s.  Returns the last solve's iterations.
 
-    ``carry`` (n,) or empty: in the last solve, a pose it marks as the next along a grid line after the
-    previous one starts from its prediction moved by the previous pose's prediction error (its solved unknowns
-    less their predicted values) where that error moves no unknown by more than :data:`CARRY_LIMIT` step
-    limits: a sweep's batch (``workspace._Sweeper._solve``, one
-    step of length zero from its predictions).  A prediction extrapolated along the sweep misses by nearly the
-    same amount at neighbouring cells: on the first slices after a sweep's start (constant and linear
-    predictions), and on coarse grids, a Newton step or two fewer.
+    ``carry`` (n,) int8 or empty: in the last solve, how each pose of a sweep's batch (``workspace._Sweeper._solve``,
+    one step of length zero from its predictions) takes its neighbours' prediction errors (their solved
+    unknowns less their predicted values), codes :data:`NO_CARRY`, :data:`CONTINUES`, :data:`STARTS` and
+    :data:`FIRST_START`: the next cell of a grid line starts from its prediction moved by the errors of the two
+    cells before it extrapolated linearly (by the last one's alone after one cell, or where the extrapolation
+    would move an unknown by more than :data:`CARRY_LIMIT` step limits), a line's first cell by the error of
+    the previous line's first cell where that line is its neighbour; an error that exceeds :data:`CARRY_LIMIT`
+    step limits, or of a pose not solved or turned half a turn, is not carried.  A prediction extrapolated
+    along the sweep misses by nearly the same amount at neighbouring cells, and by amounts that change
+    smoothly along a line: on the first slices after a sweep's start (constant and linear predictions), and on
+    coarse grids, a Newton step or two fewer.
     """
     start, delta = unowned(start), unowned(delta)
     theta, R_s, p_s, angles = unowned(state)

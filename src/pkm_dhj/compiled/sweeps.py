@@ -32,7 +32,7 @@ from ..solve import REFINE
 from ..workspace import AGAIN_CODES
 from . import _arrays, _float64, _outputs, _system_cache, _write_back, evaluate_arrays, evaluation_outputs
 from .linalg import KERNEL, rodrigues, unowned
-from .pose import continuation, walk
+from .pose import CONTINUES, FIRST_START, NO_CARRY, STARTS, continuation, walk
 
 if TYPE_CHECKING:
     from ..poses import SolveResult
@@ -70,8 +70,8 @@ class WarmBatches:
         """``_Sweeper._solve`` of a batch predicted by ``guess`` (the caller's own arrays, solved in place):
         stores the cells' results in the sweeper; returns the solved poses and which are valid starts.
 
-        ``carry`` (n,): the cells that follow the previous one along a grid line (its prediction error is
-        carried over, :func:`pkm_dhj.compiled.pose.continuation`).
+        ``carry`` (n,): how each cell takes its neighbours' prediction errors (:meth:`carry_codes`; a cold
+        cell takes none and passes none on, :func:`pkm_dhj.compiled.pose.continuation`).
         """
         sw = self.sweeper
         sys = sw.sys
@@ -83,8 +83,7 @@ class WarmBatches:
         # the targets set, then Newton to the sweep's tolerance (``PoseSystem.set_task`` and ``PoseSystem.solve``
         # in one kernel call), each pose's prediction moved by its line neighbour's prediction error
         tol = float(sw.tol)
-        carried = carry & ~cold  # (neither the cell nor the one before it cold)
-        carried[1:] &= ~cold[:-1]
+        carried = np.where(cold, np.int8(NO_CARRY), carry) if carry is not None else np.zeros(0, np.int8)
         # (one continuation step of length zero: Newton from the predictions)
         (zero,) = self._leading("zero step", n, lambda m: (np.zeros((m, values.shape[1])),))
         continuation(self.cache["tables"], arrays, values, zero, 1, tol, tol, self.stall_tol, REFINE, carried, out)
@@ -99,6 +98,19 @@ class WarmBatches:
             code[idx] = np.where(done[idx], np.int8(OK), np.int8(UNREACHABLE))
             code[idx[(violation[idx] >= 0) & done[idx]]] = JOINT_LIMIT
         return self._finish(cells, values, guess, arrays, out, violation, code, redo)
+
+    @staticmethod
+    def carry_codes(n: int, lines: tuple[int, int]) -> np.ndarray:
+        """How each of ``n`` cells in C order, on grid lines of ``lines[0]`` cells, ``lines[1]`` lines to a plane,
+        takes its neighbours' prediction errors (:func:`pkm_dhj.compiled.pose.continuation`): a line's next cell
+        from the cells before it (``CONTINUES``), a line's first cell from the previous line's first where both
+        lines are of one plane (``STARTS``), the first line of a plane from none (``FIRST_START``)."""
+        line, plane = max(int(lines[0]), 1), max(int(lines[1]), 1)
+        position = np.arange(n)
+        codes = np.full(n, np.int8(CONTINUES))
+        starts = position % line == 0
+        codes[starts] = np.where((position[starts] // line) % plane == 0, np.int8(FIRST_START), np.int8(STARTS))
+        return codes
 
     def walk(self, cells: np.ndarray) -> tuple[PoseState, np.ndarray]:
         """``_Sweeper._solve`` of a sweep's first line (no earlier slice to predict it from): its first pose
