@@ -569,4 +569,3 @@ def test_carry_codes_follow_the_grid_lines():
     assert codes.tolist() == [first, on, on, start, on, on, first, on, on, start, on, on]
     assert WarmBatches.carry_codes(4, (1, 1)).tolist() == [first] * 4  # (lines of one cell, planes of one line)
     assert WarmBatches.carry_codes(4, (1, 4)).tolist() == [first, start, start, start]
-
