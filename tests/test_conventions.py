@@ -55,6 +55,47 @@ def test_gepetto_robot_yaml(tmp_path, reference_kappa):
     assert pkm_dhj.solve_pose(mech, **TASK).dexterity().kappa == pytest.approx(reference_kappa, rel=1e-12)
 
 
+def _gepetto_text() -> str:
+    return (
+        "closed_loop:\n"
+        + "".join(f"  - [leg{i}_tip, platform_A{i}]\n" for i in (1, 2, 3))
+        + "type: ['3d', '3d', '3d']\nname_mot: [leg1_P, leg2_P, leg3_P]\n"
+    )
+
+
+def test_gepetto_robot_yml_is_read_too(tmp_path, reference_kappa):
+    """robot.yml (the other spelling) where there is no robot.yaml: read, and its errors name it; both there:
+    robot.yaml is read, with a warning naming robot.yml as not read."""
+    folder = tmp_path / "yml"
+    folder.mkdir()
+    (folder / "3rps.urdf").write_text(without(without(RPS, "closure"), "actuated"))
+    (folder / "robot.yml").write_text(_gepetto_text())
+    mech = pkm_dhj.load(folder / "3rps.urdf")
+    assert [c.name for c in mech.closures] == ["loop1", "loop2", "loop3"]
+    assert pkm_dhj.solve_pose(mech, **TASK).dexterity().kappa == pytest.approx(reference_kappa, rel=1e-12)
+    (folder / "robot.yml").write_text("closed_loop:\n  - [leg1_tip, platform_A1]\ntype: ['4d']\n")
+    with pytest.raises(pkm_dhj.ModelError, match=r"robot\.yml.*'4d'"):
+        pkm_dhj.load(folder / "3rps.urdf")
+    (folder / "robot.yaml").write_text(_gepetto_text())
+    with pytest.warns(UserWarning, match=r"robot\.yml is not read: robot\.yaml beside it is"):
+        assert pkm_dhj.load(folder / "3rps.urdf").actuator_names == ["leg1_P", "leg2_P", "leg3_P"]
+
+
+def test_the_model_digest_covers_its_robot_yaml(tmp_path):
+    """Another robot.yaml beside the same URDF is another model (it declares the closures and actuators): its
+    digest differs (a sweep or a study's store records it); the same robot.yaml gives the same digest."""
+    folder = tmp_path / "digest"
+    folder.mkdir()
+    (folder / "3rps.urdf").write_text(without(without(RPS, "closure"), "actuated"))
+    (folder / "robot.yaml").write_text(_gepetto_text())
+    first = pkm_dhj.load(folder / "3rps.urdf").digest
+    assert pkm_dhj.load(folder / "3rps.urdf").digest == first
+    (folder / "robot.yaml").write_text(_gepetto_text().replace("type: ['3d', '3d', '3d']", "type: ['3D', '3D', '3D']"))
+    second = pkm_dhj.load(folder / "3rps.urdf")
+    assert second.digest != first
+    assert [c.name for c in second.closures] == ["loop1", "loop2", "loop3"]
+
+
 def test_gepetto_errors_name_the_yaml_file(tmp_path):
     folder = tmp_path / "bad"
     folder.mkdir()

@@ -26,6 +26,7 @@ coordinates still come from ``pkm:platform`` and ``pkm:task``.
 from __future__ import annotations
 
 import re
+import warnings
 from pathlib import Path
 
 from lxml import etree
@@ -132,16 +133,46 @@ def _names(value, what: str, path: Path) -> list[str]:
     return [str(item) for item in value]
 
 
+YAML_NAMES = ("robot.yaml", "robot.yml")  # the Gepetto file's name, and its other spelling
+
+
+def robot_yaml(source: str, warn: bool = True) -> Path | None:
+    """The Gepetto file next to the model file ``source``: ``robot.yaml``, else ``robot.yml``; None where there
+    is neither (or ``source`` is not a file).  Both there: robot.yaml, with a warning (``warn``) that robot.yml is
+    not read."""
+    try:
+        if not Path(source).is_file():
+            return None
+    except (OSError, ValueError):  # (a source that is a name, not a path: too long, a NUL)
+        return None
+    folder = Path(source).resolve().parent
+    found = [folder / name for name in YAML_NAMES if (folder / name).is_file()]
+    if len(found) == 2 and warn:
+        warnings.warn(f"{found[1]} is not read: {found[0].name} beside it is (remove one of them)", stacklevel=4)
+    return found[0] if found else None
+
+
+def robot_yaml_bytes(source: str) -> bytes:
+    """The bytes of the Gepetto file read with the model file ``source`` (:func:`robot_yaml`; empty where there
+    is none or it cannot be read): part of the model's digest, as it declares closures and actuators."""
+    path = robot_yaml(source, warn=False)
+    try:
+        return b"" if path is None else path.read_bytes()
+    except OSError:
+        return b""
+
+
 def gepetto_yaml(root, source: str) -> Path | None:
-    """Read ``robot.yaml`` next to ``source`` (if any) into ``pkm:closure`` / ``pkm:actuated`` elements.
+    """Read ``robot.yaml`` (or ``robot.yml``, :func:`robot_yaml`) next to ``source`` (if any) into ``pkm:closure``
+    / ``pkm:actuated`` elements.
 
     The file is UTF-8 of at most 1 MiB, with at most 20 aliases and 20 levels
     of nesting; ``closed_loop`` is a list of pairs of frame names, ``type`` a
     list of ``3d`` / ``6d`` (one per pair) and ``name_mot`` a list of joint
     names.  Anything else is refused with a ModelError naming the file.
     """
-    path = Path(source).resolve().parent / "robot.yaml" if Path(source).is_file() else None
-    if path is None or not path.is_file():
+    path = robot_yaml(source)
+    if path is None:
         return None
     data = _read_yaml(path)
     data = {} if data is None else data

@@ -126,12 +126,19 @@ class Mechanism:
 
     @property
     def digest(self) -> str:
-        """SHA-256 of the model text: sweeps record it, so a sweep is never shown with another model."""
+        """SHA-256 of the model text (with the load options and the robot.yaml read with it, where there is one):
+        sweeps record it, so a sweep is never shown with another model."""
         import hashlib
+
+        from .conventions import robot_yaml_bytes
 
         given = self.overrides.as_kwargs()
         text = self.xml if not given else self.xml + "\n<!-- load options: " + repr(sorted(given.items())) + " -->"
-        return hashlib.sha256(text.encode("utf-8")).hexdigest()
+        digest = hashlib.sha256(text.encode("utf-8"))
+        yaml = robot_yaml_bytes(self.source)
+        if yaml:
+            digest.update(b"\n<!-- robot.yaml -->\n" + yaml)
+        return digest.hexdigest()
 
     # ----- names -----------------------------------------------------------
     @property

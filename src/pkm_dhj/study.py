@@ -245,14 +245,21 @@ class Study:
     @property
     def model_digest(self) -> str:
         """SHA-256 of the model: a sweep's (the model text and load options), or, for a study, of the model
-        file's bytes with the load options and the fixed arguments (the same for every design grid)."""
+        file's bytes with the load options and the fixed arguments (the same for every design grid); both with
+        the robot.yaml read with the model, where there is one."""
         if not self.params:
             return self.mech.digest
         import hashlib
         from pathlib import Path
 
+        from .conventions import robot_yaml_bytes
+
         given = repr((sorted(self.mech.overrides.as_kwargs().items()), sorted(self.fixed_args.items())))
-        return hashlib.sha256(Path(self.mech.source).read_bytes() + given.encode("utf-8")).hexdigest()
+        digest = hashlib.sha256(Path(self.mech.source).read_bytes() + given.encode("utf-8"))
+        yaml = robot_yaml_bytes(self.mech.source)
+        if yaml:  # (it declares closures and actuators: another robot.yaml is another study)
+            digest.update(b"\n<!-- robot.yaml -->\n" + yaml)
+        return digest.hexdigest()
 
     @property
     def shape(self) -> tuple[int, ...]:
