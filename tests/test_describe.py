@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
+import pkm_dhj
 from pkm_dhj.cli import main
 
 UR5 = "package://example-robot-data/robots/ur_description/urdf/ur5_robot.urdf"
@@ -49,3 +51,24 @@ def test_describe_names_no_closures_and_lists_only_real_gaps(capsys):
     assert main(["describe", "models/3rps.urdf"]) == 0
     out = capsys.readouterr().out
     assert "the closures hold at q = 0" in out and "apart at the start" not in out
+
+
+def test_describe_says_when_q0_is_outside_the_joint_limits(tmp_path, capsys):
+    """A leg whose limits exclude q = 0 (lower 100 mm): the reference is assembled nearest q = 0 within them, and
+    describe says so (not only that the closures hold at q = 0), with the leg at its limit and the joints moved;
+    the platform's pose follows (the leg at 100 mm tilts it)."""
+    text = Path("models/3rps.urdf").read_text()
+    at = text.index('name="leg1_P"')
+    start = text.index("<limit", at)
+    end = text.index("/>", start) + 2
+    path = tmp_path / "lifted.urdf"
+    path.write_text(text[:start] + '<limit lower="0.1" upper="0.4" effort="1000" velocity="1"/>' + text[end:])
+    assert main(["describe", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert (
+        "but q = 0 is outside the joint limits of leg1_P: assembled nearest it within them (leg1_P at its limit), "
+        "joints moved: leg1_P +100 mm"
+    ) in out
+    mech = pkm_dhj.load(path)
+    k = mech.dof_names.index("leg1_P")
+    assert abs(mech.reference.state.theta[0, k] - 0.1) < 1e-12

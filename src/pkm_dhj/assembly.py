@@ -90,17 +90,27 @@ class Assembly:
         worst = self.largest_gap
         if worst is None:
             return f"no closures: nothing to assemble at {start}"
-        if not self.needed:
-            gap = f"{worst.distance:.3g} m" if worst is not None else "0 m"
-            return f"the closures hold at {start} (largest gap {gap}, tolerance {self.tolerance:.3g} m)"
-        turned = [g for g in self.gaps if g.turn > CAD_TOLERANCE]
-        apart = f"closure '{worst.closure}' ({worst.frames}) {worst.distance:.4g} m apart"
-        if turned:
-            t = max(turned, key=lambda g: g.turn)
-            apart += f", '{t.closure}' turned {math.degrees(t.turn):.4g} deg"
+        names = ", ".join(self.at_limit)
+        held = f"{names} at {'their limits' if len(self.at_limit) > 1 else 'its limit'}"
         moves = [kv for kv in sorted(self.moved.items(), key=lambda kv: -abs(kv[1])) if abs(kv[1]) > 0]
         platform = self.platform_move()
-        head = f"the closures do not hold at {start} ({apart}); assembled nearest it"
+        if not self.needed:
+            gap = f"{worst.distance:.3g} m" if worst is not None else "0 m"
+            hold = f"the closures hold at {start} (largest gap {gap}, tolerance {self.tolerance:.3g} m)"
+            if not (self.at_limit and moves):
+                return hold
+            head = (
+                f"{hold}, but {start} is outside the joint limits of {names}: assembled nearest it within them ({held})"
+            )
+        else:
+            turned = [g for g in self.gaps if g.turn > CAD_TOLERANCE]
+            apart = f"closure '{worst.closure}' ({worst.frames}) {worst.distance:.4g} m apart"
+            if turned:
+                t = max(turned, key=lambda g: g.turn)
+                apart += f", '{t.closure}' turned {math.degrees(t.turn):.4g} deg"
+            head = f"the closures do not hold at {start} ({apart}); assembled nearest it" + (
+                f" within the joint limits ({held})" if self.at_limit else ""
+            )
         if not moves:  # (only the floating platform moved)
             return f"{head} by placing the platform" + (f" ({platform})" if platform else "")
         shown = ", ".join(self.shown(name, value) for name, value in moves[:4])
