@@ -191,6 +191,41 @@ def test_workers_end_with_a_parent_killed_by_sigkill(tmp_path):
                 os.kill(pid, signal.SIGKILL)
 
 
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads the worker processes from /proc")
+def test_a_killed_worker_stops_the_sweep_with_an_error(tmp_path):
+    """A sweep worker killed by SIGKILL (as the system's out-of-memory killer does): the command ends at once with
+    one line naming the worker and the signal (status 2), nothing written, instead of waiting for ever for the
+    part the pool lost (the workers are slowed down, by a sleep before each batch, so that they would compute on
+    for minutes)."""
+    out = tmp_path / "killed.nc"
+    slowed = (
+        "import sys, time; from pkm_dhj import workspace; solve = workspace._Sweeper._solve; "
+        "workspace._Sweeper._solve = lambda self, *a, **k: (time.sleep(0.2), solve(self, *a, **k))[1]; "
+        "from pkm_dhj.cli import main; sys.exit(main(sys.argv[1:]))"
+    )
+    grid = ["--grid", "z=0.6:0.65:10", "--grid", "theta=0:10deg:10", "--grid", "psi=0:90deg:4"]
+    args = [sys.executable, "-c", slowed, "sweep", MODEL, *grid, "-o", str(out), "--no-progress", "--workers", "2"]
+    args += ["--chunk", "1"]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        workers: list[int] = []
+        deadline = time.monotonic() + 120
+        while len(workers) < 2 and time.monotonic() < deadline and proc.poll() is None:
+            workers = [pid for pid in _children(proc.pid) if _running(pid)]
+            time.sleep(0.02)
+        assert len(workers) >= 2, f"workers {workers}, status {proc.poll()}"
+        time.sleep(0.5)
+        os.kill(workers[0], signal.SIGKILL)
+        _, err = proc.communicate(timeout=30)
+    finally:
+        proc.kill()
+    assert proc.returncode == 2, err
+    lines = err.strip().splitlines()
+    assert lines[-1].startswith(f"pkm-dhj: error: a sweep worker process (pid {workers[0]}) ended before its part"), err
+    assert "killed by SIGKILL" in lines[-1] and "Traceback" not in err
+    assert not out.exists()
+
+
 def test_output_held_open_by_another_process(good_output):
     """A reader keeps the old file; the new one replaces it whole."""
     out, before = good_output

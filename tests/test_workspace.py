@@ -328,6 +328,10 @@ def test_workers_are_capped_at_the_last_axis_and_the_cores_with_a_warning(rps, m
             r"poses must be a table of P poses by 3 columns \(z theta psi\) .* shape \(2, 3, 1\)",
         ),
         (lambda m: sweep_poses(m, [[True, False, False]]), "CoordinateError", "poses must be numbers"),
+        (lambda m: sweep_poses(m, [[0.6364, 0, 0], [True, 0, 0]]), "CoordinateError", "poses must be numbers"),
+        (lambda m: sweep_poses(m, [[0.6364, 0, "0"]]), "CoordinateError", "poses must be numbers"),
+        (lambda m: sweep_poses(m, np.array([[0.6364, 0, 1j]])), "CoordinateError", "poses must be numbers"),
+        (lambda m: sweep_poses(m, [[0.6, 0, 0], [0.6, 0.1]]), "CoordinateError", "rows are of different lengths"),
         (lambda m: sweep_poses(m, [[0.6, 0.0, 0.0]], chunk_size=2.5), "OptionError", "sweep_poses: chunk_size must"),
         (lambda m: sweep_poses(m, [[0.6, 0.0, 0.0]], progress="no"), "OptionError", "progress must be True"),
     ],
@@ -476,3 +480,29 @@ def test_the_stored_pose_angles_are_those_of_a_single_pose():
             cell = {"psi": np.radians(420.0), "z": float(ds["z"][j]), "theta": float(ds["theta"][k])}
             single = pkm_dhj.solve_pose(mech, **cell).coordinates
             np.testing.assert_allclose(pose[2, j, k, 3:], [single[n] for n in mech.pose_coordinates[3:]], atol=1e-9)
+
+
+def test_an_error_in_a_worker_is_the_sweeps(rps, monkeypatch):
+    """A worker process that raises: the sweep raises the same error in this process (one that does not survive
+    pickling, as an error of its text), and no worker is left running."""
+    import multiprocessing
+
+    from pkm_dhj import workspace
+    from pkm_dhj.errors import JointLimitError, ModelError
+
+    grid = ["z=0.6:0.65:2", "theta=0", "psi=0:10deg:4"]
+
+    def fails(job):
+        raise ModelError("a part that cannot be loaded", "elsewhere.urdf")
+
+    monkeypatch.setattr(workspace, "_run_block", fails)  # (inherited by the forked workers)
+    with pytest.raises(ModelError, match=r"^elsewhere.urdf: a part that cannot be loaded$"):
+        sweep(rps, grid, workers=2, progress=False)
+
+    def fails_unpicklable(job):
+        raise JointLimitError("leg1_P at 0.5 m is outside its limits", "leg1_P", 0.5, -0.4, 0.4)
+
+    monkeypatch.setattr(workspace, "_run_block", fails_unpicklable)
+    with pytest.raises(pkm_dhj.PkmError, match=r"^leg1_P at 0.5 m is outside its limits; pass check_limits"):
+        sweep(rps, grid, workers=2, progress=False)
+    assert multiprocessing.active_children() == []

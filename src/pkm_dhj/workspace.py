@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .analysis import STATUS, DhjSpec, evaluate, reference_mode, spec_for
+from .engine import EngineError
 from .errors import CoordinateError, OptionError
 from .files import signals_held
 from .grid import Axis, check_axes, parse_axis
@@ -496,6 +497,36 @@ def die_with_parent(parent: int) -> None:
         os.kill(os.getpid(), signal.SIGKILL)
 
 
+def _stop(procs) -> None:
+    """End the worker processes still running (SIGTERM, then SIGKILL after a second) and reap them all."""
+    for proc in procs:
+        if proc.is_alive():
+            proc.terminate()
+    for proc in procs:
+        proc.join(1.0)
+        if proc.is_alive():
+            proc.kill()
+            proc.join()
+
+
+def worker_ended(pid: int | None, exitcode: int | None) -> str:
+    """The message of a sweep worker process that ended before its part was done (killed: its part is lost)."""
+    import signal
+
+    if exitcode is not None and exitcode < 0:
+        try:
+            how = f"killed by {signal.Signals(-exitcode).name}"
+        except ValueError:
+            how = f"killed by signal {-exitcode}"
+        if exitcode == -signal.SIGKILL:
+            how += ": perhaps by the system for want of memory; fewer --workers or a smaller --chunk use less"
+    else:
+        how = f"exit status {exitcode}"
+    return (
+        f"a sweep worker process (pid {pid}) ended before its part of the grid was done ({how}); the sweep is stopped"
+    )
+
+
 def _worker_init(parent: int | None = None, counter=None) -> None:
     """Workers leave Ctrl-C to the parent, which stops them with SIGTERM (no tracebacks from the children), die with
     the parent process ``parent`` (:func:`die_with_parent`) and add the poses they solve to ``counter``."""
@@ -510,10 +541,45 @@ def _worker_init(parent: int | None = None, counter=None) -> None:
     _WORKER_PROGRESS = None if counter is None else _SharedCount(counter)
 
 
+def _worker_main(job, send, parent: int, counter) -> None:
+    """A sweep worker process: its part of the grid (:func:`_run_block`), sent back through ``send`` as
+    ``("ok", arrays)``, or ``("error", exception)`` where it raised."""
+    _worker_init(parent, counter)
+    try:
+        message = ("ok", _run_block(job))
+    except BaseException as exc:  # (the parent raises it: a worker's error is the sweep's)
+        message = ("error", _portable(exc))
+    try:
+        send.send(message)
+    finally:
+        send.close()
+
+
+def _portable(exc: BaseException) -> BaseException:
+    """``exc`` where it survives pickling (to be raised in the parent process), else an error of its text: a
+    :class:`~pkm_dhj.errors.PkmError` for the package's own errors, a RuntimeError for others."""
+    import pickle
+
+    from .errors import PkmError
+
+    try:
+        pickle.loads(pickle.dumps(exc))
+        return exc
+    except Exception:
+        text = str(exc)[:2000]
+        return PkmError(text) if isinstance(exc, PkmError) else RuntimeError(f"{type(exc).__name__}: {text}")
+
+
 def _parallel(mech: Mechanism, spec, axes, chunk_size, workers, bar):
-    """The result arrays of a sweep whose last axis is split between ``workers`` processes (a pool), the progress
-    bar following the poses they solve, batch by batch (a shared count, read every :data:`PROGRESS_POLL` s)."""
+    """The result arrays of a sweep whose last axis is split between ``workers`` processes, one part each, the
+    progress bar following the poses they solve, batch by batch (a shared count, read every
+    :data:`PROGRESS_POLL` s).
+
+    A worker that raises raises its error here; one that ends without its part (killed, by the system for want of
+    memory or by hand) stops the sweep with an :class:`~pkm_dhj.engine.EngineError` naming it; on any exit (also
+    Ctrl-C) the workers still running are stopped (SIGTERM, then SIGKILL)."""
     import multiprocessing as mp
+    from multiprocessing.connection import wait
 
     from .engine import warn_cores
 
@@ -526,18 +592,40 @@ def _parallel(mech: Mechanism, spec, axes, chunk_size, workers, bar):
     warn_cores(workers)
     ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
     counter = ctx.Value("q", 0)
-    with signals_held():  # a Ctrl-C while the workers are being forked would hang the pool's shutdown
-        pool = ctx.Pool(workers, initializer=_worker_init, initargs=(os.getpid(), counter))
+    procs, receivers = [], []
     shown = 0
-    with pool:
-        pending = pool.map_async(_run_block, jobs, chunksize=1)
-        while not pending.ready():
-            pending.wait(PROGRESS_POLL)
+    parts: list = [None] * len(jobs)
+    try:
+        with signals_held():  # (a Ctrl-C while the workers are being started: after they all are)
+            for job in jobs:
+                receive, send = ctx.Pipe(duplex=False)
+                proc = ctx.Process(  # type: ignore[attr-defined]
+                    target=_worker_main, args=(job, send, os.getpid(), counter), daemon=True
+                )
+                proc.start()
+                send.close()  # (the worker's end: EOF here once the worker has ended)
+                procs.append(proc)
+                receivers.append(receive)
+        waiting = dict(enumerate(receivers))
+        while waiting:
+            ready = wait(list(waiting.values()), timeout=PROGRESS_POLL)
+            for k in [k for k, r in waiting.items() if r in ready]:
+                try:
+                    status, value = waiting.pop(k).recv()
+                except EOFError:  # (it ended without sending its part)
+                    procs[k].join(1.0)
+                    raise EngineError(worker_ended(procs[k].pid, procs[k].exitcode)) from None
+                if status == "error":
+                    raise value
+                parts[k] = value
             done = int(counter.value)
             if bar is not None and done > shown:
                 bar.update(done - shown)
                 shown = done
-        parts = pending.get()
+    finally:
+        _stop(procs)
+        for receive in receivers:
+            receive.close()
     total = int(np.prod([len(a.values) for a in axes]))
     if bar is not None and total > shown:
         bar.update(total - shown)
@@ -600,6 +688,40 @@ def _checked_poses(mech: Mechanism, poses: np.ndarray) -> np.ndarray:
     return solved
 
 
+def _pose_table(mech: Mechanism, poses, expected: str) -> np.ndarray:
+    """``sweep_poses``' poses as a float array (at least 2-D): refused (CoordinateError) where an entry is not a
+    real number (a text, a bool, a complex) or the rows are of different lengths."""
+    if not isinstance(poses, np.ndarray):  # (nested lists: numpy would read True as 1.0)
+        flat: list = []
+        stack: list = [poses]
+        while stack and len(flat) < 10**7:
+            item = stack.pop()
+            if isinstance(item, (list, tuple)):
+                stack.extend(item)
+            else:
+                flat.append(item)
+        if any(isinstance(v, (str, bytes, bool, np.bool_, complex, np.complexfloating)) for v in flat):
+            raise CoordinateError(
+                f"{mech.label}: poses must be numbers (real, not texts, booleans or complex), {expected}"
+            )
+    try:
+        raw = np.asarray(poses)
+    except ValueError:  # (numpy: an inhomogeneous shape)
+        raise CoordinateError(f"{mech.label}: poses must be {expected}: its rows are of different lengths") from None
+    if raw.dtype.kind == "O" and any(isinstance(v, (list, tuple, np.ndarray)) for v in raw.ravel()):
+        raise CoordinateError(f"{mech.label}: poses must be {expected}: its rows are of different lengths")
+    try:
+        if raw.dtype.kind not in "iufO" or (
+            raw.dtype.kind == "O" and any(isinstance(v, (str, bytes, bool, np.bool_, complex)) for v in raw.ravel())
+        ):
+            raise TypeError
+        return np.atleast_2d(np.asarray(raw, float))
+    except (TypeError, ValueError):
+        raise CoordinateError(
+            f"{mech.label}: poses must be numbers (real, not texts, booleans or complex), {expected}"
+        ) from None
+
+
 def sweep_poses(
     mech: Mechanism,
     poses: np.ndarray,
@@ -619,18 +741,7 @@ def sweep_poses(
         chunk_size = _positive_whole(chunk_size, "sweep_poses: chunk_size", "the solver path's batch size")
     _check_progress(progress)
     expected = f"a table of P poses by {mech.f} columns ({' '.join(mech.task)}) [m, rad]"
-    table: np.ndarray | None = None
-    try:
-        raw = np.asarray(poses)
-        if raw.dtype.kind in "iuf" or (
-            raw.dtype.kind == "O" and not any(isinstance(v, (str, bytes, bool, np.bool_, complex)) for v in raw.ravel())
-        ):
-            table = np.atleast_2d(np.asarray(raw, float))
-    except (TypeError, ValueError):
-        pass
-    if table is None:
-        raise CoordinateError(f"{mech.label}: poses must be numbers (real, not texts, booleans or complex), {expected}")
-    poses = table
+    poses = _pose_table(mech, poses, expected)
     if poses.ndim != 2:
         raise CoordinateError(f"{mech.label}: poses must be {expected}, not an array of shape {poses.shape}")
     if poses.size == 0 or not np.all(np.isfinite(poses)):
