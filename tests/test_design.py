@@ -402,3 +402,50 @@ def test_rows_spelt_otherwise_are_one_study():
     assert fingerprint(one, "study") == fingerprint(two, "study")
     other = make_study(XACRO, ["a=0.2,0.3"], grid, spec_options={"rows": ["$2,20", "$1,20", "$3,20"], "p": 0.25})
     assert fingerprint(other, "study") != fingerprint(one, "study")  # (the rows' order is J_pa's)
+
+
+def test_a_store_written_before_zero_ranges_were_locked(tmp_path, capsys):
+    """A store whose fingerprint has no ``locked`` entry (written before joints a zero range locks were recorded):
+    resumed where no design of the study gives them a zero range (its cells are this study's), refused, saying
+    why, where one does."""
+    import zarr
+
+    from pkm_dhj.stores import FINGERPRINT
+
+    def older(path):
+        group = zarr.open_group(str(path), mode="r+")
+        recorded = dict(group.attrs[FINGERPRINT])
+        assert recorded.pop("locked") == ["leg1_P", "leg2_P", "leg3_P"]
+        group.attrs[FINGERPRINT] = recorded
+
+    for strokes, resumed in (("200mm,400mm", True), ("0,400mm", False)):
+        path = tmp_path / f"older{resumed}.zarr"
+        argv = ["design", XACRO, "--param", f"stroke={strokes}", *GRID_ARGS, "-o", str(path), "--merits-only", "--json"]
+        assert _run(argv, capsys)[0] == 0
+        older(path)
+        status, out, err = _run(argv, capsys)
+        if resumed:
+            assert status == 0 and json.loads(out)["skipped"] == 2, err
+        else:
+            assert status == 2 and "a design gives joints a zero range, which locks them" in err, err
+
+
+def test_p_in_millimetres_and_in_metres_is_one_study(tmp_path, capsys):
+    """--p 9mm (9 * 1e-3 = 0.009000000000000001 m) and --p 0.009: one study to rounding, the store resumed."""
+    path = tmp_path / "p.zarr"
+    base = ["design", XACRO, "--param", "a=0.2,0.3", *GRID_ARGS, "-o", str(path), "--merits-only", "--json"]
+    assert _run([*base, "--p", "9mm"], capsys)[0] == 0
+    status, out, err = _run([*base, "--p", "0.009"], capsys)
+    assert status == 0 and json.loads(out)["skipped"] == 2, err
+    status, _, err = _run([*base, "--p", "0.0091"], capsys)
+    assert status == 2 and "the J_pa options differ" in err
+
+
+def test_a_dangling_link_at_the_store_path_is_not_a_race(tmp_path, capsys):
+    """-o naming a symbolic link to nothing: refused as not a store (not as another run's store made at the same
+    moment)."""
+    path = tmp_path / "link.zarr"
+    path.symlink_to(tmp_path / "nowhere")
+    argv = ["design", XACRO, "--param", "a=0.2,0.3", *GRID_ARGS, "-o", str(path), "--merits-only"]
+    status, _, err = _run(argv, capsys)
+    assert status == 2 and "at the same moment" not in err and str(path) in err, err

@@ -21,6 +21,7 @@ Once every task is done the figures of merit are written from the records
 from __future__ import annotations
 
 import json
+import math
 import os
 import shutil
 import tempfile
@@ -147,9 +148,9 @@ class ZarrStore:
         self.study = study
         self.variables, coords, attrs = layout(study)
         want = fingerprint(study, kind)
-        self.fresh = not self.path.exists()  # (a new store: no task is done, nothing to read)
+        self.fresh = not os.path.lexists(self.path)  # (a new store: no task is done, nothing to read)
         if not self.fresh:
-            _check_same(self.path, want)
+            _check_same(self.path, _as_recorded(self.path, want, study))
         else:
             _check_room(self.path, study, self.variables)
             self.fresh = _create(
@@ -216,6 +217,21 @@ def _check_room(path: Path, study: Study, variables: dict[str, Variable]) -> Non
         )
 
 
+def _as_recorded(path: Path, want: dict, study: Study) -> dict:
+    """``want`` without its ``locked`` entry where the store at ``path`` records none (written before joints a
+    zero range locks were recorded) and no design of the study gives them a zero range (the same cells either
+    way: the store is resumed)."""
+    if "locked" not in want:
+        return want
+    try:
+        recorded = read_fingerprint(path)
+    except SweepFileError:  # (refused by _check_same, saying why)
+        return want
+    if "locked" in recorded or study.locks_any():
+        return want
+    return {k: v for k, v in want.items() if k != "locked"}
+
+
 def _check_same(path: Path, want: dict) -> None:
     """Refuse a store of another study (one line naming what differs) or a folder that is not a store."""
     have = dict(read_fingerprint(path))
@@ -244,8 +260,8 @@ def _check_same(path: Path, want: dict) -> None:
         "maps": "what is kept differs (--merits-only)",
         "block": "the block size differs",
         "chunk_size": "the batch size (--chunk) differs",
-        "locked": "the joints locked where a design gives them no range differ (a store written before such "
-        "joints were locked, not unlimited)",
+        "locked": "a design gives joints a zero range, which locks them: the store was written when it left them "
+        "unlimited",
         "grid order": "the grid's axes are in another order (recorded "
         f"{' '.join(_names(have.get('grid')))}, given {' '.join(_names(want.get('grid')))})",
         "params order": "the design arguments are in another order (recorded "
@@ -274,11 +290,16 @@ the rounded value (1e-17), and resumes."""
 
 
 def _same_entry(key: str, have: Any, want: Any) -> bool:
-    """Whether one fingerprint entry matches: exactly, or for the grid and the design values to rounding."""
+    """Whether one fingerprint entry matches: exactly, or for the grid, the design values and the J_pa options'
+    numbers (``p``, ``beta``: ``--p 9mm`` is 0.009000000000000001 m, ``--p 0.009`` 0.009) to rounding."""
     if have == want:
         return True
-    if key not in ("grid", "params") or not isinstance(have, dict) or have.keys() != want.keys():
+    if key not in ("grid", "params", "options") or not isinstance(have, dict) or not isinstance(want, dict):
         return False
+    if have.keys() != want.keys():
+        return False
+    if key == "options":
+        return all(have[k] == v or _close_numbers(have[k], v) for k, v in want.items())
     for name, values in want.items():
         old = have[name]
         if not isinstance(old, list) or len(old) != len(values):
@@ -289,6 +310,17 @@ def _same_entry(key: str, have: Any, want: Any) -> bool:
         if any(abs(a - b) > ROUNDING * max(scale, 1e-300) for a, b in zip(old, values)):
             return False
     return True
+
+
+def _close_numbers(have: Any, want: Any) -> bool:
+    """Two numbers, or two lists of numbers of one length, equal to rounding (:data:`ROUNDING` of the largest)."""
+    old, new = (v if isinstance(v, list) else [v] for v in (have, want))
+    if len(old) != len(new) or not all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in old + new
+    ):
+        return False
+    scale = max((abs(v) for v in new), default=0.0)
+    return all(abs(a - b) <= ROUNDING * max(scale, 1e-300) for a, b in zip(old, new))
 
 
 def read_fingerprint(path: str | os.PathLike, output: bool = True) -> dict:
@@ -338,7 +370,7 @@ def _create(path: Path, variables: dict[str, Variable], coords: dict, attrs: dic
         try:
             os.rename(temporary, path)
         except OSError:
-            if not os.path.lexists(path):  # (not a race: the folder cannot be renamed)
+            if not (os.path.isdir(path) and not os.path.islink(path)):  # (not a race: the folder cannot be renamed)
                 raise
             shutil.rmtree(temporary, ignore_errors=True)
             return False

@@ -318,6 +318,23 @@ class Study:
 
         return expand(self.mech.source, {**self.fixed_args, **design})
 
+    def locks_any(self) -> bool:
+        """Whether a design of the grid gives one of the :attr:`locked` joints lower = upper = 0 (a zero range: locked
+        there, not unlimited); each design's model is expanded to see (only a store written before such joints were
+        locked needs to know: its cells are those of this study unless one is)."""
+        from lxml import etree
+
+        from .urdf_checks import joint_limit_texts
+
+        for design in self.designs() if self.locked else ():
+            try:
+                limits = joint_limit_texts(etree.fromstring(self.urdf(design).encode("utf-8")))
+            except Exception:  # (a design that does not expand: unreachable cells, with or without locking)
+                continue
+            if any(_limit_values(limits.get(n, ("", ""))) in ((0.0, 0.0), (None, None)) for n in self.locked):
+                return True
+        return False
+
     def jobs(
         self, designs: Sequence[Mapping[str, float]], skip: np.ndarray | None = None, ship_text: bool = True
     ) -> Iterator[BlockJob]:

@@ -148,7 +148,8 @@ def _run_to_store(args, study: Study, kind: str) -> tuple[Any, Any]:
     from .stores import ZarrStore
     from .study import run
 
-    with open_engine(args.workers, args.scheduler) as engine:  # (first: a scheduler not reached leaves no store)
+    with open_engine(args.workers, args.scheduler) as engine:  # (first: a scheduler not reached leaves no store;
+        # local workers are started with the first tasks, after the store is made)
         store = ZarrStore(args.output, study, kind)
         count = run(study, study.designs(), engine, store, args.progress)
     store.finish()
