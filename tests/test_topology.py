@@ -373,23 +373,41 @@ def test_dangling_branch_is_reported(write_urdf):
     assert pkm_dhj.make_spec(mech).p == pytest.approx(pkm_dhj.make_spec(pkm_dhj.load("models/delta.urdf")).p)
 
 
-def test_a_mode_change_next_to_a_singular_reference_says_how_to_choose_the_mode(ur5):
-    """The README's UR5 pose, reached by continuation from its singular q = 0, is in another mode than the generic
-    configuration next to q = 0: the error names the file and says how to give a reference in the mode wanted;
-    solved from the forward solution's configuration, it keeps its own mode."""
-    from pkm_dhj.errors import ModeChangeError
-
+def test_cold_solves_of_a_singular_reference_start_from_its_generic_neighbour(ur5):
+    """The README's UR5 pose: its q = 0 is singular (stretched out), so cold solves start from the generic
+    configuration next to it, whose mode is the reference mode: the pose is found in that mode (the other elbow
+    and wrist branch than the forward solution's) and analysed, its kappa that of the forward problem at the
+    joints found; solved from the forward solution's configuration it keeps that one's branch."""
+    sys = ur5.system("inverse")
+    np.testing.assert_array_equal(sys.reference_state(1).theta, ur5.structure.sample.state.theta)
     q = dict(zip(UR5_JOINTS, (0.3, -1.0, 1.2, -0.5, 0.7, 0.1)))
     forward = pkm_dhj.solve_forward(ur5, **q)
     assert forward.dexterity(p=0.1).kappa == pytest.approx(22.1209843613, rel=1e-9)
     task = forward.task_coordinates
     inverse = pkm_dhj.solve_pose(ur5, **task)
-    np.testing.assert_allclose(inverse.theta, forward.theta, atol=1e-9)
+    assert inverse.theta[2] == pytest.approx(-1.2, abs=1e-9)  # (elbow turned: the reference mode's branch)
+    again = pkm_dhj.solve_forward(ur5, **dict(zip(UR5_JOINTS, inverse.theta)))
+    for name, value in task.items():
+        assert again.task_coordinates[name] == pytest.approx(value, abs=1e-9)
+    assert inverse.dexterity(p=0.1).kappa == pytest.approx(again.dexterity(p=0.1).kappa, rel=1e-12)
+    assert inverse.dexterity(p=0.1).kappa == pytest.approx(16.8721714414, rel=1e-9)
+    assert pkm_dhj.solve_pose(ur5, start=forward, **task).dexterity(p=0.1).kappa == pytest.approx(22.1209843613)
+
+
+def test_a_mode_change_next_to_a_singular_reference_says_how_to_choose_the_mode(ur5, monkeypatch):
+    """A cold solve of the UR5 found in another mode than the reference mode (made so here: the reference mode is
+    given another code): the error names the file, says that q = 0 is singular and how to choose the mode."""
+    from pkm_dhj import configuration
+    from pkm_dhj.errors import ModeChangeError
+
+    task = pkm_dhj.solve_forward(ur5, **dict(zip(UR5_JOINTS, (0.3, -1.0, 1.2, -0.5, 0.7, 0.1)))).task_coordinates
+    found = pkm_dhj.solve_pose(ur5, **task)
+    mode = configuration.reference_mode(ur5, pkm_dhj.make_spec(ur5, p=0.1))
+    monkeypatch.setattr(configuration, "reference_mode", lambda *args: mode ^ 1)  # (det J_pa's sign bit)
     with pytest.raises(ModeChangeError) as info:
-        inverse.dexterity(p=0.1)
+        found.dexterity(p=0.1)
     message = str(info.value)
     assert "ur5_robot.urdf" in message and "q = 0 is singular" in message and "--reference-q" in message
-    assert pkm_dhj.solve_pose(ur5, start=forward, **task).dexterity(p=0.1).kappa == pytest.approx(22.1209843613)
 
 
 # ---------------------------------------------------------------------------

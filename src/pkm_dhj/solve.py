@@ -594,12 +594,13 @@ class PoseSystem:
         return np.array([0.1 * mech.length_scale if k == "length" else np.radians(30.0) for k in kinds])
 
     def reference_values(self) -> np.ndarray:
-        """Task coordinates (inverse) or actuator values (forward) at q = 0, (1, f)."""
+        """Task coordinates (inverse) or actuator values (forward) at the start of cold solves (:meth:`start_state`),
+        (1, f)."""
         mech = self.mech
         if not mech.loaded:
             return self._read_reference_values(reference_pose(mech))
         if self._reference_values is None:  # the loader's reference configuration does not change: read once
-            self._reference_values = self._read_reference_values(mech.reference.state)
+            self._reference_values = self._read_reference_values(self.start_state())
         return self._reference_values.copy()
 
     def _read_reference_values(self, ref: PoseState) -> np.ndarray:
@@ -616,10 +617,20 @@ class PoseSystem:
         return self._task_slots
 
     # ----- starting points -----------------------------------------------------
-    def reference_state(self, n: int) -> PoseState:
-        """The reference configuration q = 0, repeated n times."""
+    def start_state(self) -> PoseState:
+        """Where cold solves start (one pose): the loader's reference configuration, assembled nearest q = 0, or,
+        where that is singular (branches meet there: a stretched-out arm), the generic configuration next to it
+        (``structure.sample``), whose working mode is the reference mode (:func:`pkm_dhj.analysis.reference_mode`):
+        continuation from it stays in that mode until a singularity is crossed, where from the singular reference
+        it would take either branch."""
         mech = self.mech
-        ref = mech.reference.state if mech.loaded else reference_pose(mech)
+        if not mech.loaded:
+            return reference_pose(mech)
+        return mech.structure.sample.state if mech.structure.reference_singular else mech.reference.state
+
+    def reference_state(self, n: int) -> PoseState:
+        """The start of cold solves (:meth:`start_state`: the reference configuration), repeated n times."""
+        ref = self.start_state()
         if n == 1:  # a copy of the one pose, as ref.take(slice(None)) makes it
             return PoseState(ref.theta.copy(), ref.R.copy(), ref.p.copy(), ref.angles.copy())
         return PoseState.concatenate([ref] * n) if n > 1 else ref.take(slice(0, n))
