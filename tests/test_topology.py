@@ -13,6 +13,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -468,3 +470,28 @@ def test_a_mimic_element_left_on_a_fixed_joint_couples_nothing():
     six = tuple(j for j in PANDA_JOINTS if j != "panda_joint3")
     mech = pkm_dhj.loads(text, str(path), actuated=six, **PANDA_OPTIONS)
     assert mech.mobility == 6 and mech.idle == 0
+
+
+ARM4 = Path(__file__).resolve().parent / "data" / "arm4_stretched.urdf"
+
+
+def test_a_stretched_out_arm_is_swept_in_its_reference_branch():
+    """A 4-R arm stretched out at q = 0 (singular: its elbow branches meet there): every cell of a sweep inside its
+    reach is ok, in the branch of the generic configuration next to q = 0 (the reference mode's), and its kappa is
+    the forward problem's at the joints found (from q = 0 itself, cold solves took either branch: cells refused as
+    mode changes)."""
+    from pkm_dhj.analysis import STATUS
+    from pkm_dhj.workspace import sweep
+
+    mech = pkm_dhj.load(ARM4)
+    assert mech.structure.reference_singular
+    elbow = mech.dof_names.index("elbow")
+    branch = np.sign(mech.structure.sample.state.theta[0, elbow])
+    ds = sweep(mech, ["x=300mm:550mm:4", "y=-200mm:200mm:3", "z=250mm:500mm:3", "pitch=-30deg:0:2"], progress=False)
+    assert (ds["status"].values == STATUS.index("ok")).all()
+    joints = ds["joints"].values.reshape(-1, len(mech.dof_names))
+    assert (np.sign(joints[:, elbow]) == branch).all()
+    kappa = ds["kappa"].values.ravel()
+    for k in range(0, len(joints), 7):
+        forward = pkm_dhj.solve_forward(mech, **dict(zip(mech.dof_names, joints[k])))
+        assert kappa[k] == pytest.approx(forward.dexterity().kappa, rel=1e-12)
