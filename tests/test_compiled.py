@@ -171,6 +171,15 @@ def test_carried_prediction_errors_leave_a_sweep_unchanged(mechanisms, name, mon
     if name in ("3rps", "stewart"):  # (the carried errors are used: other Newton paths, other last digits)
         assert not np.array_equal(carried["joints"].values, plain["joints"].values, equal_nan=True), name
 
+        def along_lines_only(self, cells, start, cold=None, lines=(1, 1)):
+            return solve_cells(self, cells, start, cold, (lines[0], 1))  # (no line's first cell from another's)
+
+        monkeypatch.setattr(_Sweeper, "solve_cells", along_lines_only)
+        lines_only = sweep(mech, GRIDS[name], progress=False)
+        assert np.array_equal(carried["status"].values, lines_only["status"].values), name
+        _close(carried["kappa"].values, lines_only["kappa"].values, f"{name} kappa")
+        assert not np.array_equal(carried["joints"].values, lines_only["joints"].values, equal_nan=True), name
+
 
 @pytest.mark.parametrize("name", ["3rps", "delta"])
 def test_the_compiled_extrapolation_is_numpys(mechanisms, name):

@@ -47,9 +47,10 @@ SQUARE, NORMAL, MINNORM, BLOCK, NORMAL_LU, MINNORM_LU = 0, 1, 2, 3, 4, 5
 # unknown by more than this many Newton step limits (:func:`continuation`)
 CARRY_LIMIT = 0.5
 # how a sweep's pose takes its neighbours' prediction errors (:func:`continuation`'s ``carry`` codes): not at all
-# (a cell solved from q = 0: its error is not carried either, and the chains end at it), as the next cell of a
-# grid line, as a line's first cell next to the previous line's first, or as a line's first cell without one
-NO_CARRY, CONTINUES, STARTS, FIRST_START = 0, 1, 2, 3
+# (a cell solved from q = 0: its error is not carried either, and its line's chain ends at it; NO_CARRY_START: a
+# line's first cell so, which ends the chain of the lines' first cells too), as the next cell of a grid line, as a
+# line's first cell next to the previous line's first, or as a line's first cell without one
+NO_CARRY, CONTINUES, STARTS, FIRST_START, NO_CARRY_START = 0, 1, 2, 3, 4
 
 
 TRIG_STEP = 2.0**-5  # (rad) the series of sin_cos: truncated below 1e-21
@@ -928,15 +929,17 @@ def newton_loop(t, state, out, tol, stall_tol, refine, max_iter, base, w, s1, ca
         if carrying:  # (a pose turned half a turn, a spurious solution, or not solved, has no error to carry)
             measured = (
                 code != NO_CARRY
+                and code != NO_CARRY_START
                 and ok
                 and not turned
                 and prediction_error(t, theta[i], p_s[i], angles[i], predicted, error)
             )
-            if code != CONTINUES:  # (a line's first cell, or one solved from q = 0: the chains start again)
+            starts = code != CONTINUES and code != NO_CARRY  # (a line's first cell: its chains start again)
+            if starts:
                 on_line = 0
                 has_first = measured
             for k in range(error.shape[0] if measured else 0):  # (the errors moved along: no array copies)
-                if code != CONTINUES:
+                if starts:
                     first[k] = error[k]
                 before2[k] = before[k]
                 before[k] = error[k]
@@ -1120,17 +1123,17 @@ def continuation(t, state, start, delta, steps, tol, step_tol, stall_tol, refine
     iterations, the last to ``tol`` (and ``refine``, see :func:`converged`) in at most 40.  ``state`` and ``out``
     as :func:`newton`'s.  Returns the last solve's iterations.
 
-    ``carry`` (n,) int8 or empty: in the last solve, how each pose of a sweep's batch (``workspace._Sweeper._solve``,
-    one step of length zero from its predictions) takes its neighbours' prediction errors (their solved
-    unknowns less their predicted values), codes :data:`NO_CARRY`, :data:`CONTINUES`, :data:`STARTS` and
-    :data:`FIRST_START`: the next cell of a grid line starts from its prediction moved by the errors of the two
-    cells before it extrapolated linearly (by the last one's alone after one cell, or where the extrapolation
-    would move an unknown by more than :data:`CARRY_LIMIT` step limits), a line's first cell by the error of
-    the previous line's first cell where that line is its neighbour; an error that exceeds :data:`CARRY_LIMIT`
-    step limits, or of a pose not solved or turned half a turn, is not carried.  A prediction extrapolated
-    along the sweep misses by nearly the same amount at neighbouring cells, and by amounts that change
-    smoothly along a line: on the first slices after a sweep's start (constant and linear predictions), and on
-    coarse grids, a Newton step or two fewer.
+    ``carry`` (n,) int8 or empty: in the last solve, how each pose of a sweep's batch
+    (``workspace._Sweeper._solve``, one step of length zero from its predictions) takes its neighbours' prediction
+    errors (their solved unknowns less their predicted values), codes :data:`NO_CARRY`, :data:`CONTINUES`,
+    :data:`STARTS`, :data:`FIRST_START` and :data:`NO_CARRY_START`: the next cell of a grid line starts from its
+    prediction moved by the errors of the two cells before it extrapolated linearly (by the last one's alone after
+    one cell, or where the extrapolation would move an unknown by more than :data:`CARRY_LIMIT` step limits), a
+    line's first cell by the error of the previous line's first cell where that line is its neighbour; an error that
+    exceeds :data:`CARRY_LIMIT` step limits, or of a pose not solved or turned half a turn, is not carried.  A
+    prediction extrapolated along the sweep misses by nearly the same amount at neighbouring cells, and by amounts
+    that change smoothly along a line: on the first slices after a sweep's start (constant and linear predictions),
+    and on coarse grids, a Newton step or two fewer.
     """
     start, delta = unowned(start), unowned(delta)
     theta, R_s, p_s, angles = unowned(state)

@@ -32,7 +32,7 @@ from ..solve import REFINE
 from ..workspace import AGAIN_CODES
 from . import _arrays, _float64, _outputs, _system_cache, _write_back, evaluate_arrays, evaluation_outputs
 from .linalg import KERNEL, rodrigues, unowned
-from .pose import CONTINUES, FIRST_START, NO_CARRY, STARTS, continuation, walk
+from .pose import CONTINUES, FIRST_START, NO_CARRY, NO_CARRY_START, STARTS, continuation, walk
 
 if TYPE_CHECKING:
     from ..poses import SolveResult
@@ -83,7 +83,9 @@ class WarmBatches:
         # the targets set, then Newton to the sweep's tolerance (``PoseSystem.set_task`` and ``PoseSystem.solve``
         # in one kernel call), each pose's prediction moved by its line neighbour's prediction error
         tol = float(sw.tol)
-        carried = np.where(cold, np.int8(NO_CARRY), carry) if carry is not None else np.zeros(0, np.int8)
+        carried = np.zeros(0, np.int8)
+        if carry is not None:  # (a cold cell takes no error and passes none on)
+            carried = np.where(cold, np.where(carry == CONTINUES, np.int8(NO_CARRY), np.int8(NO_CARRY_START)), carry)
         # (one continuation step of length zero: Newton from the predictions)
         (zero,) = self._leading("zero step", n, lambda m: (np.zeros((m, values.shape[1])),))
         continuation(self.cache["tables"], arrays, values, zero, 1, tol, tol, self.stall_tol, REFINE, carried, out)
