@@ -449,3 +449,29 @@ def test_a_dangling_link_at_the_store_path_is_not_a_race(tmp_path, capsys):
     argv = ["design", XACRO, "--param", "a=0.2,0.3", *GRID_ARGS, "-o", str(path), "--merits-only"]
     status, _, err = _run(argv, capsys)
     assert status == 2 and "at the same moment" not in err and str(path) in err, err
+
+
+@pytest.mark.parametrize(
+    "param, message",
+    [
+        ("a=120mm:120mm:3", "START and STOP are equal: 3 duplicate values; one value: write a=120mm"),
+        ("a=120mm,120mm,130mm", "duplicate values (120mm is given 2 times); list each value once"),
+        ("a=0.12,120mm", "'0.12' has no unit while the other values have one"),
+        ("a=120mm:130mm:1", "COUNT 1 gives START alone and drops STOP"),
+    ],
+)
+def test_design_values_given_twice_are_refused(param, message):
+    """A design argument's values are refused as the grid's are: equal ones (the same design twice), or a range of
+    one value that drops STOP."""
+    from pkm_dhj.study import parse_param
+
+    with pytest.raises(pkm_dhj.OptionError) as info:
+        parse_param(param)
+    assert message in str(info.value)
+
+
+def test_design_axes_made_in_python_with_equal_values_are_refused():
+    from pkm_dhj.study import DesignAxis
+
+    with pytest.raises(pkm_dhj.OptionError, match="--param a has duplicate values"):
+        make_study(XACRO, [DesignAxis("a", np.array([0.2, 0.2]), "m")], GRID)

@@ -575,6 +575,27 @@ def test_pose_file_decimal_commas_and_separators_that_cannot_be_read_are_named(t
         one_line_error(capsys, ["sweep", RPS, "--poses", path, "-o", tmp_path / "o.nc"], path, *expected)
 
 
+def test_a_length_in_millimetres_without_its_unit_is_warned_of(tmp_path, mechanisms, capsys):
+    """z = 636.4 without a unit is 636.4 m, a thousand times the 3-RPS's size, where 636.4 mm is inside it: warned
+    of, with the fix, in --pose, in --grid and in a pose file (the values are still read as metres); a length
+    within 50 model sizes is not."""
+    path = tmp_path / "mm.csv"
+    path.write_text("z,theta,psi\n0.6364,0,0\n636.4,0,0\n600,0,0\n")
+    read_poses(mechanisms["3rps"], str(path))
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and (
+        f"{path}, line 3: z: 636.4 has no unit and is read as 636.4 m, 1,000 times the model's size (0.636 m); "
+        "did you mean 636.4mm? (1 more values of z so)"
+    ) in err
+    assert main(["solve", RPS, "--pose", "z=636.4", "theta=0", "psi=0"]) == 2
+    assert "pose z: 636.4 has no unit and is read as 636.4 m" in capsys.readouterr().err
+    out = str(tmp_path / "g.nc")
+    assert main(["sweep", RPS, "--grid", "z=500:700:2", "--grid", "theta=0", "--grid", "psi=0", "-o", out]) == 0
+    assert "grid z: 500 has no unit and is read as 500 m" in capsys.readouterr().err
+    assert main(["solve", RPS, "--pose", "z=0.6364", "theta=0", "psi=0"]) == 0
+    assert "has no unit" not in capsys.readouterr().err
+
+
 def test_pose_file_angle_beyond_a_turn_warns_as_the_pose_option_does(tmp_path, mechanisms, capsys):
     path = tmp_path / "poses.csv"
     path.write_text("z,theta,psi\n0.6,0,0\n0.6,0,20\n0.6,0,-30\n")

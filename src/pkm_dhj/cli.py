@@ -229,7 +229,7 @@ def _solve(mech: Mechanism, args):
     from .configuration import solve_forward, solve_pose
 
     check = not args.no_limits
-    warn_unitless(args.pose, "pose")
+    warn_unitless(args.pose, "pose", mech.length_scale)
     if args.pose:
         return solve_pose(mech, None, check, **_in_file(mech.source, parse_pose, args.pose))
     return solve_forward(mech, None, check, **_in_file(mech.source, parse_values, mech, args.actuators))
@@ -395,8 +395,8 @@ def cmd_sweep(args) -> int:
     # (a .zarr output is streamed above; it is named here as the other format of grid sweeps)
     check_output(args.output, ("nc",) if args.poses else ("nc", "zarr"), inputs=(args.model, args.poses))
     axes = [_in_file(args.model, parse_axis, text) for text in args.grid] if args.grid else None
-    warn_unitless(args.grid, "grid")
     mech = load_model(args)
+    warn_unitless(args.grid, "grid", mech.length_scale)
     spec = _spec(mech, args)
     if args.poses:
         ds = sweep_poses(mech, read_poses(mech, args.poses), spec, chunk_size=args.chunk, progress=args.progress)

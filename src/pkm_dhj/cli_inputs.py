@@ -134,6 +134,19 @@ def read_poses(mech: Mechanism, path: str) -> np.ndarray:
             raise CoordinateError(f"{path}, line {lines[bad[0]]}: {name}: {problem} (model {mech.source})")
     unitless = np.array(bare, bool).reshape(poses.shape)
     for k, name in enumerate(mech.task):  # warnings once every value is known to be accepted
+        if kinds[k] == "length":
+            meant = [
+                i for i in range(len(poses)) if unitless[i, k] and millimetres_meant(poses[i, k], mech.length_scale)
+            ]
+            if meant:
+                first = float(poses[meant[0], k])
+                more = f" ({len(meant) - 1} more values of {name} so)" if len(meant) > 1 else ""
+                print(
+                    f"pkm-dhj: warning: {path}, line {lines[meant[0]]}: {name}: {first:g} has no unit and is read "
+                    f"as {first:g} m, {abs(first) / mech.length_scale:,.0f} times the model's size "
+                    f"({mech.length_scale:.3g} m); did you mean {first:g}mm?{more}",
+                    file=sys.stderr,
+                )
         if kinds[k] != "angle":
             continue
         outside = np.abs(poses[:, k]) > 2 * math.pi
@@ -213,23 +226,42 @@ def _image_formats() -> set[str]:
     return set(FigureCanvasBase.get_supported_filetypes())
 
 
-def warn_unitless(items, what: str) -> None:
-    """Warn about bare numbers that are probably missing a unit (angles beyond a turn)."""
+UNITLESS_LENGTHS = 50.0  # a bare length beyond this many model sizes, which in mm would be within them: a mm value?
+
+
+def millimetres_meant(number: float, length_scale: float) -> bool:
+    """Whether a bare length [m] is far outside the model (beyond :data:`UNITLESS_LENGTHS` model sizes) while
+    the same number in mm would be inside it: a value written in mm without its unit."""
+    limit = UNITLESS_LENGTHS * length_scale
+    return abs(number) > limit and abs(number) * 1e-3 <= limit
+
+
+def warn_unitless(items, what: str, length_scale: float | None = None) -> None:
+    """Warn about bare numbers that are probably missing a unit: angles beyond a turn, and, given the model's
+    ``length_scale`` [m], lengths far outside the model that in mm would be inside it."""
     from .units import ANGLE_LIMIT
 
     for item in items or ():
         name, _, text = str(item).partition("=")
-        if coordinate_kind(name.strip()) != "angle":
+        kind = coordinate_kind(name.strip())
+        if kind not in ("angle", "length") or (kind == "length" and length_scale is None):
             continue
         for value in text.replace(",", ":").split(":")[:2]:
             try:
                 number = float(value)
             except ValueError:
                 continue
-            if 2 * math.pi < abs(number) <= ANGLE_LIMIT:  # beyond the limit the value is refused anyway
+            if kind == "angle" and 2 * math.pi < abs(number) <= ANGLE_LIMIT:  # (beyond the limit: refused anyway)
                 print(
                     f"pkm-dhj: warning: {what} {name.strip()}: {value} has no unit and is read as {value} rad; "
                     f"did you mean {value}deg?",
+                    file=sys.stderr,
+                )
+            if kind == "length" and length_scale is not None and millimetres_meant(number, length_scale):
+                print(
+                    f"pkm-dhj: warning: {what} {name.strip()}: {value} has no unit and is read as {value} m, "
+                    f"{abs(number) / length_scale:,.0f} times the model's size ({length_scale:.3g} m); "
+                    f"did you mean {value}mm?",
                     file=sys.stderr,
                 )
 

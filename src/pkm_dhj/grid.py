@@ -93,28 +93,42 @@ def parse_axis(text: str) -> Axis:
                 raise ValueError("COUNT must be at least 1")
             if count > MAX_AXIS_VALUES:
                 raise ValueError(f"COUNT {count} is more than {MAX_AXIS_VALUES:,} values on one axis")
-            one = f"{name}={parts[0].strip()}"
-            if count == 1 and start != stop:
-                raise ValueError(
-                    f"COUNT 1 gives START alone and drops STOP; one value: write {one}, a range: COUNT 2 or more"
-                )
-            if count > 1 and start == stop:
-                raise ValueError(f"START and STOP are equal: {count} duplicate values; one value: write {one}")
-            values = np.linspace(start, stop, count)
-            # a value that is zero but for linspace's rounding (-1.1e-16 at the middle of -0.9:0.9:7) is zero
-            values[np.abs(values) <= 1e-14 * max(abs(start), abs(stop))] = 0.0
-            if np.unique(values).size < count:
-                raise ValueError(f"duplicate values: START and STOP are too close for {count} distinct values")
+            values = range_values(start, stop, count, f"{name}={parts[0].strip()}")
         else:
             items = spec.split(",")
             if len(items) > MAX_AXIS_VALUES:
                 raise ValueError(f"{len(items)} values are more than {MAX_AXIS_VALUES:,} on one axis")
             values = np.array(_values(name, items))
-            if np.unique(values).size < values.size:
-                raise ValueError(f"duplicate values ({_repeated(items, values)}); list each value once")
+            check_listed(items, values)
     except ValueError as exc:
         raise CoordinateError(f"grid '{text}': {exc}") from None
     return Axis(name, values)
+
+
+def range_values(start: float, stop: float, count: int, one: str) -> np.ndarray:
+    """START:STOP:COUNT as ``count`` distinct values, START and STOP included (a zero but for rounding made
+    zero); ``one``: how one value is written (``z=0.6``), for the messages.
+
+    Raises:
+        ValueError: COUNT 1 with STOP other than START (STOP would be dropped), START = STOP with COUNT above 1,
+            or START and STOP too close for COUNT distinct values.
+    """
+    if count == 1 and start != stop:
+        raise ValueError(f"COUNT 1 gives START alone and drops STOP; one value: write {one}, a range: COUNT 2 or more")
+    if count > 1 and start == stop:
+        raise ValueError(f"START and STOP are equal: {count} duplicate values; one value: write {one}")
+    values = np.linspace(start, stop, count)
+    # a value that is zero but for linspace's rounding (-1.1e-16 at the middle of -0.9:0.9:7) is zero
+    values[np.abs(values) <= 1e-14 * max(abs(start), abs(stop))] = 0.0
+    if np.unique(values).size < count:
+        raise ValueError(f"duplicate values: START and STOP are too close for {count} distinct values")
+    return values
+
+
+def check_listed(items: list[str], values: np.ndarray) -> None:
+    """Refuse (ValueError) a list of values with equal ones, naming them (``0 is given 3 times``)."""
+    if np.unique(values).size < values.size:
+        raise ValueError(f"duplicate values ({_repeated(items, values)}); list each value once")
 
 
 def _repeated(items: list[str], values: np.ndarray) -> str:

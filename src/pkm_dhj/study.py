@@ -40,7 +40,7 @@ import numpy as np
 
 from .analysis import STATUS
 from .errors import ModelError, OptionError, PkmError
-from .grid import Axis
+from .grid import Axis, check_listed, range_values
 from .units import ANGLE_UNITS, LENGTH_UNITS, parse_quantity, unit_of
 
 if TYPE_CHECKING:
@@ -90,13 +90,13 @@ def parse_param(text: str) -> DesignAxis:
             if len(parts) != 3:
                 raise ValueError("expected START:STOP:COUNT, e.g. a=200mm:300mm:11")
             (start, stop), unit = _quantities(parts[:2])
-            count = _count(parts[2])
-            values = np.linspace(start, stop, count)
+            values = range_values(start, stop, _count(parts[2]), f"{name}={parts[0].strip()}")
         else:
             listed, unit = _quantities(items.split(","))
             if len(listed) > MAX_DESIGN_VALUES:
                 raise ValueError(f"{len(listed)} values are more than {MAX_DESIGN_VALUES:,}")
             values = np.array(listed)
+            check_listed(items.split(","), values)
     except ValueError as exc:
         raise OptionError(f"--param '{text}': {exc}") from None
     return DesignAxis(name, values, unit)
@@ -175,6 +175,8 @@ def check_params(model: str, params: Sequence[DesignAxis], fixed: Mapping[str, A
             raise OptionError(f"{model}: --param {p.name} is given twice")
         if p.name in fixed:
             raise OptionError(f"{model}: {p.name} is given both as --param and as --arg")
+        if np.unique(np.asarray(p.values, float)).size < len(p.values):  # (an axis made in Python)
+            raise OptionError(f"{model}: --param {p.name} has duplicate values; give each design once")
         seen.add(p.name)
 
 

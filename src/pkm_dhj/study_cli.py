@@ -122,13 +122,12 @@ def _study(args, params, maps: str, store: str | None = None, first_is: str = FI
     check_options(args.workers, args.scheduler)
     chunk = args.chunk if args.chunk is not None or store is None else recorded_chunk(store)
     axes = [_in_file(args.model, parse_axis, text) for text in args.grid]
-    warn_unitless(args.grid, "grid")
     options = model_options(args)
     fixed = options.pop("args", {})
     spec_options = _in_file(args.model, _spec_options, args)
     if getattr(args, "systematic", False):
         spec_options["systematic"] = True
-    return make_study(
+    study = make_study(
         args.model,
         params,
         axes,
@@ -140,6 +139,8 @@ def _study(args, params, maps: str, store: str | None = None, first_is: str = FI
         chunk_size=chunk,
         first_is=first_is,
     )
+    warn_unitless(args.grid, "grid", study.mech.length_scale)
+    return study
 
 
 def _run_to_store(args, study: Study, kind: str) -> tuple[Any, Any]:
