@@ -281,3 +281,20 @@ def test_a_folded_platform_limb_is_a_singular_limb(five_bar, which):
             x, y = A[0][0] + near * math.cos(math.radians(angle)), near * math.sin(math.radians(angle))
             kappa, _ = _oracle(x, y)
             assert pkm_dhj.solve_pose(five_bar, x=x, y=y).dexterity().kappa == pytest.approx(kappa, rel=1e-9)
+
+
+def test_kappa_of_a_pose_in_another_mode_says_so_once(tmp_path, capsys):
+    """``pkm-dhj kappa`` at a pose continuation reaches with elbow 1 in: one line, the error (status 2), not the
+    solve's warning before it saying the same; ``solve`` keeps the warning (it prints the joints found)."""
+    from pkm_dhj.cli import main
+
+    path = tmp_path / "five_bar.urdf"
+    path.write_text(_urdf())
+    assert main(["kappa", str(path), "--pose", "x=-60mm", "y=-40mm"]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("pkm-dhj: error: ") and "another working" in lines[0], lines
+    assert main(["solve", str(path), "--pose", "x=-60mm", "y=-40mm"]) == 0
+    err = capsys.readouterr().err
+    assert err.startswith("pkm-dhj: warning: ") and "dexterity is refused (ModeChangeError)" in err
+    with pytest.warns(pkm_dhj.ModeChangeWarning):
+        pkm_dhj.solve_pose(pkm_dhj.load(path), x=-0.06, y=-0.04)

@@ -10,6 +10,7 @@ import argparse
 import contextlib
 import math
 import sys
+import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -333,9 +334,13 @@ def cmd_solve(args) -> int:
 
 
 def cmd_kappa(args) -> int:
+    from .errors import ModeChangeWarning
+
     mech = load_model(args)
     spec = _spec(mech, args)
-    conf = _solve(mech, args)
+    with warnings.catch_warnings():  # (a pose found in another mode: the ModeChangeError of dexterity says it)
+        warnings.simplefilter("ignore", ModeChangeWarning)
+        conf = _solve(mech, args)
     d = conf.dexterity(spec)
     out = solution_fields(conf)
     out.update(

@@ -15,7 +15,14 @@ import numpy as np
 import pinocchio as pin
 
 from .analysis import STATUS, DhjBatch, DhjSpec, evaluate, make_spec, reference_mode, spec_for
-from .errors import CoordinateError, JointLimitError, ModeChangeError, SingularityError, UnreachablePoseError
+from .errors import (
+    CoordinateError,
+    JointLimitError,
+    ModeChangeError,
+    ModeChangeWarning,
+    SingularityError,
+    UnreachablePoseError,
+)
 from .kinematics import PRISMATIC
 from .mechanism import require_mechanism
 from .memo import per_object
@@ -445,6 +452,7 @@ def _solve_one(
             f"{mech.label}: at {what() if callable(what) else what} the pose is {batch.reasons[0]}; the "
             "configuration found is returned, but its dexterity is refused (ModeChangeError): solve from a start "
             "configuration in the mode wanted",
+            ModeChangeWarning,
             stacklevel=3,
         )
     # the working mode is checked for cold inverse solves; forward ones are pinned by the given actuator values

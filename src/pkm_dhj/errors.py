@@ -154,6 +154,12 @@ class ModeChangeError(PkmError):
     """
 
 
+class ModeChangeWarning(UserWarning):
+    """``solve_pose`` from the reference found the pose only in another working or assembly mode: the configuration
+    is returned, its dexterity refused (:class:`ModeChangeError`).  Its own class, so that a caller that asks for
+    the dexterity next (``pkm-dhj kappa``) can leave the error alone to say it."""
+
+
 class SingularityError(PkmError):
     """The pose is (numerically) singular; no Jacobian inverse is returned.
 
