@@ -113,3 +113,18 @@ def test_convention_closures_are_validated_like_the_others(tmp_path):
     text = without(RPS, "closure").replace('"platform_A1"', '"closing_x_1"').replace('"platform_A2"', '"closing_x_2"')
     with pytest.raises(pkm_dhj.ClosureError, match=r"\(from onshape-to-robot frames\).*are on the same body"):
         pkm_dhj.loads(text, source="same_body")
+
+
+def test_a_misspelt_robot_yaml_key_is_warned_of(tmp_path):
+    """name_mots (for name_mot) would be ignored: warned of with the key meant; a key of another tool is not."""
+    folder = tmp_path / "typo"
+    folder.mkdir()
+    (folder / "3rps.urdf").write_text(without(RPS, "closure"))
+    text = _gepetto_text().replace("name_mot:", "name_mots:") + "robot_description: a 3-RPS\n"
+    (folder / "robot.yaml").write_text(text)
+    with pytest.warns(UserWarning) as caught:
+        mech = pkm_dhj.load(folder / "3rps.urdf")
+    messages = [str(w.message) for w in caught]
+    assert any("key 'name_mots' is not read; did you mean 'name_mot'?" in m for m in messages), messages
+    assert not any("robot_description" in m for m in messages)
+    assert mech.actuator_names == ["leg1_P", "leg2_P", "leg3_P"]  # (the file's pkm:actuated elements)

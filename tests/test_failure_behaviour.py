@@ -826,3 +826,19 @@ def test_other_namespaces_are_left_alone(model_text):
     text = edit(model_text("3rps"), '<robot name="3rps"', '<robot xmlns:gz="http://gazebosim.org/schema" name="3rps"')
     text = edit(text, "</robot>", '<gz:plugin name="x" gz:filename="libx.so"/></robot>')
     assert pkm_dhj.loads(text).dof_names == pkm_dhj.load(RPS).dof_names
+
+
+@pytest.mark.parametrize(
+    "header, hint",
+    [
+        ("Z,Theta,Psi", "names are case-sensitive: 'Z' is not 'z', 'Theta' is not 'theta', 'Psi' is not 'psi'"),
+        ("z [mm],theta,psi", "'z [mm]': name the column alone and give the unit with each value (636.4mm)"),
+        ("z,z,psi", "missing theta (the header is 'z,z,psi'); z is named twice"),
+    ],
+)
+def test_a_pose_file_header_missing_a_coordinate_says_why(tmp_path, mechanisms, header, hint):
+    path = tmp_path / "poses.csv"
+    path.write_text(f"{header}\n0.6,0,0\n")
+    with pytest.raises(CoordinateError) as info:
+        read_poses(mechanisms["3rps"], str(path))
+    assert hint in str(info.value)

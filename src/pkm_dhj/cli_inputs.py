@@ -87,6 +87,8 @@ def read_poses(mech: Mechanism, path: str) -> np.ndarray:
         hint = ""
         if len(header) == 1 and re.search(r"\s", header[0]):
             hint = "; the header is one field: fields are separated by commas, tabs or ';', not spaces"
+        else:
+            hint = _header_hint(header, missing, mech.task)
         raise CoordinateError(
             f"{path}: the header must name the task coordinates {' '.join(mech.task)}; missing {' '.join(missing)} "
             f"(the header is '{shown[:200]}'){hint}"
@@ -234,6 +236,25 @@ def millimetres_meant(number: float, length_scale: float) -> bool:
     the same number in mm would be inside it: a value written in mm without its unit."""
     limit = UNITLESS_LENGTHS * length_scale
     return abs(number) > limit and abs(number) * 1e-3 <= limit
+
+
+def _header_hint(header: list[str], missing: list[str], task) -> str:
+    """Why a pose file's header misses task coordinates, where it can be told: a name in other case (``Z``), with
+    a unit (``z [mm]``: units go with the values), or a coordinate named twice."""
+    cased, united = [], []
+    for name in missing:
+        for h in header:
+            if h != name and h.lower() == name.lower():
+                cased.append(f"'{h}' is not '{name}'")
+            elif h != name and re.split(r"[\s\[(/_]", h, maxsplit=1)[0] == name:
+                united.append(f"'{h}'")
+    hints = [f"names are case-sensitive: {', '.join(cased)}"] if cased else []
+    if united:
+        hints.append(f"{', '.join(united)}: name the column alone and give the unit with each value (636.4mm)")
+    twice = [c for c in task if header.count(c) > 1]
+    if twice:
+        hints.append(f"{' '.join(twice)} {'is' if len(twice) == 1 else 'are'} named twice")
+    return f"; {'; '.join(hints)}" if hints else ""
 
 
 def warn_unitless(items, what: str, length_scale: float | None = None) -> None:

@@ -178,6 +178,7 @@ def gepetto_yaml(root, source: str) -> Path | None:
     data = {} if data is None else data
     if not isinstance(data, dict):
         raise ModelError(f"expected a mapping with closed_loop, type and name_mot, got {_short(data)}", str(path))
+    _warn_misspelt_keys(data, path)
     loops = data.get("closed_loop")
     loops = [] if loops is None else loops
     if not isinstance(loops, list):
@@ -210,6 +211,21 @@ def gepetto_yaml(root, source: str) -> Path | None:
         for joint in motors:
             _add(root, "actuated", path.name, joint=joint)
     return path
+
+
+YAML_KEYS = ("closed_loop", "type", "name_mot", "joint_name", "joint_type")  # the keys read from robot.yaml
+
+
+def _warn_misspelt_keys(data: dict, path: Path) -> None:
+    """Warn of keys close to one that is read (``name_mots``: did you mean ``name_mot``?), which would be ignored;
+    other keys (another tool's) are left alone."""
+    from .errors import nearest
+
+    for key in data:
+        if isinstance(key, str) and key not in YAML_KEYS:
+            near = nearest(key, YAML_KEYS, cutoff=0.8)
+            if near is not None:
+                warnings.warn(f"{path}: key '{key}' is not read; did you mean '{near}'?", stacklevel=5)
 
 
 def replace_joints(root, data: dict, path: Path) -> None:
