@@ -814,3 +814,19 @@ def test_pose_on_a_sweep_uses_the_sweeps_settings(mechanisms):
         assert scene.legend_lines and any(f"{conf.dexterity(p=0.1).kappa:.4g}" in line for line in scene.legend_lines)
     finally:
         scene.close()
+
+
+def test_a_sweep_of_the_same_xacro_file_with_other_arguments_says_so(tmp_path, capsys):
+    """view --sweep of a sweep made from the same xacro file with other --arg values: the message says what can
+    differ (the arguments, the load options, the file) and how the sweep was made, not that the files differ."""
+    from pkm_dhj.cli import main
+
+    xacro = str(MODELS / "3rps.urdf.xacro")
+    out = tmp_path / "a.nc"
+    grid = ["--grid", "z=636.4mm", "--grid", "theta=0", "--grid", "psi=0:90deg:2"]
+    assert main(["sweep", xacro, "--arg", "a=0.3", *grid, "-o", str(out), "--no-progress"]) == 0
+    capsys.readouterr()
+    assert main(["view", xacro, "--sweep", str(out), "--html", str(tmp_path / "a.html")]) == 2
+    err = capsys.readouterr().err
+    assert "the model expanded with other arguments (--arg)" in err and "--arg a=0.3" in err
+    assert "the files differ" not in err

@@ -382,9 +382,28 @@ def _check_sweep(mech: Mechanism, ds: xr.Dataset) -> None:
         raise SweepFileError(f"this dataset is not a pkm-dhj sweep: it has no {', '.join(missing)}", path)
     digest = ds.attrs.get("model_sha256")
     if digest is not None and digest != mech.digest:
+        import os
+
+        from ..xacro_models import is_xacro
+
+        recorded = str(ds.attrs.get("model", "?"))
+        same_file = os.path.exists(mech.source) and os.path.abspath(mech.source) == recorded
+        if same_file:  # (the same path: another expansion, other load options, or the file changed since)
+            made = f" (it was made by: {str(ds.attrs['command'])[:300]})" if "command" in ds.attrs else ""
+            why = (
+                "the model expanded with other arguments (--arg), other load options or robot.yaml, or the file "
+                "changed since"
+                if is_xacro(mech.source)
+                else "other load options (--platform, --task, --actuated, ...) or robot.yaml, or the file changed since"
+            )
+            raise SweepFileError(
+                f"the sweep was made with another model than {mech.source} as loaded now: {why}{made}; view it with "
+                "the model as it was made with",
+                path,
+            )
         raise SweepFileError(
             f"the sweep was made with another model ('{ds.attrs.get('model_name', '?')}', "
-            f"{ds.attrs.get('model', '?')}) than '{mech.name}' ({mech.source}): the files differ; "
+            f"{recorded}) than '{mech.name}' ({mech.source}): the files differ; "
             "view the sweep with the model it was made with",
             path,
         )
