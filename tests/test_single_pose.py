@@ -405,3 +405,24 @@ def test_a_stiff_pose_system_is_solved_to_the_last_digits(which):
             pose = {n: float(ds[n].values[i]) for n, i in zip(names, cell)}
             single = pkm_dhj.solve_pose(mech, **pose).dexterity().kappa
             assert single == pytest.approx(kappa[tuple(cell)], rel=1e-12), pose
+
+
+def test_coordinates_and_actuators_may_be_texts_with_units(mechanisms):
+    """solve_pose and solve_forward take the command line's texts with units ("636.4mm", "20deg"), as load's
+    arguments and dexterity's p do: the same configuration as the numbers [SI]; a unit of the other kind, or a
+    text that is no value, is refused naming the coordinate."""
+    import math
+
+    mech = mechanisms["3rps"]
+    texts = pkm_dhj.solve_pose(mech, z="636.4mm", theta="20deg", psi=" 30deg ")
+    numbers = pkm_dhj.solve_pose(mech, z=0.6364, theta=math.radians(20), psi=math.radians(30))
+    np.testing.assert_allclose(texts.theta, numbers.theta, rtol=0, atol=1e-15)
+    assert texts.dexterity().kappa == numbers.dexterity().kappa
+    forward = pkm_dhj.solve_forward(mech, leg1_P="10mm", leg2_P=0, leg3_P="0mm")
+    np.testing.assert_allclose(forward.theta, pkm_dhj.solve_forward(mech, leg1_P=0.01, leg2_P=0, leg3_P=0).theta)
+    with pytest.raises(pkm_dhj.CoordinateError, match=r"pose z=636.4deg: z is a length \(m, mm, cm\)"):
+        pkm_dhj.solve_pose(mech, z="636.4deg", theta=0, psi=0)
+    with pytest.raises(pkm_dhj.CoordinateError, match=r"pose z: cannot read 'abc'"):
+        pkm_dhj.solve_pose(mech, z="abc", theta=0, psi=0)
+    with pytest.raises(pkm_dhj.CoordinateError, match=r"leg1_P=5deg: leg1_P is a length"):
+        pkm_dhj.solve_forward(mech, leg1_P="5deg", leg2_P=0, leg3_P=0)

@@ -307,9 +307,18 @@ def solve_pose(mech: Mechanism, start: Configuration | None = None, check_limits
     return _solve_one(mech, "inverse", task_array(mech, task), start, what, check_limits)
 
 
-def _number(mech: Mechanism, name: str, value, what: str) -> float:
+def _number(mech: Mechanism, name: str, value, what: str, kind: str) -> float:
+    """A coordinate's or actuator's value [SI]: a number, or a text with a unit that suits ``kind`` ("length" or
+    "angle": ``"636.4mm"``, ``"20deg"``), as the command line takes it."""
     if isinstance(value, (bool, np.bool_)):  # (True is 1 to float(): no coordinate means that)
         raise CoordinateError(f"{mech.source}: {what} {name}={value!r} is not a number")
+    if isinstance(value, str):
+        from .units import parse_kind
+
+        try:
+            return parse_kind(value.strip(), kind, name)
+        except ValueError as exc:
+            raise CoordinateError(f"{mech.source}: {what} {exc}") from None
     try:
         return float(value)
     except (TypeError, ValueError):
@@ -332,8 +341,8 @@ def checked_task(mech: Mechanism, task, what: str = "pose") -> dict:
         if name not in mech.task:
             out[name] = raw
             continue
-        value = _number(mech, name, raw, what)
         kind = coordinate_kind(name)
+        value = _number(mech, name, raw, what, kind)
         problem = value_problem(value, kind, mech.length_scale)
         if problem is not None:
             raise CoordinateError(f"{mech.source}: {what} {name}: {problem}")
@@ -349,8 +358,8 @@ def checked_actuators(mech: Mechanism, actuators, what: str = "actuator value") 
         if name not in kinds:
             out[name] = raw
             continue
-        value = _number(mech, name, raw, what)
         kind = "length" if kinds[name] == "prismatic" else "angle"
+        value = _number(mech, name, raw, what, kind)
         problem = value_problem(value, kind, mech.length_scale)
         if problem is not None:
             raise CoordinateError(f"{mech.source}: {what} {name}: {problem}")
