@@ -583,10 +583,11 @@ def test_a_length_in_millimetres_without_its_unit_is_warned_of(tmp_path, mechani
     path.write_text("z,theta,psi\n0.6364,0,0\n636.4,0,0\n600,0,0\n")
     read_poses(mechanisms["3rps"], str(path))
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and (
+    expected = (
         f"{path}, line 3: z: 636.4 has no unit and is read as 636.4 m, 1,000 times the model's size (0.636 m); "
         "did you mean 636.4mm? (1 more values of z so)"
-    ) in err
+    )
+    assert err.count("\n") == 1 and expected in err
     assert main(["solve", RPS, "--pose", "z=636.4", "theta=0", "psi=0"]) == 2
     assert "pose z: 636.4 has no unit and is read as 636.4 m" in capsys.readouterr().err
     out = str(tmp_path / "g.nc")
