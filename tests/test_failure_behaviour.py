@@ -585,7 +585,7 @@ def test_a_length_in_millimetres_without_its_unit_is_warned_of(tmp_path, mechani
     err = capsys.readouterr().err
     expected = (
         f"{path}, line 3: z: 636.4 has no unit and is read as 636.4 m, 1,000 times the model's size (0.636 m); "
-        "did you mean 636.4mm? (1 more values of z so)"
+        "did you mean 636.4mm? (and 1 more value of z like it)"
     )
     assert err.count("\n") == 1 and expected in err
     assert main(["solve", RPS, "--pose", "z=636.4", "theta=0", "psi=0"]) == 2

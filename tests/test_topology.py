@@ -495,3 +495,44 @@ def test_a_stretched_out_arm_is_swept_in_its_reference_branch():
     for k in range(0, len(joints), 7):
         forward = pkm_dhj.solve_forward(mech, **dict(zip(mech.dof_names, joints[k])))
         assert kappa[k] == pytest.approx(forward.dexterity().kappa, rel=1e-12)
+
+
+def test_a_stretched_out_arm_limited_to_one_branch_starts_in_it(tmp_path):
+    """The same arm with its elbow limited to one side ([-2.8, 0] or [0, 2.8]): the generic configuration cold
+    solves start from is within the limits (on the allowed branch), and every cell of the sweep is ok there."""
+    from pkm_dhj.analysis import STATUS
+    from pkm_dhj.workspace import sweep
+
+    text = ARM4.read_text()
+    at = text.index('name="elbow"')
+    start = text.index('lower="-2.8" upper="2.8"', at)
+    for lower, upper in (("-2.8", "0"), ("0", "2.8")):
+        path = tmp_path / f"elbow_{lower}.urdf"
+        path.write_text(
+            text[:start] + f'lower="{lower}" upper="{upper}"' + text[start + len('lower="-2.8" upper="2.8"') :]
+        )
+        mech = pkm_dhj.load(path)
+        elbow = mech.dof_names.index("elbow")
+        assert float(lower) <= mech.structure.sample.state.theta[0, elbow] <= float(upper)
+        grid = ["x=300mm:550mm:4", "y=-200mm:200mm:3", "z=250mm:500mm:3", "pitch=-30deg:0:2"]
+        ds = sweep(mech, grid, progress=False)
+        assert (ds["status"].values == STATUS.index("ok")).all(), (lower, upper)
+
+
+def test_the_singular_reference_pose_itself_is_singular_not_unreachable(ur5):
+    """The UR5's own q = 0 pose (stretched out): cold solves start from the generic neighbour, which Newton does not
+    bring back onto the singular pose; solved again from the reference, it is found (joints 0) and refused as
+    singular, in a single pose and in a sweep of poses, not called unreachable."""
+    from pkm_dhj.analysis import STATUS
+    from pkm_dhj.errors import SingularityError
+    from pkm_dhj.workspace import sweep_poses
+
+    before = ur5.reference.state.theta.copy()
+    task = dict(zip(ur5.task, ur5.reference.state.coords[0]))
+    conf = pkm_dhj.solve_pose(ur5, **task)
+    np.testing.assert_allclose(conf.theta, 0.0, atol=1e-9)
+    with pytest.raises(SingularityError):
+        conf.dexterity(p=0.1)
+    ds = sweep_poses(ur5, [list(task.values())], p=0.1, progress=False)
+    assert STATUS[int(ds["status"].values[0])].startswith("singular")
+    np.testing.assert_array_equal(ur5.reference.state.theta, before)  # (the reference is not solved in place)

@@ -498,6 +498,7 @@ def cmd_view(args) -> int:
 
     if args.html is not None:
         check_output(args.html, ("html", "htm"), inputs=(args.model, args.sweep))
+    warn_unitless(args.pose, "pose")  # (angles; lengths need the model's size, which the viewer loads)
     return (
         viewer.view(
             args.model,

@@ -142,7 +142,8 @@ def read_poses(mech: Mechanism, path: str) -> np.ndarray:
             ]
             if meant:
                 first = float(poses[meant[0], k])
-                more = f" ({len(meant) - 1} more values of {name} so)" if len(meant) > 1 else ""
+                others = len(meant) - 1
+                more = f" (and {others} more value{'s' * (others != 1)} of {name} like it)" if others else ""
                 print(
                     f"pkm-dhj: warning: {path}, line {lines[meant[0]]}: {name}: {first:g} has no unit and is read "
                     f"as {first:g} m, {abs(first) / mech.length_scale:,.0f} times the model's size "

@@ -88,7 +88,8 @@ class LoopStructure:
         idle_joints: for each idle mobility, the joints it turns most (names), for reports.
         reference_singular: the reference configuration has other ranks than the generic ones.
         conditioning: smallest relative singular value kept at the generic sample (unit-free).
-        sample: the generic configuration (a one-pose solve), the reference itself when it is generic.
+        sample: the generic configuration (a one-pose solve), the reference itself when it is generic (else the
+            best conditioned generic sample within the joint limits, where one is: cold solves start there).
         closure_rank_gain: {closure name: rank its rows add to K over the closures declared before it}.
     """
 
@@ -412,7 +413,9 @@ def analyse_structure(mech: Mechanism, reference: SolveResult) -> LoopStructure:
     ranks = [_ranks(mech, s) for s in samples]
     best_key = max((r.K, r.TS, r.T, r.S) for r in ranks)
     generic = [k for k, r in enumerate(ranks) if (r.K, r.TS, r.T, r.S) == best_key]
-    pick = 0 if 0 in generic else max(generic, key=lambda k: ranks[k].conditioning)
+    # (a singular reference: the best conditioned generic sample within the joint limits, where cold solves start)
+    within = [int(sys.limit_violations(samples[k].state.theta)[0]) < 0 for k in range(len(samples))]
+    pick = 0 if 0 in generic else max(generic, key=lambda k: (within[k], ranks[k].conditioning))
     r = ranks[pick]
     n = sys.n_unknowns
     gains = _closure_rank_gains(mech, samples[pick])

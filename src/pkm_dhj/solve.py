@@ -444,7 +444,8 @@ class PoseSystem:
     def full_rank(self) -> bool:
         """Whether the equations are independent and determine every unknown (at the reference configuration).
 
-        Decided once, on the Jacobian at q = 0 scaled to unit rows and step-size columns: a
+        Decided once, on the Jacobian where cold solves start (:meth:`start_state`: the reference configuration, or
+        the generic configuration next to a singular one) scaled to unit rows and step-size columns: a
         square system with idle mobilities balancing redundant equations is
         rank deficient, and LU would step along the idle motion; it gets the
         damped minimum-norm step instead.
@@ -514,11 +515,27 @@ class PoseSystem:
         return -np.linalg.solve(A, g[:, :, None])[:, :, 0]
 
     def solve_from_reference(self, values: np.ndarray, tol: float | None = None) -> SolveResult:
-        """Solve from the reference configuration q = 0 by continuation (see :meth:`continue_from`)."""
+        """Solve from the reference configuration by continuation (see :meth:`continue_from`): from where cold
+        solves start (:meth:`start_state`); where that is the generic neighbour of a singular reference, the poses it
+        does not reach (the singular reference itself and poses next to it, which Newton from the neighbour does not
+        close on) are solved again from the reference (the mode check, the caller's, then says which mode they
+        are in)."""
         n = values.shape[0]
         start = self.reference_values() if n == 1 else np.repeat(self.reference_values(), n, 0)  # new arrays
         # reference_state makes new arrays too: they are solved in place, without the copy continue_from makes
-        return self._continue(self.reference_state(n), start, values, tol, False)
+        result = self._continue(self.reference_state(n), start, values, tol, False)
+        mech = self.mech
+        if mech.loaded and mech.structure.reference_singular and not bool(result.converged.all()):
+            idx = np.flatnonzero(~result.converged)
+            reference = mech.reference.state
+            again = self._continue(
+                reference.take(np.zeros(len(idx), np.intp)), self._read_reference_values(reference), values[idx],
+                tol, False,
+            )  # fmt: skip
+            closed = np.flatnonzero(again.converged)
+            if closed.size:
+                result.put(idx[closed], again.take(closed))
+        return result
 
     def continue_from(
         self, state: PoseState, start: np.ndarray, values: np.ndarray, tol: float | None = None

@@ -599,20 +599,22 @@ def _parallel(mech: Mechanism, spec, axes, chunk_size, workers, bar):
         with signals_held():  # (a Ctrl-C while the workers are being started: after they all are)
             for job in jobs:
                 receive, send = ctx.Pipe(duplex=False)
-                proc = ctx.Process(  # type: ignore[attr-defined]
-                    target=_worker_main, args=(job, send, os.getpid(), counter), daemon=True
-                )
-                proc.start()
-                send.close()  # (the worker's end: EOF here once the worker has ended)
-                procs.append(proc)
                 receivers.append(receive)
+                try:
+                    proc = ctx.Process(  # type: ignore[attr-defined]
+                        target=_worker_main, args=(job, send, os.getpid(), counter), daemon=True
+                    )
+                    proc.start()
+                finally:
+                    send.close()  # (the worker's end: EOF here once the worker has ended)
+                procs.append(proc)
         waiting = dict(enumerate(receivers))
         while waiting:
             ready = wait(list(waiting.values()), timeout=PROGRESS_POLL)
             for k in [k for k, r in waiting.items() if r in ready]:
                 try:
                     status, value = waiting.pop(k).recv()
-                except EOFError:  # (it ended without sending its part)
+                except (EOFError, OSError):  # (it ended without sending its part, or in the middle of it)
                     procs[k].join(1.0)
                     raise EngineError(worker_ended(procs[k].pid, procs[k].exitcode)) from None
                 if status == "error":
