@@ -131,14 +131,19 @@ class Mechanism:
         import hashlib
 
         from .conventions import robot_yaml_bytes
+        from .memo import per_object
 
+        memo = per_object(self)
+        if "digest" in memo:  # (the robot.yaml as it was when first asked: editing it later changes no digest)
+            return memo["digest"]
         given = self.overrides.as_kwargs()
         text = self.xml if not given else self.xml + "\n<!-- load options: " + repr(sorted(given.items())) + " -->"
         digest = hashlib.sha256(text.encode("utf-8"))
         yaml = robot_yaml_bytes(self.source)
         if yaml:
             digest.update(b"\n<!-- robot.yaml -->\n" + yaml)
-        return digest.hexdigest()
+        memo["digest"] = digest.hexdigest()
+        return memo["digest"]
 
     # ----- names -----------------------------------------------------------
     @property
