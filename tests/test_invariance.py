@@ -172,6 +172,7 @@ LENGTHS = {"x", "y", "z"}
 SCALE_CASES = [("3rps", 0), ("3rps", 1), ("3rps_tree", 2), ("tricept", 0), ("tricept", 1), ("3rps_radius", 1)]
 
 
+@pytest.mark.filterwarnings("ignore:.* m across:UserWarning")  # (a model in mm read as metres: on purpose)
 @pytest.mark.parametrize(("model", "k"), SCALE_CASES, ids=case_ids(SCALE_CASES))
 def test_metres_to_millimetres(model_text, model, k):
     text = model_text(model.removesuffix("_radius"))

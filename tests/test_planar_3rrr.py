@@ -85,6 +85,7 @@ def test_revolute_actuation_units(mech):
     assert not d.dimensionless and d.spec.units.unit == "1/m"
 
 
+@pytest.mark.filterwarnings("ignore:.* m across:UserWarning")  # (a model in mm read as metres: on purpose)
 def test_kappa_invariant_to_the_unit_of_length(mech):
     """J_pa is in 1/m: its singular values scale with the unit, its condition number does not."""
     import re

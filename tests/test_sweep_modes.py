@@ -133,6 +133,7 @@ def _walked(mech, roll: float, pitch: float, step: float = np.radians(1.0)):
     return conf
 
 
+@pytest.mark.filterwarnings("ignore::pkm_dhj.ModeChangeWarning")  # (cells in another mode, refused below)
 def test_a_pose_the_straight_path_reaches_in_another_mode_is_reached_along_the_coordinates():
     """The spherical five-bar at roll 20 deg, pitch -20 deg: the straight continuation from q = 0 goes round
     the other side of a singular curve and ends with leg 2 on its other branch (another mode); moving roll
