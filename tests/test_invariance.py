@@ -392,10 +392,14 @@ def test_a_platform_frame_not_normal_to_the_platform_is_warned_of_and_a_normal_r
         text = text.replace(old, new.replace("RX", repr(math.pi / 2)))
     text = text.replace("</robot>", O_UP)
     y_up = pkm_dhj.loads(text, "y_up.urdf")
+    import warnings
+
+    with warnings.catch_warnings():  # (rows at O' alone, $0,*: no point set is laid out, nothing to warn of)
+        warnings.simplefilter("error")
+        pkm_dhj.make_spec(y_up, rows=["$0,10", "$0,20", "$0,30"])
     with pytest.warns(UserWarning, match=r"y_up.urdf: .*tilted about 90 deg .*frame 'platform'.*--reference"):
         pkm_dhj.make_spec(y_up)
     bundled = pkm_dhj.load(MODELS / "3rps_tree.urdf")
-    import warnings
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")

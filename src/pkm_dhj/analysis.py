@@ -162,7 +162,6 @@ def default_points(mech: Mechanism) -> tuple[float | None, tuple[float, ...], st
     says where beta came from, for the output.
     """
     points = attachment_points(mech)
-    _warn_tilted_centres(mech, points)
     radius = np.hypot(points[:, 0], points[:, 1])
     off = radius > 1e-6 * mech.length_scale
     paper = "the paper's default, 11 pi/6 - 2 pi (i - 1)/3"
@@ -381,6 +380,9 @@ def _make_spec(
         raise OptionError(f"{len(rows)} rows given ({' '.join(rows)}) for {mech.label}, which has f = {mech.f}")
     if chosen != "systematic rule":
         _check_rows_measure(mech, tuple(rows), float(p), beta, where)
+    laid_out = (p_default is not None and p == p_default) or beta_from == beta_note
+    if laid_out and any(not r.startswith("$0,") for r in rows):  # (rows at O' alone need no point set)
+        _warn_tilted_centres(mech, attachment_points(mech))
     return DhjSpec("eq12", tuple(rows), float(p), beta, independent, chosen, units, beta_from)
 
 
