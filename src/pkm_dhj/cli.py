@@ -29,7 +29,7 @@ from .cli_inputs import (  # noqa: F401
     read_poses,
     warn_unitless,
 )
-from .errors import CoordinateError, OptionError
+from .errors import CoordinateError, OptionError, PkmError
 from .files import check_output, remove_pending
 from .units import coordinate_kind, parse_pose
 
@@ -333,15 +333,32 @@ def cmd_solve(args) -> int:
     return 0
 
 
+def _show(held) -> None:
+    """Show warnings that were held back (``warnings.catch_warnings(record=True)``), as they would have been."""
+    for w in held:
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+
+
 def cmd_kappa(args) -> int:
     from .errors import ModeChangeWarning
 
     mech = load_model(args)
     spec = _spec(mech, args)
-    with warnings.catch_warnings():  # (a pose found in another mode: the ModeChangeError of dexterity says it)
-        warnings.simplefilter("ignore", ModeChangeWarning)
-        conf = _solve(mech, args)
-    d = conf.dexterity(spec)
+    # a pose found in another mode (under the model's own J_pa): the ModeChangeError of dexterity says it, where it
+    # comes; the solve's warnings are shown after it otherwise (the J_pa options given may see the same mode)
+    try:
+        with warnings.catch_warnings(record=True) as held:
+            warnings.simplefilter("always")
+            conf = _solve(mech, args)
+    except BaseException:
+        _show(held)
+        raise
+    try:
+        d = conf.dexterity(spec)
+    except PkmError:
+        _show(w for w in held if not issubclass(w.category, ModeChangeWarning))
+        raise
+    _show(held)
     out = solution_fields(conf)
     out.update(
         {
@@ -588,7 +605,7 @@ def main(argv=None) -> int:
     import threading
     import warnings
 
-    from .errors import JointLimitError, PkmError
+    from .errors import JointLimitError
 
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = get_argument_parser()
