@@ -72,3 +72,18 @@ def test_describe_says_when_q0_is_outside_the_joint_limits(tmp_path, capsys):
     mech = pkm_dhj.load(path)
     k = mech.dof_names.index("leg1_P")
     assert abs(mech.reference.state.theta[0, k] - 0.1) < 1e-12
+
+
+def test_describe_says_where_cold_solves_of_a_singular_reference_start(capsys):
+    """A 4-R arm stretched out at q = 0: describe names the generic configuration cold solves start from (the JSON
+    gives its joints, those of the loader's structure sample); a regular reference gets no such line."""
+    path = Path(__file__).resolve().parent / "data" / "arm4_stretched.urdf"
+    assert main(["describe", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "    start       the generic configuration next to it, where cold solves start: turn=" in out
+    assert main(["describe", str(path), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    mech = pkm_dhj.load(path)
+    assert list(report["start"]["joints"].values()) == list(map(float, mech.structure.sample.state.theta[0]))
+    assert main(["describe", "models/3rps.urdf"]) == 0
+    assert "    start  " not in capsys.readouterr().out

@@ -72,6 +72,9 @@ def report(mech: Mechanism) -> dict[str, Any]:
             "pose": dict(zip(mech.pose_coordinates, map(float, ref.state.coords[0]))),
             "joints_moved": {n: float(v) for n, v in zip(kin.dof_names, ref.state.theta[0]) if v != 0.0},
         },
+        "start": {  # where cold solves start: the reference, or the generic configuration next to a singular one
+            "joints": dict(zip(kin.dof_names, map(float, mech.system("inverse").start_state().theta[0]))),
+        },
         "length_scale": mech.length_scale,
         "assembly": _assembly(mech),
     }
@@ -182,6 +185,9 @@ def text(mech: Mechanism) -> str:
         for k, v in ref["pose"].items()
     ]
     lines.append("    pose        " + "  ".join(shown))
+    if s["reference_singular"]:  # (where cold solves start, and whose working mode is the reference mode)
+        start_joints = ", ".join(f"{n}={v:.4g}" for n, v in r["start"]["joints"].items())
+        lines.append(f"    start       the generic configuration next to it, where cold solves start: {start_joints}")
     jac = r["jacobian"]
     if "error" in jac:
         lines.append(f"  J_pa          {jac['error']}")
