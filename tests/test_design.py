@@ -475,3 +475,28 @@ def test_design_axes_made_in_python_with_equal_values_are_refused():
 
     with pytest.raises(pkm_dhj.OptionError, match="--param a has duplicate values"):
         make_study(XACRO, [DesignAxis("a", np.array([0.2, 0.2]), "m")], GRID)
+
+
+def test_a_zero_stroke_given_as_an_argument_is_locked_as_in_a_study(tmp_path, capsys):
+    """--arg stroke=0 on its own (a single pose, a sweep on two workers, a study over another argument): the legs
+    are locked at 0 as a design study over stroke locks them, with no "treated as unlimited" warning; the cell of
+    the study and the single pose agree (joint-limit where a leg must move)."""
+    import warnings
+
+    from pkm_dhj.workspace import sweep
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mech = pkm_dhj.load(XACRO, args={"stroke": 0})
+    assert mech.overrides.locked == ("leg1_P", "leg2_P", "leg3_P")
+    assert pkm_dhj.solve_pose(mech, z=0.6364, theta=0, psi=0).dexterity().kappa == pytest.approx(1.0)
+    with pytest.raises(pkm_dhj.JointLimitError, match=r"outside its URDF limits \[0, 0\] m"):
+        pkm_dhj.solve_pose(mech, z=0.6364, theta=math.radians(10), psi=0)
+    grid = ["z=636.4mm", "theta=0:10deg:3", "psi=0:90deg:4"]
+    one, two = sweep(mech, grid, progress=False), sweep(mech, grid, workers=2, progress=False)
+    np.testing.assert_array_equal(one["status"].values, two["status"].values)
+    assert (one["status"].values[1:] == STATUS.index("joint-limit")).all()
+    study = make_study(XACRO, ["a=0.25,0.3"], grid, {"stroke": 0})
+    assert set(study.locked) == {"leg1_P", "leg2_P", "leg3_P"}
+    np.testing.assert_array_equal(design_study(study)["status"].values[0], one["status"].values)
+    assert pkm_dhj.load(XACRO, args={"stroke": 0.4}).overrides.locked is None

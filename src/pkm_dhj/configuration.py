@@ -254,7 +254,7 @@ def _raise_unreachable(
         unit = "m" if mech.kinematics.dof_kind[d] == PRISMATIC else "rad"
         raise JointLimitError(
             f"{mech.label}: {what} puts joint '{name}' at {value:.6g} {unit}, outside its {limits_named(mech)} "
-            f"[{lower[d]:.6g}, {upper[d]:.6g}] {unit}",
+            f"[{_limit_shown(lower[d])}, {_limit_shown(upper[d])}] {unit}",
             name,
             value,
             float(lower[d]),
@@ -305,6 +305,11 @@ def solve_pose(mech: Mechanism, start: Configuration | None = None, check_limits
     # names are formatted at once, as a value that is no number fails to format before task_array refuses them
     what = text if all(name in mech.task for name in task) else text()
     return _solve_one(mech, "inverse", task_array(mech, task), start, what, check_limits)
+
+
+def _limit_shown(value: float) -> str:
+    """A joint limit for a message: ``0`` for the 1e-300 of a joint locked at 0 (``urdf_checks._lock``)."""
+    return f"{0.0 if abs(value) < 1e-200 else value + 0.0:.6g}"
 
 
 def _number(mech: Mechanism, name: str, value, what: str, kind: str) -> float:

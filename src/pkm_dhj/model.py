@@ -69,6 +69,8 @@ from .urdf_checks import (  # noqa: F401
     _pinocchio_model,
     _text_of,
     _urdf_text,
+    zero_range_locked,
+    zero_ranges_set_by,
 )
 from .xacro_models import expand, is_xacro
 
@@ -114,6 +116,8 @@ def load(
     else:
         text = read_limited(path, MAX_MODEL_BYTES)
     overrides = _overrides(platform, reference, task, orientation, actuated, reference_q)
+    if is_xacro(path) and args:  # (a zero stroke the arguments set: locked, as a design study of them locks it)
+        overrides = replace(overrides, locked=zero_ranges_set_by(str(path), text) or None)
     return _load_text(text, str(path), overrides, generated)
 
 
@@ -133,9 +137,20 @@ def loads(
     return _load_text(xml, source, overrides, False)
 
 
-def _overrides(platform=None, reference=None, task=None, orientation=None, actuated=None, reference_q=None):
-    """The load options as :class:`Overrides` (names and joint values in their one form)."""
-    return Overrides(platform, reference, names_of(task), orientation, names_of(actuated), joint_values_of(reference_q))
+def _overrides(
+    platform=None, reference=None, task=None, orientation=None, actuated=None, reference_q=None, locked=None
+):
+    """The load options as :class:`Overrides` (names and joint values in their one form); ``locked``: the joints a
+    zero range of the xacro arguments locks (what a worker's :func:`reload` of the expanded text is told)."""
+    return Overrides(
+        platform,
+        reference,
+        names_of(task),
+        orientation,
+        names_of(actuated),
+        joint_values_of(reference_q),
+        tuple(locked) if locked else None,
+    )
 
 
 def _load_text(xml: str | bytes, source: str, overrides: Overrides, generated: bool) -> Mechanism:
@@ -147,7 +162,8 @@ def _load_text(xml: str | bytes, source: str, overrides: Overrides, generated: b
         for element in root.iter():
             element.sourceline = 0  # (lxml: no line)
     _check_tree(root, source)
-    _check_joints(root, source)
+    with zero_range_locked(overrides.locked or ()):
+        _check_joints(root, source)
     check_vocabulary(root, source)
     adopt_conventions(root, source)
     overrides.apply(root)

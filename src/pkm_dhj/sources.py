@@ -110,6 +110,8 @@ class Overrides:
         orientation: ``"zxz"`` or ``"rpy"``.
         actuated: the actuated joints, in actuator order (``<pkm:actuated>``).
         reference_q: joint values (name, value text) of the reference configuration (``<pkm:reference>``).
+        locked: joints whose ``<limit>`` of lower = upper = 0 is a zero range the xacro arguments set, locked at 0
+            (:func:`pkm_dhj.urdf_checks.zero_ranges_set_by`), not the exporters' "no limits".
     """
 
     platform: str | None = None
@@ -118,6 +120,7 @@ class Overrides:
     orientation: str | None = None
     actuated: tuple[str, ...] | None = None
     reference_q: tuple[tuple[str, str], ...] | None = None
+    locked: tuple[str, ...] | None = None
 
     def as_kwargs(self) -> dict:
         """The options given, as keyword arguments of :func:`load`."""

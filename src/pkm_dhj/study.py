@@ -326,14 +326,14 @@ class Study:
         locked needs to know: its cells are those of this study unless one is)."""
         from lxml import etree
 
-        from .urdf_checks import joint_limit_texts
+        from .urdf_checks import NO_RANGE, joint_limit_texts, limit_values
 
         for design in self.designs() if self.locked else ():
             try:
                 limits = joint_limit_texts(etree.fromstring(self.urdf(design).encode("utf-8")))
             except Exception:  # (a design that does not expand: unreachable cells, with or without locking)
                 continue
-            if any(_limit_values(limits.get(n, ("", ""))) in ((0.0, 0.0), (None, None)) for n in self.locked):
+            if any(limit_values(limits.get(n, ("", ""))) in NO_RANGE for n in self.locked):
                 return True
         return False
 
@@ -443,9 +443,9 @@ def make_study(
 
 
 def design_limited_joints(model: str, fixed: Mapping[str, Any], params: Sequence[DesignAxis]) -> tuple[str, ...]:
-    """The joints whose ``<limit>`` the design arguments set: those whose lower or upper differs between the model
-    expanded at the first design of the grid, at the last one and at the file's defaults (a range the arguments
-    give no value within is left out, as a reference that does not expand).
+    """The joints whose ``<limit>`` the arguments set: those whose lower or upper differs between the model expanded
+    at the first design of the grid, at the last one, at the fixed arguments alone and at the file's defaults (a
+    range the arguments give no value within is left out, as a reference that does not expand).
 
     Where a design gives one of these joints lower = upper = 0 (``lower="${-stroke}" upper="${stroke}"`` at a
     zero stroke), the study locks it there (:func:`pkm_dhj.urdf_checks.zero_range_locked`), and the design comes
@@ -454,33 +454,22 @@ def design_limited_joints(model: str, fixed: Mapping[str, Any], params: Sequence
     """
     from lxml import etree
 
-    from .urdf_checks import joint_limit_texts
+    from .urdf_checks import joint_limit_texts, limit_values
     from .xacro_models import expand
 
     first = {p.name: float(p.values[0]) for p in params}
     last = {p.name: float(p.values[-1]) for p in params}
     found: list[dict[str, tuple[str | None, str | None]]] = []
-    for design in (first, last, {}):
+    for given in ({**fixed, **first}, {**fixed, **last}, dict(fixed), {}):  # (a fixed --arg stroke=0 too)
         try:
-            root = etree.fromstring(expand(model, {**fixed, **design}).encode("utf-8"))
+            root = etree.fromstring(expand(model, given).encode("utf-8"))
         except Exception:  # (a design that does not expand or parse: refused, naming it, where it is loaded)
             continue
         found.append(joint_limit_texts(root))
     if len(found) < 2:
         return ()
     names = [n for n in found[0] if all(n in f for f in found[1:])]
-    return tuple(n for n in names if any(_limit_values(f[n]) != _limit_values(found[0][n]) for f in found[1:]))
-
-
-def _limit_values(texts: tuple[str | None, str | None]) -> tuple:
-    """A ``<limit>``'s lower and upper as numbers where they read as one (``0.4`` and ``0.40`` are the same)."""
-    out: list[Any] = []
-    for text in texts:
-        try:
-            out.append(float(text) if text is not None else None)
-        except ValueError:
-            out.append(text)
-    return tuple(out)
+    return tuple(n for n in names if any(limit_values(f[n]) != limit_values(found[0][n]) for f in found[1:]))
 
 
 # ----- the tasks ---------------------------------------------------------------------

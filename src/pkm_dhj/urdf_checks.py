@@ -35,7 +35,7 @@ def zero_range_locked(names):
     at 0, not unlimited: a design study's joints whose limits its design arguments set, at a design that gives them
     no range (a zero stroke), where the CAD exporters' convention (0 0: no limits) would read the design as the
     least limited of all."""
-    token = _LOCKED_AT_ZERO.set(frozenset(names))
+    token = _LOCKED_AT_ZERO.set(_LOCKED_AT_ZERO.get() | frozenset(names))  # (nested: the joints of both)
     try:
         yield
     finally:
@@ -53,9 +53,45 @@ def joint_limit_texts(root) -> dict[str, tuple[str | None, str | None]]:
     return out
 
 
+def limit_values(texts: tuple[str | None, str | None]) -> tuple:
+    """A ``<limit>``'s lower and upper as numbers where they read as one (``0.4`` and ``0.40`` are the same)."""
+    out: list = []
+    for text in texts:
+        try:
+            out.append(float(text) if text is not None else None)
+        except ValueError:
+            out.append(text)
+    return tuple(out)
+
+
+NO_RANGE = ((0.0, 0.0), (None, None), (0.0, None), (None, 0.0))  # limit_values of a <limit> that gives no range
+
+
+def zero_ranges_set_by(source: str, text: str) -> tuple[str, ...]:
+    """The joints of ``text`` (a xacro model ``source`` expanded with arguments) whose ``<limit>`` gives no range
+    (lower = upper = 0) where the expansion with the file's default arguments gives them another: a zero range the
+    arguments set (a zero stroke), locked at 0 (:func:`zero_range_locked`), as a design study of that argument
+    locks it.  None where the defaults do not expand (an argument without a default)."""
+    from lxml import etree
+
+    from .xacro_models import expand
+
+    try:
+        given = joint_limit_texts(etree.fromstring(text.encode("utf-8")))
+        defaults = joint_limit_texts(etree.fromstring(expand(source, {}).encode("utf-8")))
+    except Exception:  # (the defaults do not expand or parse: nothing to compare with)
+        return ()
+    return tuple(
+        name
+        for name, limits in given.items()
+        if limit_values(limits) in NO_RANGE and name in defaults and limit_values(defaults[name]) not in NO_RANGE
+    )
+
+
 def _lock(limit, value: float) -> None:
     """Give a ``<limit>`` of lower = upper = ``value`` the least range Pinocchio's limits hold (the solver reads a
     joint whose limits are equal as unlimited; its tests widen the limits by 1e-9 against round-off anyway)."""
+    value = float(value) + 0.0  # (-0.0, as ${-stroke} gives at a zero stroke, is 0)
     upper = value + abs(value) * 1e-15 if value != 0.0 else 1e-300
     limit.set("lower", repr(float(value)))
     limit.set("upper", repr(float(upper)))
