@@ -536,3 +536,34 @@ def test_the_singular_reference_pose_itself_is_singular_not_unreachable(ur5):
     ds = sweep_poses(ur5, [list(task.values())], p=0.1, progress=False)
     assert STATUS[int(ds["status"].values[0])].startswith("singular")
     np.testing.assert_array_equal(ur5.reference.state.theta, before)  # (the reference is not solved in place)
+
+
+@pytest.mark.filterwarnings("ignore:.*they are counted as idle mobilities")  # (the gripper's fingers)
+def test_an_arm_whose_generic_neighbour_leaves_its_limits_starts_from_its_reference(tmp_path):
+    """The Panda with joint 7 fixed (6 actuated joints): q = 0 is singular, and the generic configuration next to it
+    moves the idle fingers past their limits; cold solves start from the reference then (not from a start that
+    would leave every solve past a limit), and the forward problem at a regular pose is solved and evaluated."""
+    from pkm_dhj.sources import resolve_package_uri
+
+    text = Path(resolve_package_uri(PANDA)).read_text()
+    old = 'joint name="panda_joint7" type="revolute"'
+    assert text.count(old) == 1
+    path = tmp_path / "panda6.urdf"
+    path.write_text(text.replace(old, 'joint name="panda_joint7" type="fixed"'))
+    six = ",".join(PANDA_JOINTS[:6])
+    mech = pkm_dhj.load(path, platform="panda_hand_tcp", task="x y z roll pitch yaw", orientation="rpy", actuated=six)
+    sys = mech.system("forward")
+    assert mech.structure.reference_singular and not sys.starts_from_sample()
+    assert int(sys.limit_violations(mech.structure.sample.state.theta)[0]) >= 0
+    np.testing.assert_array_equal(sys.start_state().theta, mech.reference.state.theta)
+    q = dict(zip(PANDA_JOINTS[:6], (0.3, -0.5, 0.2, -2.0, 0.4, 1.5)))
+    assert pkm_dhj.solve_forward(mech, **q).dexterity(p=0.1).kappa == pytest.approx(27.0835350810, rel=1e-9)
+
+
+def test_an_unreachable_pose_of_an_arm_with_a_singular_reference_says_how_to_help(ur5):
+    """A pose the cold solve does not reach, on an arm whose q = 0 is singular: the error adds that the reference
+    is singular and how to give one nearer the pose (the straight path from it may fail where the arm reaches)."""
+    with pytest.raises(pkm_dhj.UnreachablePoseError) as info:
+        pkm_dhj.solve_pose(ur5, x=2.0, y=0.0, z=0.3, roll=0.0, pitch=0.0, yaw=0.0)  # (2 m: past its reach)
+    message = str(info.value)
+    assert "the reference configuration is singular" in message and "--reference-q" in message

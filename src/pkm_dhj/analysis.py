@@ -724,9 +724,9 @@ def reference_mode(mech: Mechanism, spec: DhjSpec, derivation: Derivation | None
 
 
 def _reference_mode(mech: Mechanism, spec: DhjSpec, derivation: Derivation | None) -> int:
-    # (a singular reference: the generic configuration next to it first, where cold solves start)
-    singular = mech.structure.reference_singular
-    for solved in (mech.structure.sample, mech.reference) if singular else (mech.reference, mech.structure.sample):
+    # (where cold solves start first: the generic configuration next to a singular reference, within the limits)
+    first_sample = mech.system("inverse").starts_from_sample()
+    for solved in (mech.structure.sample, mech.reference) if first_sample else (mech.reference, mech.structure.sample):
         batch = evaluate(mech, spec, solved, want_J_pa=False, check_limits=False, derivation=derivation)
         if batch.code[0] == 0 and batch.mode is not None and batch.mode[0] >= 0:
             return int(batch.mode[0])

@@ -270,10 +270,18 @@ def _raise_unreachable(
     if not converged:
         closure, residual = str(result.worst[0]), float(result.residual[0])
         where = "the platform's pose" if closure == POSE_EQUATION else f"closure '{closure}'"  # (not a closure)
+        singular = mech.loaded and mech.structure.reference_singular
+        hint = (
+            "; the reference configuration is singular (stretched out or folded), and continuation from it or its "
+            "generic neighbour may fail on the way: give a reference configuration nearer the pose (reference_q=..., "
+            "--reference-q) or solve from a start configuration"
+            if singular
+            else ""
+        )
         raise UnreachablePoseError(
             f"{mech.label}: cannot reach {what}: {where} keeps a residual of {residual:.3g} "
             f"(m or rad) after {result.iterations} iterations; the pose is outside the workspace or the "
-            "starting configuration is too far from it",
+            f"starting configuration is too far from it{hint}",
             closure,
             residual,
         )

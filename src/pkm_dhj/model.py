@@ -703,7 +703,10 @@ class _Builder:
         # actuators on a branch that carries nothing, or as many too many as move idly: the idle message
         idle_first = bool(idle) and (set(idle) <= set(dangling) or count - len(idle) == f)
         if count > f and not idle_first:
-            what = f"the loops leave the platform {f} degrees of freedom, but {count} joints are declared actuated"
+            what = (
+                f"the loops leave the platform {f} degrees of freedom, but {count} joint{'s' * (count != 1)} "
+                f"{'are' if count != 1 else 'is'} declared actuated"
+            )
             arm = (
                 f": with the platform still, the joints keep a self-motion that turns {', '.join(turned)} near the "
                 f"reference configuration (a redundant chain: make {count - f} of its joints fixed in the URDF)"
@@ -724,7 +727,10 @@ class _Builder:
                 self.source,
             )
         if count < f:
-            what = f"the loops leave the platform {f} degrees of freedom, but {count} joints are declared actuated"
+            what = (
+                f"the loops leave the platform {f} degrees of freedom, but {count} joint{'s' * (count != 1)} "
+                f"{'are' if count != 1 else 'is'} declared actuated"
+            )
             loose = (
                 f" (the task names {len(mech.task)}: if the mechanism should have {len(mech.task)}, a closure type "
                 "too loose or joints that coincide leave the platform more freedom)"

@@ -111,6 +111,7 @@ class PoseSystem:
         self._limits: tuple[np.ndarray, np.ndarray] | None = None
         self._limit_bounds: tuple | None = None  # (limits, lower - margin, upper + margin, the same as lists)
         self._reference_values: np.ndarray | None = None
+        self._from_sample: bool | None = None  # (starts_from_sample, decided once)
         self._continuation_scale: np.ndarray | None = None
         self._task_slots: list[tuple[int, int]] | None = None  # (task column, pose coordinate) pairs
 
@@ -525,7 +526,7 @@ class PoseSystem:
         # reference_state makes new arrays too: they are solved in place, without the copy continue_from makes
         result = self._continue(self.reference_state(n), start, values, tol, False)
         mech = self.mech
-        if mech.loaded and mech.structure.reference_singular and not bool(result.converged.all()):
+        if self.starts_from_sample() and not bool(result.converged.all()):
             idx = np.flatnonzero(~result.converged)
             reference = mech.reference.state
             again = self._continue(
@@ -643,7 +644,19 @@ class PoseSystem:
         mech = self.mech
         if not mech.loaded:
             return reference_pose(mech)
-        return mech.structure.sample.state if mech.structure.reference_singular else mech.reference.state
+        return mech.structure.sample.state if self.starts_from_sample() else mech.reference.state
+
+    def starts_from_sample(self) -> bool:
+        """Whether cold solves start from the generic configuration next to the reference (:meth:`start_state`):
+        where the reference is singular and that configuration is within the joint limits (else from the reference,
+        as where it is regular: a start past a limit, as an arm's idle finger moved by the random motion to it,
+        would leave every solve there)."""
+        mech = self.mech
+        if not (mech.loaded and mech.structure.reference_singular):
+            return False
+        if self._from_sample is None:
+            self._from_sample = int(self.limit_violations(mech.structure.sample.state.theta)[0]) < 0
+        return self._from_sample
 
     def reference_state(self, n: int) -> PoseState:
         """The start of cold solves (:meth:`start_state`: the reference configuration), repeated n times."""
