@@ -74,6 +74,7 @@ def report(mech: Mechanism) -> dict[str, Any]:
         },
         "start": {  # where cold solves start: the reference, or the generic configuration next to a singular one
             "joints": dict(zip(kin.dof_names, map(float, mech.system("inverse").start_state().theta[0]))),
+            "from_sample": mech.system("inverse").starts_from_sample(),
         },
         "length_scale": mech.length_scale,
         "assembly": _assembly(mech),
@@ -185,9 +186,14 @@ def text(mech: Mechanism) -> str:
         for k, v in ref["pose"].items()
     ]
     lines.append("    pose        " + "  ".join(shown))
-    if s["reference_singular"]:  # (where cold solves start, and whose working mode is the reference mode)
+    if s["reference_singular"] and r["start"]["from_sample"]:  # (where cold solves start: the reference mode's)
         start_joints = ", ".join(f"{n}={v:.4g}" for n, v in r["start"]["joints"].items())
         lines.append(f"    start       the generic configuration next to it, where cold solves start: {start_joints}")
+    elif s["reference_singular"]:
+        lines.append(
+            "    start       cold solves start from the reference: the generic configuration next to it is past "
+            "a joint limit"
+        )
     jac = r["jacobian"]
     if "error" in jac:
         lines.append(f"  J_pa          {jac['error']}")
