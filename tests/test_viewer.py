@@ -428,30 +428,38 @@ endsolid part
 """
 
 
+def _rps_with_meshes(path: Path, filenames: list[str], attributes: str = "") -> Path:
+    """The 3-RPS with a visual mesh on each of platform_A1..A3 (``filenames``, in order), written to ``path``."""
+    text = (MODELS / "3rps.urdf").read_text()
+    for k, filename in enumerate(filenames, start=1):
+        link = f"platform_A{k}"
+        assert f'<link name="{link}"/>' in text
+        visual = f'<visual><geometry><mesh filename="{filename}"{attributes}/></geometry></visual>'
+        text = text.replace(f'<link name="{link}"/>', f'<link name="{link}">{visual}</link>')
+    path.write_text(text)
+    return path
+
+
+def _mesh_warnings_of_view(urdf: Path, html: Path, capsys) -> list[str]:
+    """``pkm-dhj view URDF --pose ... --html HTML``, which must write the page: the lines of stderr about meshes."""
+    from pkm_dhj.cli import main
+
+    assert main(["view", str(urdf), "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--html", str(html)]) == 0
+    captured = capsys.readouterr()
+    assert html.exists() and f"wrote {html}" in captured.out
+    return [line for line in captured.err.splitlines() if "mesh" in line]
+
+
 def test_view_draws_links_whose_mesh_is_missing_without_it(tmp_path, capsys):
     """``pkm-dhj view`` on a URDF one of whose meshes does not exist (it crashed in pin.buildGeomFromUrdfString,
     as for every CAD export whose package:// meshes are not installed): the page is written, one warning names
     the file, the links and the missing meshes, and the mesh that exists (relative to the URDF) is drawn."""
-    from pkm_dhj.cli import main
 
     (tmp_path / "meshes").mkdir()
     (tmp_path / "meshes" / "part.stl").write_text(TETRAHEDRON_STL)
-    mesh = '<link name="{}"><visual><geometry><mesh filename="{}"/></geometry></visual></link>'
-    text = (MODELS / "3rps.urdf").read_text()
-    for link, filename in [
-        ("platform_A1", "meshes/nothere.stl"),
-        ("platform_A2", "meshes/part.stl"),
-        ("platform_A3", "package://rps_description/meshes/platform_A3.STL"),
-    ]:
-        assert f'<link name="{link}"/>' in text
-        text = text.replace(f'<link name="{link}"/>', mesh.format(link, filename))
-    urdf = tmp_path / "3rps_meshes.urdf"
-    urdf.write_text(text)
-    html = tmp_path / "meshes.html"
-    assert main(["view", str(urdf), "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--html", str(html)]) == 0
-    captured = capsys.readouterr()
-    assert html.exists() and f"wrote {html}" in captured.out
-    warned = [line for line in captured.err.splitlines() if "mesh" in line]
+    meshes = ["meshes/nothere.stl", "meshes/part.stl", "package://rps_description/meshes/platform_A3.STL"]
+    urdf = _rps_with_meshes(tmp_path / "3rps_meshes.urdf", meshes)
+    warned = _mesh_warnings_of_view(urdf, tmp_path / "meshes.html", capsys)
     assert len(warned) == 1 and warned[0].startswith(f"pkm-dhj: warning: {urdf}: 2 visual meshes not found"), warned
     for name in ("'meshes/nothere.stl' of link 'platform_A1'", "'package://rps_description/meshes/platform_A3.STL'"):
         assert name in warned[0]
@@ -484,30 +492,14 @@ def test_view_draws_links_whose_mesh_is_unreadable_without_it(tmp_path, capsys):
     """``pkm-dhj view`` on a URDF whose mesh files exist but cannot be read (a Git LFS pointer, not pulled; an empty
     file; it crashed in pin.buildGeomFromUrdfString): the page is written, one warning names the files and why, and
     the mesh that can be read and the other visuals are drawn."""
-    from pkm_dhj.cli import main
 
     (tmp_path / "meshes").mkdir()
     (tmp_path / "meshes" / "part.stl").write_text(TETRAHEDRON_STL)
     (tmp_path / "meshes" / "lfs.stl").write_text(LFS_POINTER_TEXT)
     (tmp_path / "meshes" / "empty.stl").write_bytes(b"")
-    mesh = (
-        '<link name="{}"><visual><geometry><mesh filename="{}" scale="0.001 0.001 0.001"/></geometry></visual></link>'
-    )
-    text = (MODELS / "3rps.urdf").read_text()
-    for link, filename in [
-        ("platform_A1", "meshes/lfs.stl"),
-        ("platform_A2", "meshes/part.stl"),
-        ("platform_A3", "meshes/empty.stl"),
-    ]:
-        assert f'<link name="{link}"/>' in text
-        text = text.replace(f'<link name="{link}"/>', mesh.format(link, filename))
-    urdf = tmp_path / "3rps_lfs.urdf"
-    urdf.write_text(text)
-    html = tmp_path / "lfs.html"
-    assert main(["view", str(urdf), "--pose", "z=636.4mm", "theta=20deg", "psi=30deg", "--html", str(html)]) == 0
-    captured = capsys.readouterr()
-    assert html.exists() and f"wrote {html}" in captured.out
-    warned = [line for line in captured.err.splitlines() if "mesh" in line]
+    meshes = ["meshes/lfs.stl", "meshes/part.stl", "meshes/empty.stl"]
+    urdf = _rps_with_meshes(tmp_path / "3rps_lfs.urdf", meshes, ' scale="0.001 0.001 0.001"')
+    warned = _mesh_warnings_of_view(urdf, tmp_path / "lfs.html", capsys)
     assert len(warned) == 1 and warned[0].startswith(f"pkm-dhj: warning: {urdf}: 2 visual meshes unreadable"), warned
     assert "'meshes/lfs.stl' of link 'platform_A1' (a Git LFS pointer, not the mesh: run git lfs pull)" in warned[0]
     assert "'meshes/empty.stl' of link 'platform_A3' (an empty file)" in warned[0]
