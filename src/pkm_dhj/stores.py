@@ -300,16 +300,8 @@ def _same_entry(key: str, have: Any, want: Any) -> bool:
         return False
     if key == "options":
         return all(have[k] == v or _close_numbers(have[k], v) for k, v in want.items())
-    for name, values in want.items():
-        old = have[name]
-        if not isinstance(old, list) or len(old) != len(values):
-            return False
-        if not all(isinstance(v, (int, float)) for v in old):  # (a damaged or foreign fingerprint)
-            return False
-        scale = max((abs(v) for v in values), default=0.0)
-        if any(abs(a - b) > ROUNDING * max(scale, 1e-300) for a, b in zip(old, values)):
-            return False
-    return True
+    # (each axis a list of numbers: a damaged or foreign fingerprint's other values differ)
+    return all(isinstance(have[name], list) and _close_numbers(have[name], values) for name, values in want.items())
 
 
 def _close_numbers(have: Any, want: Any) -> bool:
